@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(sag LANGUAGES CXX VERSION 0.1.0)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
+
+option(SAG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SAG_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(mujoco REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Where the models and configs live; compiled in so that `sag` runs from any folder.
+set(SAG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Controller side: a library a real robot could link without sim/.
+file(GLOB SAG_CORE_SOURCES CONFIGURE_DEPENDS
+  src/common/*.cpp src/model/*.cpp src/locomotion/*.cpp src/arm/*.cpp
+  src/vision/*.cpp src/behavior/*.cpp)
+add_library(sag_core STATIC ${SAG_CORE_SOURCES})
+target_include_directories(sag_core PUBLIC src)
+target_compile_definitions(sag_core PUBLIC SAG_SOURCE_DIR="${SAG_SOURCE_DIR}")
+target_link_libraries(sag_core PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
+  nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+# Simulation: the MuJoCo world, sensors, renderer, scripted actors.
+file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
+add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
+target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA)
+
+# The application layer (everything of the CLI but main) and the CLI itself.
+file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(sag_app STATIC ${SAG_APP_SOURCES})
+target_link_libraries(sag_app PUBLIC sag_sim CLI11::CLI11)
+add_executable(sag src/app/main.cpp)
+target_link_libraries(sag PRIVATE sag_app)
+
+if(SAG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,56 @@
+# sag scenario defaults: every key a scenario may set, with its unit and frame.
+# A scenario file (config/scenarios/*.yaml) overrides some of them; `sag run --set key=value` overrides any.
+# A key that is not listed here is an error.
+scenario:
+  description: ""
+  scene: models/scene_arena.xml   # MJCF world, relative to the repository root or absolute
+  duration_s: 5.0                 # simulated time [s]
+  seed: 0                         # seeds every random draw of the run
+  controller: posture             # posture: joint PD + floating-base gravity compensation (stand)
+
+robot:
+  base_position: [0.0, 0.0, 0.50]  # initial trunk origin, world [m]
+  base_yaw_deg: 0.0                # initial heading [deg]
+  leg_joints: [0.0, 0.9, -1.8]     # HAA, HFE, KFE of every leg [rad] (HyQReal "home", facts 1.7)
+  arm_joints: [0.0, 0.2618, 3.1416, -2.2689, 0.0, 0.9599, 1.5708]  # J1..J7 [rad] (Gen3 "home", facts 2.7)
+  gripper_opening_m: 0.0425        # per finger, 0 closed .. 0.0425 open [m]
+
+objects:
+  stool_position: [1.6, 0.3]        # stool centre on the floor, world [m]
+  bottle_position: [1.6, 0.3, 0.60] # bottle centre, world [m] (0.50 m seat + 0.10 m half height)
+
+posture:                          # stand controller gains (per joint group)
+  leg_kp: [400.0, 400.0, 400.0]   # HAA, HFE, KFE [N m/rad]
+  leg_kd: [15.0, 15.0, 15.0]      # [N m s/rad]
+  arm_kp: [100.0, 100.0, 100.0, 100.0, 30.0, 30.0, 30.0]  # J1..J7 [N m/rad]
+  arm_kd: [5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 1.0]             # [N m s/rad]
+  gripper_force_n: 20.0           # tendon force holding the gripper open [N]
+
+camera:                           # eye-in-hand RGB-D (D435i-like, colour and depth aligned)
+  enabled: true
+  width: 640                      # [px]
+  height: 480                     # [px]
+  rate_hz: 30.0                   # frames per simulated second
+
+video:                            # scene view with the camera inset (needs ffmpeg)
+  enabled: true
+  fps: 30.0
+  width: 960
+  height: 540
+  distance_m: 3.2                 # external view: distance to the trunk [m]
+  azimuth_deg: 135.0
+  elevation_deg: -20.0
+
+log:
+  rate_hz: 100.0                  # rows of log.csv per simulated second
+
+success:                          # criteria checked at the end of the run
+  max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
+  max_tilt_deg: 5.0               # trunk tilt [deg]
+  settle_s: 0.5                   # time allowed to settle after the start [s]
+
+fall:                             # a fall ends the run
+  min_base_height_m: 0.25         # [m]
+  max_tilt_deg: 60.0              # [deg]
+
+pushes: []                        # [{body: trunk, force: [0, 200, 0], start_s: 2.0, duration_s: 0.2}] world [N]

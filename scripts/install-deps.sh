@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every build, run and test dependency of sag from Debian 12 packages.
+# Nothing is fetched from anywhere but the Debian archive.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
+PKGS=(
+  build-essential cmake pkg-config
+  libmujoco-dev libqhull-dev         # physics + rigid-body dynamics (2.2.2); its CMake config needs qhull headers
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libopencv-dev                      # colour segmentation, image I/O
+  libegl-dev libegl-mesa0 libgl-dev libosmesa6-dev libgl1-mesa-dri  # headless rendering
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libalglib-dev coinor-libipopt-dev libvisp-dev  # test-only oracles (QP, IBVS)
+  ffmpeg gnuplot-nox                 # video and plots of a run
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PKGS[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

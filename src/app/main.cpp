@@ -1,0 +1,129 @@
+// sag: Search, Approach and Grasp on a simulated torque-controlled quadruped manipulator.
+//   sag info [--json]
+//   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
+//   sag render SCENARIO --out DIR
+// Exit codes: 0 the run completed and met its success criteria; 1 it completed but failed them;
+// 2 bad input (unknown scenario, malformed YAML, unknown key, a model that fails to load, ...).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/runner.h"
+#include "app/scenario.h"
+#include "common/config.h"
+
+namespace {
+
+void printInfo(const nlohmann::json& j) {
+  std::printf("robot: %s\n", j["robot_model"].get<std::string>().c_str());
+  std::printf("total mass: %.3f kg\n", j["total_mass_kg"].get<double>());
+  const auto& d = j["dofs"];
+  std::printf("DoFs: %d (base 6, legs %d, arm %d = Shelbow %d + wrist %d, gripper %d)\n", d["total"].get<int>(),
+              d["legs"].get<int>(), d["arm"].get<int>(), d["shelbow"].get<int>(), d["wrist"].get<int>(),
+              d["gripper"].get<int>());
+  std::printf("\n%-13s %-7s %-22s %s\n", "joint", "type", "range", "velocity limit");
+  for (const auto& jj : j["joints"]) {
+    std::string range = jj["range"].is_string()
+                            ? jj["range"].get<std::string>()
+                            : "[" + std::to_string(jj["range"][0].get<double>()).substr(0, 7) + ", " +
+                                  std::to_string(jj["range"][1].get<double>()).substr(0, 7) + "]";
+    std::printf("%-13s %-7s %-22s %.3f\n", jj["name"].get<std::string>().c_str(),
+                jj["type"].get<std::string>().c_str(), range.c_str(), jj["velocity_limit"].get<double>());
+  }
+  std::printf("\n%-10s %-15s %s\n", "actuator", "drives", "limit");
+  for (const auto& a : j["actuators"]) {
+    std::printf("%-10s %-6s %-8s %.0f %s\n", a["name"].get<std::string>().c_str(),
+                a["target_type"].get<std::string>().c_str(), a["target"].get<std::string>().c_str(),
+                a["limit"].get<double>(), a["unit"].get<std::string>().c_str());
+  }
+  const auto& c = j["camera"];
+  std::printf("\ncamera %s: %dx%d, fx %.2f fy %.2f cx %.2f cy %.2f px (fovy %.2f deg), depth %.3f..%.1f m, %s\n",
+              c["name"].get<std::string>().c_str(), c["width"].get<int>(), c["height"].get<int>(),
+              c["fx"].get<double>(), c["fy"].get<double>(), c["cx"].get<double>(), c["cy"].get<double>(),
+              c["fovy_deg"].get<double>(), c["near_m"].get<double>(), c["far_m"].get<double>(),
+              c["frame"].get<std::string>().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sag: Search, Approach and Grasp with a torque-controlled quadruped manipulator (MuJoCo)"};
+  app.require_subcommand(1);
+
+  auto* info = app.add_subcommand("info", "Describe the robot as loaded");
+  bool json = false;
+  info->add_flag("--json", json, "Print JSON");
+
+  auto* run = app.add_subcommand("run", "Run a scenario and write its run folder");
+  std::string scenario = "stand", out;
+  double duration = -1;
+  long seed = -1;
+  std::vector<std::string> sets;
+  bool no_video = false;
+  run->add_option("SCENARIO", scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
+  run->add_option("--out", out, "Run folder (default runs/<scenario>-<timestamp>)");
+  run->add_option("--duration", duration, "Simulated time [s]");
+  run->add_option("--seed", seed, "Random seed");
+  run->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
+  run->add_flag("--no-video", no_video, "Do not write video.mp4");
+
+  auto* render = app.add_subcommand("render", "Render the scenario's initial state to PNG files");
+  std::string render_scenario, render_out;
+  render->add_option("SCENARIO", render_scenario, "Scenario name or YAML path")->required();
+  render->add_option("--out", render_out, "Output folder")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (*info) {
+      const auto j = sag::app::robotInfo(sag::sagRoot() + "/models/scene_arena.xml");
+      if (json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        printInfo(j);
+      }
+      return 0;
+    }
+    if (*run) {
+      if (duration > 0) sets.push_back("scenario.duration_s=" + std::to_string(duration));
+      if (duration == 0 || (duration < 0 && duration != -1)) {
+        throw sag::InputError("--duration: expected a number of seconds > 0");
+      }
+      if (seed >= 0) sets.push_back("scenario.seed=" + std::to_string(seed));
+      if (seed < -1) throw sag::InputError("--seed: expected an integer >= 0");
+      const auto s = sag::app::loadScenario(scenario, sets);
+      sag::app::RunOptions opts;
+      opts.out_dir = out;
+      opts.video = !no_video;
+      const auto r = sag::app::runScenario(s, opts);
+      const auto& j = r.summary;
+      std::printf("%s: %s in %.2f s simulated (%.2fx real time), warnings %d%s -> %s\n", s.name.c_str(),
+                  r.success ? "SUCCESS" : "FAILED", j["sim_time_s"].get<double>(),
+                  j["real_time_factor"].get<double>(), j["mujoco_warnings"].get<int>(),
+                  j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
+      std::printf("metrics: %s\n", j["metrics"].dump().c_str());
+      return r.success ? 0 : 1;
+    }
+    if (*render) {
+      const auto s = sag::app::loadScenario(render_scenario, {});
+      sag::app::renderScenario(s, render_out);
+      std::printf("wrote %s/scene.png, camera_rgb.png, camera_depth.png\n", render_out.c_str());
+      return 0;
+    }
+  } catch (const sag::InputError& e) {
+    std::fprintf(stderr, "sag: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sag: error: %s\n", e.what());
+    return 2;
+  }
+  return 2;
+}

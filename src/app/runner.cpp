@@ -1,0 +1,336 @@
+#include "app/runner.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <opencv2/imgproc.hpp>
+
+#include "app/setup.h"
+#include "common/math.h"
+#include "model/robot_model.h"
+#include "sim/renderer.h"
+#include "sim/video_writer.h"
+#include "vision/camera_model.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace sag::app {
+
+namespace {
+
+double elapsedUs(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+nlohmann::json stats(std::vector<double> v, const char* unit) {
+  nlohmann::json j;
+  j["unit"] = unit;
+  j["samples"] = v.size();
+  if (v.empty()) {
+    j["median"] = nullptr;
+    j["p99"] = nullptr;
+    return j;
+  }
+  std::sort(v.begin(), v.end());
+  j["median"] = v[v.size() / 2];
+  j["p99"] = v[std::min(v.size() - 1, static_cast<size_t>(0.99 * v.size()))];
+  j["max"] = v.back();
+  return j;
+}
+
+std::string defaultOutDir(const std::string& name) {
+  char stamp[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", std::localtime(&t));
+  return "runs/" + name + "-" + stamp;
+}
+
+// Copies the camera image into the top-right corner of the scene frame (a 1/3-height inset).
+void composeInset(std::vector<uint8_t>& frame, int fw, int fh, const sim::RgbdFrame& cam) {
+  if (cam.rgb.empty()) return;
+  cv::Mat dst(fh, fw, CV_8UC3, frame.data());
+  cv::Mat src(cam.height, cam.width, CV_8UC3, const_cast<uint8_t*>(cam.rgb.data()));
+  const int ih = fh / 3, iw = ih * cam.width / cam.height;
+  cv::Mat roi = dst(cv::Rect(fw - iw - 8, 8, iw, ih));
+  cv::resize(src, roi, roi.size(), 0, 0, cv::INTER_AREA);
+  cv::rectangle(dst, cv::Rect(fw - iw - 9, 7, iw + 2, ih + 2), cv::Scalar(255, 255, 255), 1);
+}
+
+sim::FreeView viewOf(const Scenario& s, const Eigen::Vector3d& target) {
+  sim::FreeView v{};
+  for (int i = 0; i < 3; ++i) v.lookat[i] = target[i];
+  v.distance = s.view_distance_m;
+  v.azimuth_deg = s.view_azimuth_deg;
+  v.elevation_deg = s.view_elevation_deg;
+  return v;
+}
+
+class Progress {
+ public:
+  Progress(const std::string& name, double duration, bool enabled)
+      : name_(name), duration_(duration), enabled_(enabled && isatty(STDERR_FILENO)), start_(Clock::now()) {}
+  void update(double t) {
+    if (!enabled_) return;
+    const auto now = Clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return;
+    last_ = now;
+    const double wall = elapsedUs(start_, now) * 1e-6;
+    std::fprintf(stderr, "\r[%s] sim %6.2f / %.2f s  %3.0f%%  real-time factor %.2f ", name_.c_str(), t,
+                 duration_, 100.0 * t / duration_, wall > 0 ? t / wall : 0.0);
+    std::fflush(stderr);
+  }
+  void done() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::string name_;
+  double duration_;
+  bool enabled_;
+  Clock::time_point start_, last_{};
+};
+
+}  // namespace
+
+RunResult runScenario(const Scenario& s, const RunOptions& o) {
+  RunResult result;
+  result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
+  fs::create_directories(result.out_dir);
+  const fs::path out(result.out_dir);
+  {
+    std::ofstream cfg(out / "config.yaml");
+    cfg << "# exact configuration of this run (scenario " << s.file << ")\n" << s.config.dump();
+  }
+
+  sim::World world(s.scene_path);
+  setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  locomotion::PostureController controller(s.posture);
+
+  const bool want_video = o.video && s.video_enabled;
+  std::unique_ptr<sim::Renderer> renderer;
+  if (s.camera_enabled || want_video) {
+    renderer = std::make_unique<sim::Renderer>(world.model(), std::max(s.camera_width, s.video_width),
+                                               std::max(s.camera_height, s.video_height));
+  }
+  const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
+  sim::VideoWriter video;
+  std::string video_error;
+  bool video_open = false;
+  if (want_video) {
+    video_open = video.open((out / "video.mp4").string(), s.video_width, s.video_height, s.video_fps, &video_error);
+    if (!video_open) std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
+  }
+
+  std::ofstream log(out / "log.csv");
+  log << "t_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,base_vx_mps,base_vy_mps,base_vz_mps";
+  for (const auto& n : kJointNames) log << ",q_" << n;
+  for (const auto& n : kActuatorNames) log << ",tau_" << n;
+  for (const auto& n : kLegNames) log << ",fz_" << n << "_N";
+  log << ",wrist_x_m,wrist_y_m,wrist_z_m\n";
+  std::ofstream events(out / "events.jsonl");
+  auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
+    nlohmann::json e = {{"t_s", t}, {"event", what}};
+    if (!extra.is_null()) e.update(extra);
+    events << e.dump() << "\n";
+  };
+  event(0.0, "start", {{"scenario", s.name}});
+
+  const double dt = world.timestep();
+  const long n_ticks = std::lround(s.duration_s / dt);
+  std::vector<double> t_control, t_physics, t_render;
+  t_control.reserve(n_ticks);
+  t_physics.reserve(n_ticks);
+  const long log_every = std::max(1L, std::lround(1.0 / (s.log_rate_hz * dt)));
+  const double cam_period = 1.0 / s.camera_rate_hz, video_period = 1.0 / s.video_fps;
+  double next_cam = 0, next_video = 0;
+  sim::RgbdFrame cam_frame;
+  std::vector<uint8_t> view_rgb;
+
+  const double z0 = s.base_position.z();
+  double z_ref = z0, max_height_err = 0, max_tilt = 0;
+  bool z_ref_set = false, fell = false;
+  std::string fall_reason;
+  long saturated = 0;
+  Eigen::Vector3d p_start = s.base_position;
+  Progress progress(s.name, s.duration_s, o.progress);
+  const auto wall_start = Clock::now();
+
+  long tick = 0;
+  for (; tick < n_ticks; ++tick) {
+    const sim::Measurements meas = world.measure();
+    const RobotState& st = meas.state;
+    const double t = st.time_s;
+
+    const auto c0 = Clock::now();
+    model.update(st);
+    const ActuatorVector tau = controller.compute(model, st);
+    const auto c1 = Clock::now();
+    t_control.push_back(elapsedUs(c0, c1));
+    saturated += world.setCommand(tau);
+
+    // Outcome bookkeeping.
+    const Eigen::Matrix3d& R = model.baseRotation();
+    const double tilt = tiltOf(R) * 180.0 / M_PI;
+    if (t >= s.settle_s) {
+      if (!z_ref_set) {
+        z_ref = st.base_pos.z();
+        z_ref_set = true;
+      }
+      max_height_err = std::max(max_height_err, std::fabs(st.base_pos.z() - z_ref));
+      max_tilt = std::max(max_tilt, tilt);
+    }
+    if (st.base_pos.z() < s.fall_min_height_m || tilt > s.fall_max_tilt_deg || !st.base_pos.allFinite()) {
+      fell = true;
+      fall_reason = st.base_pos.z() < s.fall_min_height_m ? "trunk below fall.min_base_height_m"
+                                                          : "trunk tilt beyond fall.max_tilt_deg";
+      event(t, "fall", {{"reason", fall_reason}});
+      break;
+    }
+
+    if (tick % log_every == 0) {
+      log << t << ',' << st.base_pos.x() << ',' << st.base_pos.y() << ',' << st.base_pos.z() << ','
+          << rollOf(R) << ',' << pitchOf(R) << ',' << headingOf(R) << ',' << st.base_linvel_world.x() << ','
+          << st.base_linvel_world.y() << ',' << st.base_linvel_world.z();
+      for (int j = 0; j < kNumJoints; ++j) log << ',' << st.q[j];
+      for (int a = 0; a < kNumActuators; ++a) log << ',' << world.appliedCommand()[a];
+      for (int l = 0; l < kNumLegs; ++l) log << ',' << meas.foot_force[l].z();
+      const Eigen::Vector3d pw = model.wristPosition();
+      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z() << '\n';
+    }
+
+    // The camera renders only at its own rate; the video at its own.
+    if (renderer && s.camera_enabled && t + 1e-9 >= next_cam) {
+      const auto r0 = Clock::now();
+      renderer->renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, cam_frame);
+      t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
+      next_cam += cam_period;
+    }
+    if (video_open && t + 1e-9 >= next_video) {
+      renderer->renderView(world.data(), viewOf(s, st.base_pos), s.video_width, s.video_height, view_rgb);
+      composeInset(view_rgb, s.video_width, s.video_height, cam_frame);
+      video.write(view_rgb);
+      next_video += video_period;
+    }
+
+    const auto p0 = Clock::now();
+    world.step();
+    t_physics.push_back(elapsedUs(p0, Clock::now()));
+    progress.update(world.time());
+  }
+  progress.done();
+  const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
+  const bool video_ok = video_open ? video.close() : false;
+
+  const sim::WarningReport warn = world.warnings();
+  const Eigen::Vector3d p_end = world.measure().state.base_pos;
+  const bool completed = !fell && tick == n_ticks;
+  const bool success = completed && warn.total == 0 && max_height_err <= s.max_base_height_error_m &&
+                       max_tilt <= s.max_tilt_deg;
+  event(world.time(), "end", {{"success", success}});
+
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.file;
+  j["description"] = s.description;
+  j["seed"] = s.seed;
+  j["sim_time_s"] = world.time();
+  j["wall_time_s"] = wall;
+  j["real_time_factor"] = wall > 0 ? world.time() / wall : 0.0;
+  j["completed"] = completed;
+  j["success"] = success;
+  j["fell"] = fell;
+  j["fall_reason"] = fall_reason;
+  j["mujoco_warnings"] = warn.total;
+  j["mujoco_warnings_detail"] = warn.text;
+  j["metrics"] = {
+      {"base_height_max_error_m", max_height_err},
+      {"max_tilt_deg", max_tilt},
+      {"base_drift_m", (p_end - p_start).head<2>().norm()},
+      {"final_base_height_m", p_end.z()},
+      {"torque_saturations", saturated},
+  };
+  j["criteria"] = {{"max_base_height_error_m", s.max_base_height_error_m}, {"max_tilt_deg", s.max_tilt_deg},
+                   {"no_mujoco_warnings", true}, {"no_fall", true}};
+  j["timing"] = {{"control_tick_us", stats(t_control, "us")},
+                 {"physics_step_us", stats(t_physics, "us")},
+                 {"camera_render_ms", stats(t_render, "ms")},
+                 {"render_backend", renderer ? renderer->backend() : "none"}};
+  j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
+  std::ofstream(out / "summary.json") << j.dump(2) << "\n";
+  result.success = success;
+  result.summary = j;
+  return result;
+}
+
+void renderScenario(const Scenario& s, const std::string& out_dir) {
+  fs::create_directories(out_dir);
+  sim::World world(s.scene_path);
+  setUpWorld(s, world);
+  sim::Renderer renderer(world.model(), std::max(s.camera_width, s.video_width),
+                         std::max(s.camera_height, s.video_height));
+  const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
+  std::vector<uint8_t> rgb;
+  renderer.renderView(world.data(), viewOf(s, world.measure().state.base_pos), s.video_width, s.video_height, rgb);
+  sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, s.video_width, s.video_height);
+  sim::RgbdFrame frame;
+  renderer.renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, frame);
+  sim::writePng((fs::path(out_dir) / "camera_rgb.png").string(), frame.rgb, frame.width, frame.height);
+  sim::writeDepthPng16((fs::path(out_dir) / "camera_depth.png").string(), frame.depth_m, frame.width, frame.height);
+}
+
+nlohmann::json robotInfo(const std::string& scene_path) {
+  sim::World world(scene_path);
+  const mjModel* m = world.model();
+  RobotModel model(robotModelPath());
+  nlohmann::json j;
+  j["scene"] = scene_path;
+  j["robot_model"] = robotModelPath();
+  j["total_mass_kg"] = model.totalMass();
+  j["dofs"] = {{"total", kNumDofs}, {"base", 6}, {"legs", kNumLegJoints}, {"arm", kNumArmJoints},
+               {"shelbow", kNumShelbowJoints}, {"wrist", kNumWristJoints}, {"gripper", kNumGripperJoints}};
+  j["timestep_s"] = m->opt.timestep;
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& name : kJointNames) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, std::string(name).c_str());
+    nlohmann::json jj = {{"name", name}, {"type", m->jnt_type[id] == mjJNT_SLIDE ? "slide" : "hinge"}};
+    if (m->jnt_limited[id]) {
+      jj["range"] = {m->jnt_range[2 * id], m->jnt_range[2 * id + 1]};
+    } else {
+      jj["range"] = "continuous";
+    }
+    jj["velocity_limit"] = m->nuser_jnt > 0 ? m->jnt_user[id * m->nuser_jnt] : 0.0;
+    joints.push_back(jj);
+  }
+  j["joints"] = joints;
+  nlohmann::json acts = nlohmann::json::array();
+  for (int a = 0; a < kNumActuators; ++a) {
+    const std::string name(kActuatorNames[a]);
+    const int id = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+    const int trn = m->actuator_trnid[2 * id];
+    const bool tendon = m->actuator_trntype[id] == mjTRN_TENDON;
+    acts.push_back({{"name", name},
+                    {"target", mj_id2name(m, tendon ? mjOBJ_TENDON : mjOBJ_JOINT, trn)},
+                    {"target_type", tendon ? "tendon" : "joint"},
+                    {"limit", world.actuatorLimit(a)},
+                    {"unit", tendon ? "N" : "N m"}});
+  }
+  j["actuators"] = acts;
+  const int cam_id = mj_name2id(m, mjOBJ_CAMERA, kCameraName);
+  const vision::CameraIntrinsics K = vision::cameraIntrinsics(m, cam_id, 640, 480);
+  j["camera"] = {{"name", kCameraName}, {"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy},
+                 {"cx", K.cx}, {"cy", K.cy}, {"fovy_deg", m->cam_fovy[cam_id]}, {"near_m", K.near_m},
+                 {"far_m", K.far_m}, {"frame", "optical: z forward, x right, y down"}};
+  return j;
+}
+
+}  // namespace sag::app

@@ -1,0 +1,33 @@
+// Runs a scenario end to end and writes its run folder:
+// summary.json, log.csv, events.jsonl, config.yaml (the exact configuration used) and video.mp4.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/scenario.h"
+
+namespace sag::app {
+
+struct RunOptions {
+  std::string out_dir;  // empty: runs/<scenario>-<timestamp>
+  bool video = true;    // --no-video turns it off
+  bool progress = true; // on a terminal only
+};
+
+struct RunResult {
+  bool success = false;
+  std::string out_dir;
+  nlohmann::json summary;
+};
+
+RunResult runScenario(const Scenario& scenario, const RunOptions& options);
+
+// Writes scene.png, camera_rgb.png and camera_depth.png (16-bit mm) of the scenario's initial state.
+void renderScenario(const Scenario& scenario, const std::string& out_dir);
+
+// The robot as loaded (for `sag info`).
+nlohmann::json robotInfo(const std::string& scene_path);
+
+}  // namespace sag::app

@@ -1,0 +1,150 @@
+#include "app/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "model/robot_model.h"
+
+namespace fs = std::filesystem;
+
+namespace sag::app {
+
+std::vector<std::string> scenarioNames() {
+  std::vector<std::string> names;
+  const fs::path dir = fs::path(sagRoot()) / "config" / "scenarios";
+  if (fs::is_directory(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolveScenario(const std::string& s) {
+  const fs::path asPath(s);
+  if (fs::is_regular_file(asPath)) return asPath.string();
+  const fs::path named = fs::path(sagRoot()) / "config" / "scenarios" / (s + ".yaml");
+  if (fs::is_regular_file(named)) return named.string();
+  std::string list;
+  for (const auto& n : scenarioNames()) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("unknown scenario '" + s + "': not a YAML file and not one of: " + list);
+}
+
+namespace {
+Eigen::VectorXd vec(const Config& c, const std::string& key, int n) {
+  const auto v = c.getVector(key, n);
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+}
+
+int positiveInt(const Config& c, const std::string& key, int max) {
+  const int v = c.getInt(key);
+  if (v <= 0 || v > max) {
+    throw InputError(c.origin(key) + ": key '" + key + "': expected an integer in 1.." + std::to_string(max) +
+                     ", got " + std::to_string(v));
+  }
+  return v;
+}
+
+std::vector<sim::Push> parsePushes(const Config& c) {
+  const std::string key = "pushes";
+  const YAML::Node& node = c.getNode(key);
+  std::vector<sim::Push> out;
+  if (!node.IsSequence()) {
+    throw InputError(c.origin(key) + ": key 'pushes': expected a list of {body, force, start_s, duration_s}");
+  }
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node& p = node[i];
+    const std::string where = c.origin(key) + ": key 'pushes[" + std::to_string(i) + "]'";
+    try {
+      if (!p.IsMap() || !p["body"] || !p["force"] || !p["start_s"] || !p["duration_s"] || p.size() != 4) {
+        throw InputError(where + ": expected exactly {body, force: [fx, fy, fz], start_s, duration_s}");
+      }
+      sim::Push push;
+      push.body = p["body"].as<std::string>();
+      const auto f = p["force"].as<std::vector<double>>();
+      if (f.size() != 3) throw InputError(where + ": force: expected 3 numbers [N], world frame");
+      push.force = Eigen::Vector3d(f[0], f[1], f[2]);
+      push.start_s = p["start_s"].as<double>();
+      push.duration_s = p["duration_s"].as<double>();
+      if (push.start_s < 0 || push.duration_s <= 0 || !push.force.allFinite()) {
+        throw InputError(where + ": expected start_s >= 0, duration_s > 0 and a finite force");
+      }
+      out.push_back(push);
+    } catch (const YAML::Exception&) {
+      throw InputError(where + ": expected {body: name, force: [fx, fy, fz], start_s: s, duration_s: s}");
+    }
+  }
+  return out;
+}
+}  // namespace
+
+Scenario loadScenario(const std::string& name_or_path, const std::vector<std::string>& sets) {
+  Scenario s;
+  s.file = resolveScenario(name_or_path);
+  s.name = fs::path(s.file).stem().string();
+  s.config = Config::load(s.file, sagRoot() + "/config/defaults.yaml");
+  for (const auto& a : sets) s.config.set(a);
+  const Config& c = s.config;
+
+  s.description = c.getString("scenario.description");
+  s.scene_path = c.getString("scenario.scene");
+  if (fs::path(s.scene_path).is_relative()) s.scene_path = sagRoot() + "/" + s.scene_path;
+  if (!fs::is_regular_file(s.scene_path)) {
+    throw InputError(c.origin("scenario.scene") + ": key 'scenario.scene': no such file " + s.scene_path);
+  }
+  s.duration_s = c.getPositive("scenario.duration_s");
+  const int seed = c.getInt("scenario.seed");
+  if (seed < 0) throw InputError(c.origin("scenario.seed") + ": key 'scenario.seed': expected an integer >= 0");
+  s.seed = static_cast<unsigned>(seed);
+  s.controller = c.getString("scenario.controller");
+  if (s.controller != "posture") {
+    throw InputError(c.origin("scenario.controller") + ": key 'scenario.controller': expected one of: posture, got '" +
+                     s.controller + "'");
+  }
+
+  s.base_position = vec(c, "robot.base_position", 3);
+  s.base_yaw_rad = c.getDouble("robot.base_yaw_deg") * M_PI / 180.0;
+  const Eigen::VectorXd leg = vec(c, "robot.leg_joints", 3);
+  const Eigen::VectorXd arm = vec(c, "robot.arm_joints", kNumArmJoints);
+  const double open = c.getNonNegative("robot.gripper_opening_m");
+  for (int l = 0; l < kNumLegs; ++l) s.q_init.segment<3>(kLegJoint + 3 * l) = leg;
+  s.q_init.segment<kNumArmJoints>(kArmJoint) = arm;
+  s.q_init.segment<2>(kGripperJoint).setConstant(std::min(open, 0.0425));
+  s.stool_xy = vec(c, "objects.stool_position", 2);
+  s.bottle_position = vec(c, "objects.bottle_position", 3);
+
+  const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3), lkd = vec(c, "posture.leg_kd", 3);
+  const Eigen::VectorXd akp = vec(c, "posture.arm_kp", kNumArmJoints), akd = vec(c, "posture.arm_kd", kNumArmJoints);
+  s.posture.q_des = s.q_init;
+  for (int l = 0; l < kNumLegs; ++l) {
+    s.posture.kp.segment<3>(3 * l) = lkp;
+    s.posture.kd.segment<3>(3 * l) = lkd;
+  }
+  s.posture.kp.segment<kNumArmJoints>(kArmJoint) = akp;
+  s.posture.kd.segment<kNumArmJoints>(kArmJoint) = akd;
+  s.posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
+
+  s.camera_enabled = c.getBool("camera.enabled");
+  s.camera_width = positiveInt(c, "camera.width", 1280);
+  s.camera_height = positiveInt(c, "camera.height", 720);
+  s.camera_rate_hz = c.getPositive("camera.rate_hz");
+  s.video_enabled = c.getBool("video.enabled");
+  s.video_fps = c.getPositive("video.fps");
+  s.video_width = positiveInt(c, "video.width", 1280) / 2 * 2;  // H.264 wants even sizes
+  s.video_height = positiveInt(c, "video.height", 720) / 2 * 2;
+  s.view_distance_m = c.getPositive("video.distance_m");
+  s.view_azimuth_deg = c.getDouble("video.azimuth_deg");
+  s.view_elevation_deg = c.getDouble("video.elevation_deg");
+  s.log_rate_hz = c.getPositive("log.rate_hz");
+  s.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
+  s.max_tilt_deg = c.getPositive("success.max_tilt_deg");
+  s.settle_s = c.getNonNegative("success.settle_s");
+  s.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
+  s.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
+  s.pushes = parsePushes(c);
+  return s;
+}
+
+}  // namespace sag::app

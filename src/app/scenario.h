@@ -1,0 +1,55 @@
+// A scenario: the typed, validated form of a scenario YAML (config/defaults.yaml lists every key).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "common/config.h"
+#include "locomotion/posture_controller.h"
+#include "sim/world.h"
+
+namespace sag::app {
+
+struct Scenario {
+  std::string name;
+  std::string file;  // the YAML it came from
+  Config config;     // the exact configuration (with --set overrides)
+
+  std::string description;
+  std::string scene_path;
+  double duration_s = 5;
+  unsigned seed = 0;
+  std::string controller;
+
+  Eigen::Vector3d base_position;
+  double base_yaw_rad = 0;
+  JointVector q_init = JointVector::Zero();
+  Eigen::Vector2d stool_xy;
+  Eigen::Vector3d bottle_position;
+  locomotion::PostureParams posture;
+
+  bool camera_enabled = true;
+  int camera_width = 640, camera_height = 480;
+  double camera_rate_hz = 30;
+
+  bool video_enabled = true;
+  double video_fps = 30;
+  int video_width = 960, video_height = 540;
+  double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
+  double log_rate_hz = 100;
+
+  double max_base_height_error_m = 0.02, max_tilt_deg = 5, settle_s = 0.5;
+  double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;
+  std::vector<sim::Push> pushes;
+};
+
+// Names of the scenarios shipped in config/scenarios/.
+std::vector<std::string> scenarioNames();
+// SCENARIO is a name from config/scenarios/ or a path to a YAML file. Throws InputError.
+std::string resolveScenario(const std::string& name_or_path);
+// Loads, applies the --set overrides, validates. Throws InputError naming file, key and expectation.
+Scenario loadScenario(const std::string& name_or_path, const std::vector<std::string>& sets);
+
+}  // namespace sag::app

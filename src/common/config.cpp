@@ -1,0 +1,172 @@
+#include "common/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace sag {
+
+YAML::Node loadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+void Config::flatten(const YAML::Node& node, const std::string& prefix, const std::string& file,
+                     std::map<std::string, Leaf>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = prefix.empty() ? kv.first.as<std::string>()
+                                             : prefix + "." + kv.first.as<std::string>();
+      if (kv.second.IsMap() && kv.second.size() > 0) {
+        flatten(kv.second, key, file, out);
+      } else {
+        out[key] = Leaf{kv.second, file + ":" + std::to_string(kv.second.Mark().line + 1)};
+      }
+    }
+  } else if (!node.IsNull()) {
+    throw InputError(file + ": expected a mapping of keys at the top level");
+  }
+}
+
+Config Config::load(const std::string& path, const std::string& defaults_path) {
+  Config c;
+  c.path_ = path;
+  flatten(loadYamlFile(defaults_path), "", defaults_path, c.leaves_);
+  std::map<std::string, Leaf> overlay;
+  flatten(loadYamlFile(path), "", path, overlay);
+  for (auto& [key, leaf] : overlay) {
+    if (!c.leaves_.count(key)) {
+      throw InputError(leaf.origin + ": unknown key '" + key + "' (every key is listed in " +
+                       defaults_path + ")");
+    }
+    c.leaves_[key] = leaf;
+  }
+  return c;
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set " + assignment + ": expected key=value");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  if (!leaves_.count(key)) {
+    throw InputError("--set " + assignment + ": unknown key '" + key + "'");
+  }
+  YAML::Node node;
+  try {
+    node = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + assignment + ": malformed value: " + e.msg);
+  }
+  leaves_[key] = Leaf{node, "--set " + assignment};
+}
+
+const Config::Leaf& Config::leaf(const std::string& key) const {
+  auto it = leaves_.find(key);
+  // A missing key is a programming error (the defaults file lacks it), still reported clearly.
+  if (it == leaves_.end()) throw InputError(path_ + ": key '" + key + "' is missing from the defaults");
+  return it->second;
+}
+
+void Config::fail(const std::string& key, const std::string& expected) const {
+  const Leaf& l = leaf(key);
+  std::string got = l.value.IsScalar() ? "'" + l.value.Scalar() + "'" : "a " + std::string(
+      l.value.IsSequence() ? "list" : l.value.IsMap() ? "mapping" : "null value");
+  throw InputError(l.origin + ": key '" + key + "': expected " + expected + ", got " + got);
+}
+
+double Config::getDouble(const std::string& key) const {
+  const Leaf& l = leaf(key);
+  if (!l.value.IsScalar()) fail(key, "a number");
+  try {
+    const double v = l.value.as<double>();
+    if (!std::isfinite(v)) fail(key, "a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    fail(key, "a number");
+  }
+}
+
+double Config::getPositive(const std::string& key) const {
+  const double v = getDouble(key);
+  if (!(v > 0)) fail(key, "a number > 0");
+  return v;
+}
+
+double Config::getNonNegative(const std::string& key) const {
+  const double v = getDouble(key);
+  if (!(v >= 0)) fail(key, "a number >= 0");
+  return v;
+}
+
+int Config::getInt(const std::string& key) const {
+  const Leaf& l = leaf(key);
+  if (!l.value.IsScalar()) fail(key, "an integer");
+  try {
+    return l.value.as<int>();
+  } catch (const YAML::Exception&) {
+    fail(key, "an integer");
+  }
+}
+
+bool Config::getBool(const std::string& key) const {
+  const Leaf& l = leaf(key);
+  if (!l.value.IsScalar()) fail(key, "true or false");
+  try {
+    return l.value.as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "true or false");
+  }
+}
+
+std::string Config::getString(const std::string& key) const {
+  const Leaf& l = leaf(key);
+  if (!l.value.IsScalar()) fail(key, "a string");
+  return l.value.Scalar();
+}
+
+std::vector<double> Config::getVector(const std::string& key, int expected_size) const {
+  const Leaf& l = leaf(key);
+  const std::string what = expected_size < 0 ? "a list of numbers"
+                                             : "a list of " + std::to_string(expected_size) + " numbers";
+  if (!l.value.IsSequence()) fail(key, what);
+  if (expected_size >= 0 && static_cast<int>(l.value.size()) != expected_size) fail(key, what);
+  std::vector<double> out;
+  for (const auto& item : l.value) {
+    try {
+      out.push_back(item.as<double>());
+    } catch (const YAML::Exception&) {
+      fail(key, what);
+    }
+    if (!std::isfinite(out.back())) fail(key, what);
+  }
+  return out;
+}
+
+const YAML::Node& Config::getNode(const std::string& key) const { return leaf(key).value; }
+std::string Config::origin(const std::string& key) const { return leaf(key).origin; }
+
+std::string Config::dump() const {
+  YAML::Node root;
+  for (const auto& [key, l] : leaves_) {
+    // Rebuild the nested mapping from the dotted key.
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    std::vector<YAML::Node> chain{root};
+    for (size_t i = 0; i + 1 < parts.size(); ++i) chain.push_back(chain.back()[parts[i]]);
+    chain.back()[parts.back()] = l.value;
+  }
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace sag

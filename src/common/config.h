@@ -1,0 +1,62 @@
+// Scenario configuration: YAML files merged onto documented defaults, with `--set key=value` overrides.
+// Every key a scenario may set exists in the defaults file, so a typo is an error, never a silent default.
+// Errors name the file (or the --set argument), the key, the line and what was expected.
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace sag {
+
+// Bad input at the edges (config, files, CLI). The CLI maps it to exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  // Loads `defaults_path`, then overlays `path` (keys must exist in the defaults).
+  static Config load(const std::string& path, const std::string& defaults_path);
+
+  // Applies "a.b.c=value"; value is parsed as YAML (numbers, booleans, [lists]).
+  void set(const std::string& assignment);
+
+  double getDouble(const std::string& key) const;
+  double getPositive(const std::string& key) const;  // > 0
+  double getNonNegative(const std::string& key) const;
+  int getInt(const std::string& key) const;
+  bool getBool(const std::string& key) const;
+  std::string getString(const std::string& key) const;
+  std::vector<double> getVector(const std::string& key, int expected_size = -1) const;
+  // A raw node (e.g. a list of maps) and the place it came from, for structured values.
+  const YAML::Node& getNode(const std::string& key) const;
+  std::string origin(const std::string& key) const;
+
+  bool has(const std::string& key) const { return leaves_.count(key) != 0; }
+  // The exact configuration used, as nested YAML (for the run folder).
+  std::string dump() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Leaf {
+    YAML::Node value;
+    std::string origin;  // "file:line" or "--set ..."
+  };
+  const Leaf& leaf(const std::string& key) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
+  static void flatten(const YAML::Node& node, const std::string& prefix, const std::string& file,
+                      std::map<std::string, Leaf>& out);
+
+  std::string path_;
+  std::map<std::string, Leaf> leaves_;
+};
+
+// Parses a YAML file with an error that names the file and line.
+YAML::Node loadYamlFile(const std::string& path);
+
+}  // namespace sag

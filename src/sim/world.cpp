@@ -1,0 +1,210 @@
+#include "sim/world.h"
+
+#include <cmath>
+
+#include "common/config.h"
+
+namespace sag::sim {
+
+namespace {
+int sensorAdr(const mjModel* m, const char* name, const std::string& file) {
+  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
+  if (id < 0) throw InputError(file + ": the model has no sensor '" + name + "'");
+  return m->sensor_adr[id];
+}
+}  // namespace
+
+World::World(const std::string& scene_xml) : file_(scene_xml) {
+  char error[1000] = "";
+  m_ = mj_loadXML(scene_xml.c_str(), nullptr, error, sizeof(error));
+  if (!m_) throw InputError(scene_xml + ": the scene failed to load: " + error);
+  d_ = mj_makeData(m_);
+  base_joint_ = mj_name2id(m_, mjOBJ_JOINT, kBaseJoint);
+  base_body_ = mj_name2id(m_, mjOBJ_BODY, kBaseBody);
+  if (base_joint_ < 0 || base_body_ < 0 || m_->jnt_type[base_joint_] != mjJNT_FREE) {
+    throw InputError(scene_xml + ": expected the robot's free joint '" + std::string(kBaseJoint) +
+                     "' on body '" + kBaseBody + "'");
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::string name(kJointNames[j]);
+    const int id = mj_name2id(m_, mjOBJ_JOINT, name.c_str());
+    if (id < 0) throw InputError(scene_xml + ": the model has no joint '" + name + "'");
+    qpos_adr_[j] = m_->jnt_qposadr[id];
+    dof_adr_[j] = m_->jnt_dofadr[id];
+  }
+  for (int a = 0; a < kNumActuators; ++a) {
+    const std::string name(kActuatorNames[a]);
+    const int id = mj_name2id(m_, mjOBJ_ACTUATOR, name.c_str());
+    if (id < 0) throw InputError(scene_xml + ": the model has no actuator '" + name + "'");
+    if (!m_->actuator_ctrllimited[id]) {
+      throw InputError(scene_xml + ": actuator '" + name + "' must have a ctrlrange (its torque limit)");
+    }
+    act_id_[a] = id;
+    limit_[a] = std::min(std::fabs(m_->actuator_ctrlrange[2 * id]), std::fabs(m_->actuator_ctrlrange[2 * id + 1]));
+  }
+  for (int l = 0; l < kNumLegs; ++l) {
+    const std::string name(kFootSites[l]);  // foot geoms share the site names
+    foot_geom_[l] = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
+    if (foot_geom_[l] < 0) throw InputError(scene_xml + ": the model has no foot geom '" + name + "'");
+  }
+  imu_acc_adr_ = sensorAdr(m_, "imu_acc", scene_xml);
+  imu_gyro_adr_ = sensorAdr(m_, "imu_gyro", scene_xml);
+  mj_forward(m_, d_);
+}
+
+World::~World() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+int World::bodyId(const std::string& name) const {
+  const int id = mj_name2id(m_, mjOBJ_BODY, name.c_str());
+  if (id < 0) throw InputError(file_ + ": the scene has no body '" + name + "'");
+  return id;
+}
+
+void World::setBasePose(const Eigen::Vector3d& pos, double yaw) {
+  mjtNum* q = d_->qpos + m_->jnt_qposadr[base_joint_];
+  q[0] = pos.x();
+  q[1] = pos.y();
+  q[2] = pos.z();
+  q[3] = std::cos(yaw / 2);
+  q[4] = 0;
+  q[5] = 0;
+  q[6] = std::sin(yaw / 2);
+  for (int i = 0; i < 6; ++i) d_->qvel[m_->jnt_dofadr[base_joint_] + i] = 0;
+}
+
+void World::setJointPositions(const JointVector& q) {
+  for (int j = 0; j < kNumJoints; ++j) {
+    d_->qpos[qpos_adr_[j]] = q[j];
+    d_->qvel[dof_adr_[j]] = 0;
+  }
+}
+
+void World::setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& pos) {
+  const int b = bodyId(body);
+  const int jnt = m_->body_jntadr[b];
+  if (jnt < 0 || m_->jnt_type[jnt] != mjJNT_FREE) {
+    throw InputError(file_ + ": body '" + body + "' has no free joint");
+  }
+  mjtNum* q = d_->qpos + m_->jnt_qposadr[jnt];
+  q[0] = pos.x();
+  q[1] = pos.y();
+  q[2] = pos.z();
+  q[3] = 1;
+  q[4] = q[5] = q[6] = 0;
+  for (int i = 0; i < 6; ++i) d_->qvel[m_->jnt_dofadr[jnt] + i] = 0;
+}
+
+void World::setStaticBodyPosition(const std::string& body, const Eigen::Vector3d& pos) {
+  const int b = bodyId(body);
+  if (m_->body_jntnum[b] != 0 || m_->body_parentid[b] != 0) {
+    throw InputError(file_ + ": body '" + body + "' is not a static body of the world");
+  }
+  for (int i = 0; i < 3; ++i) m_->body_pos[3 * b + i] = pos[i];
+}
+
+void World::forward() { mj_forward(m_, d_); }
+
+void World::addPush(Push push) {
+  push.body_id = bodyId(push.body);
+  pushes_.push_back(push);
+}
+
+int World::setCommand(const ActuatorVector& tau) {
+  int clamped = 0;
+  for (int a = 0; a < kNumActuators; ++a) {
+    double u = tau[a];
+    if (!std::isfinite(u)) {
+      u = 0;  // a NaN torque never reaches the robot
+      ++clamped;
+    } else if (std::fabs(u) > limit_[a]) {
+      u = std::copysign(limit_[a], u);
+      ++clamped;
+    }
+    applied_[a] = u;
+    d_->ctrl[act_id_[a]] = u;
+  }
+  return clamped;
+}
+
+void World::step() {
+  // Pushes act during [start, start + duration).
+  for (const Push& p : pushes_) {
+    mjtNum* f = d_->xfrc_applied + 6 * p.body_id;
+    const bool on = d_->time >= p.start_s - 1e-9 && d_->time < p.start_s + p.duration_s - 1e-9;
+    for (int i = 0; i < 3; ++i) f[i] = on ? p.force[i] : 0.0;
+  }
+  mj_step(m_, d_);
+}
+
+Measurements World::measure() const {
+  Measurements out;
+  RobotState& s = out.state;
+  s.time_s = d_->time;
+  const mjtNum* q = d_->qpos + m_->jnt_qposadr[base_joint_];
+  const mjtNum* v = d_->qvel + m_->jnt_dofadr[base_joint_];
+  s.base_pos = Eigen::Vector3d(q[0], q[1], q[2]);
+  s.base_quat = Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
+  s.base_linvel_world = Eigen::Vector3d(v[0], v[1], v[2]);
+  s.base_angvel_body = Eigen::Vector3d(v[3], v[4], v[5]);
+  for (int j = 0; j < kNumJoints; ++j) {
+    s.q[j] = d_->qpos[qpos_adr_[j]];
+    s.qd[j] = d_->qvel[dof_adr_[j]];
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.imu_acc[i] = d_->sensordata[imu_acc_adr_ + i];
+    out.imu_gyro[i] = d_->sensordata[imu_gyro_adr_ + i];
+  }
+  for (int l = 0; l < kNumLegs; ++l) out.foot_force[l].setZero();
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    for (int l = 0; l < kNumLegs; ++l) {
+      const bool first = con.geom1 == foot_geom_[l];
+      if (!first && con.geom2 != foot_geom_[l]) continue;
+      mjtNum f6[6];
+      mj_contactForce(m_, d_, c, f6);
+      // Contact frame: rows of con.frame; the force acts on geom2, so negate for geom1.
+      Eigen::Vector3d f = Eigen::Vector3d::Zero();
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) f[k] += f6[r] * con.frame[3 * r + k];
+      out.foot_force[l] += first ? Eigen::Vector3d(-f) : f;
+    }
+  }
+  for (int l = 0; l < kNumLegs; ++l) out.foot_contact[l] = out.foot_force[l].z() > 1.0;
+  return out;
+}
+
+Eigen::Vector3d World::bodyContactForce(int body) const {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int c = 0; c < d_->ncon; ++c) {
+    const mjContact& con = d_->contact[c];
+    const bool first = m_->geom_bodyid[con.geom1] == body;
+    const bool second = m_->geom_bodyid[con.geom2] == body;
+    if (first == second) continue;
+    mjtNum f6[6];
+    mj_contactForce(m_, d_, c, f6);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) f[k] += f6[r] * con.frame[3 * r + k];
+    total += first ? Eigen::Vector3d(-f) : f;
+  }
+  return total;
+}
+
+WarningReport World::warnings() const {
+  static const char* kNames[mjNWARNING] = {"inertia", "contact buffer", "constraint buffer", "vis geoms",
+                                           "bad qpos", "bad qvel", "bad qacc", "bad ctrl"};
+  WarningReport r;
+  for (int i = 0; i < mjNWARNING; ++i) {
+    const int n = d_->warning[i].number;
+    if (n == 0) continue;
+    r.total += n;
+    if (!r.text.empty()) r.text += ", ";
+    r.text += std::string(kNames[i]) + ": " + std::to_string(n);
+  }
+  return r;
+}
+
+}  // namespace sag::sim

@@ -1,0 +1,91 @@
+// World: the simulated MuJoCo world (robot + scene), the only owner of the simulator's mjData.
+// 1 kHz physics, torque commands clamped to the actuator limits, measurements out, scripted pushes in,
+// and MuJoCo's warnings counted (a run where MuJoCo reset the state is a failed run).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <mujoco/mujoco.h>
+
+#include "model/robot_layout.h"
+#include "model/robot_state.h"
+
+namespace sag::sim {
+
+// Everything the robot's sensors deliver at one tick (ground truth from the simulator; the estimator is
+// perfect for now, see README).
+struct Measurements {
+  RobotState state;                        // base pose/twist, joint q/qd
+  Eigen::Vector3d imu_acc = Eigen::Vector3d::Zero();   // specific force, trunk frame [m/s^2]
+  Eigen::Vector3d imu_gyro = Eigen::Vector3d::Zero();  // trunk frame [rad/s]
+  std::array<Eigen::Vector3d, kNumLegs> foot_force;     // contact force ON the foot, world [N]
+  std::array<bool, kNumLegs> foot_contact{};
+};
+
+// An external force on a body for a time window (pushes), world frame, applied at the body's COM.
+struct Push {
+  std::string body;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // [N]
+  double start_s = 0, duration_s = 0;
+  int body_id = -1;
+};
+
+struct WarningReport {
+  int total = 0;
+  std::string text;  // "bad qacc: 3, ..." (empty when none)
+};
+
+class World {
+ public:
+  // Loads the scene (throws InputError naming the file).
+  explicit World(const std::string& scene_xml);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const mjModel* model() const { return m_; }
+  const mjData* data() const { return d_; }
+  double time() const { return d_->time; }
+  double timestep() const { return m_->opt.timestep; }
+
+  // Initial state (before the first step).
+  void setBasePose(const Eigen::Vector3d& pos, double yaw);
+  void setJointPositions(const JointVector& q);
+  void setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // objects with a free joint
+  void setStaticBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // furniture
+  void forward();  // recompute derived quantities after setting the state
+
+  void addPush(Push push);  // throws InputError for an unknown body
+
+  // Torque command by actuator (kActuatorNames order). Clamped to each actuator's range; returns how many
+  // entries were clamped. Non-finite entries are replaced by 0 (and counted).
+  int setCommand(const ActuatorVector& tau);
+  const ActuatorVector& appliedCommand() const { return applied_; }
+  double actuatorLimit(int a) const { return limit_[a]; }
+
+  void step();  // one physics step (1 ms)
+  Measurements measure() const;
+  WarningReport warnings() const;
+  // Contact force on a body (sum over its geoms), world frame, e.g. to check a grasp.
+  Eigen::Vector3d bodyContactForce(int body) const;
+
+  int bodyId(const std::string& name) const;  // throws InputError if missing
+
+ private:
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  std::string file_;
+  int base_joint_ = -1, base_body_ = -1;
+  std::array<int, kNumJoints> qpos_adr_{}, dof_adr_{};
+  std::array<int, kNumActuators> act_id_{};
+  std::array<double, kNumActuators> limit_{};
+  std::array<int, kNumLegs> foot_geom_{};
+  int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
+  std::vector<Push> pushes_;
+  ActuatorVector applied_ = ActuatorVector::Zero();
+};
+
+}  // namespace sag::sim

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test-only independent references (oracles).
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+find_library(ALGLIB_LIBRARY alglib)
+find_path(ALGLIB_INCLUDE_DIR ap.h PATH_SUFFIXES libalglib)
+find_package(VISP QUIET)
+
+# One executable per tests/test_*.cpp; "scenario" tests (long physical runs) get their own label.
+file(GLOB SAG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${SAG_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sag_app GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE SAG_BINARY="$<TARGET_FILE:sag>")
+  add_dependencies(${name} sag)
+  if(name MATCHES "^test_scenario")
+    gtest_discover_tests(${name} PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+if(TARGET test_qp)
+  target_include_directories(test_qp PRIVATE ${ALGLIB_INCLUDE_DIR})
+  target_link_libraries(test_qp PRIVATE ${ALGLIB_LIBRARY} PkgConfig::IPOPT)
+endif()
+if(TARGET test_ibvs AND VISP_FOUND)
+  target_include_directories(test_ibvs PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(test_ibvs PRIVATE ${VISP_LIBRARIES})
+endif()
