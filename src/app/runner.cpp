@@ -102,6 +102,12 @@ class Progress {
 }  // namespace
 
 RunResult runScenario(const Scenario& s, const RunOptions& o) {
+  // Everything that can fail on bad input happens before the run folder exists.
+  sim::World world(s.scene_path);
+  setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  locomotion::PostureController controller(s.posture);
+
   RunResult result;
   result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
   fs::create_directories(result.out_dir);
@@ -110,11 +116,6 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     std::ofstream cfg(out / "config.yaml");
     cfg << "# exact configuration of this run (scenario " << s.file << ")\n" << s.config.dump();
   }
-
-  sim::World world(s.scene_path);
-  setUpWorld(s, world);
-  RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.posture);
 
   const bool want_video = o.video && s.video_enabled;
   std::unique_ptr<sim::Renderer> renderer;

@@ -1,0 +1,55 @@
+// One full RobotModel update (kinematics, M, h, 4 foot + wrist + EE + camera Jacobians) and one physics step.
+#include <benchmark/benchmark.h>
+
+#include "app/scenario.h"
+#include "app/setup.h"
+#include "locomotion/posture_controller.h"
+#include "model/robot_model.h"
+#include "sim/world.h"
+
+using namespace sag;
+
+static void BM_RobotModelUpdate(benchmark::State& state) {
+  const auto s = app::loadScenario("stand", {});
+  RobotModel model(robotModelPath());
+  RobotState st;
+  st.base_pos = Eigen::Vector3d(0, 0, 0.49);
+  st.q = s.q_init;
+  st.qd.setConstant(0.1);
+  for (auto _ : state) {
+    st.q[0] += 1e-9;
+    model.update(st);
+    benchmark::DoNotOptimize(model.M().data());
+  }
+}
+BENCHMARK(BM_RobotModelUpdate)->Unit(benchmark::kMicrosecond);
+
+static void BM_StandControlTick(benchmark::State& state) {
+  const auto s = app::loadScenario("stand", {});
+  RobotModel model(robotModelPath());
+  locomotion::PostureController controller(s.posture);
+  RobotState st;
+  st.base_pos = Eigen::Vector3d(0, 0, 0.49);
+  st.q = s.q_init;
+  for (auto _ : state) {
+    model.update(st);
+    benchmark::DoNotOptimize(controller.compute(model, st));
+  }
+}
+BENCHMARK(BM_StandControlTick)->Unit(benchmark::kMicrosecond);
+
+static void BM_PhysicsStepStanding(benchmark::State& state) {
+  const auto s = app::loadScenario("stand", {});
+  sim::World world(s.scene_path);
+  app::setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  locomotion::PostureController controller(s.posture);
+  for (int k = 0; k < 500; ++k) {  // settle on the feet first
+    const RobotState st = world.measure().state;
+    model.update(st);
+    world.setCommand(controller.compute(model, st));
+    world.step();
+  }
+  for (auto _ : state) world.step();
+}
+BENCHMARK(BM_PhysicsStepStanding)->Unit(benchmark::kMicrosecond);

@@ -1,0 +1,145 @@
+// The sag CLI: bad input gives one clear message naming the file/key and exit code 2.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout + stderr
+};
+
+Result sag(const std::string& args) {
+  const std::string cmd = std::string(SAG_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempFile(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, InfoJsonDescribesTheRobot) {
+  const Result r = sag("info --json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_NEAR(j["total_mass_kg"].get<double>(), 140.0, 1.0);
+  EXPECT_EQ(j["dofs"]["total"].get<int>(), 27);
+  EXPECT_EQ(j["joints"].size(), 21u);
+  EXPECT_EQ(j["actuators"].size(), 20u);
+  EXPECT_NEAR(j["camera"]["fy"].get<double>(), 609.28, 0.01);
+}
+
+TEST(Cli, UnknownScenarioListsTheKnownOnes) {
+  const Result r = sag("run no-such-scenario --no-video");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown scenario 'no-such-scenario'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stand"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MalformedYamlNamesFileAndLine) {
+  const auto p = tempFile("malformed.yaml", "scenario:\n  duration_s: [1, 2\n  seed: 0\n");
+  const Result r = sag("run " + p.string() + " --no-video");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(p.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("malformed YAML"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnknownKeyInAFileIsAnError) {
+  const auto p = tempFile("typo.yaml", "scenario:\n  duraton_s: 1.0\n");
+  const Result r = sag("run " + p.string() + " --no-video");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown key 'scenario.duraton_s'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("typo.yaml:2"), std::string::npos) << r.output;
+}
+
+TEST(Cli, UnknownKeyInSetIsAnError) {
+  const Result r = sag("run stand --no-video --set posture.leg_kpp=[1,2,3]");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--set posture.leg_kpp=[1,2,3]: unknown key 'posture.leg_kpp'"), std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, WrongTypeNamesKeyAndExpectation) {
+  Result r = sag("run stand --no-video --set scenario.duration_s=abc");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("key 'scenario.duration_s': expected a number, got 'abc'"), std::string::npos) << r.output;
+  r = sag("run stand --no-video --set posture.leg_kp=[1,2]");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("expected a list of 3 numbers"), std::string::npos) << r.output;
+  r = sag("run stand --no-video --set scenario.duration_s=-1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("expected a number > 0"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ModelThatFailsToLoadNamesTheFile) {
+  const auto xml = tempFile("broken.xml", "<mujoco><worldbody><geom type=\"sphere\"/></worldbody>");
+  const auto p = tempFile("broken_scene.yaml", "scenario:\n  scene: " + xml.string() + "\n");
+  const Result r = sag("run " + p.string() + " --no-video");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(xml.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("failed to load"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BadPushEntryNamesTheItem) {
+  const auto p = tempFile("bad_push.yaml", "pushes:\n  - {body: trunk, force: [0, 1], start_s: 1, duration_s: 0.1}\n");
+  const Result r = sag("run " + p.string() + " --no-video");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("pushes[0]"), std::string::npos) << r.output;
+  const auto q = tempFile("bad_push_body.yaml", "pushes:\n  - {body: nobody, force: [0, 1, 0], start_s: 1, duration_s: 0.1}\n");
+  const Result r2 = sag("run " + q.string() + " --no-video --duration 0.01");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.output.find("no body 'nobody'"), std::string::npos) << r2.output;
+}
+
+TEST(Cli, BadCommandLineIsExitCode2) {
+  EXPECT_EQ(sag("frobnicate").code, 2);
+  EXPECT_EQ(sag("run stand --duration").code, 2);
+  EXPECT_EQ(sag("run stand --no-video --duration -3").code, 2);
+}
+
+TEST(Cli, ShortRunWritesTheRunFolder) {
+  const fs::path out = fs::temp_directory_path() / "sag_test_cli" / "short_run";
+  fs::remove_all(out);
+  const Result r = sag("run stand --no-video --duration 0.6 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "log.csv", "config.yaml", "events.jsonl"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const char* k : {"scenario", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "success", "fell",
+                        "mujoco_warnings", "metrics", "timing"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), 0.6, 1e-9);
+  EXPECT_TRUE(j["timing"]["control_tick_us"].contains("p99"));
+  EXPECT_TRUE(j["timing"]["physics_step_us"].contains("median"));
+  EXPECT_TRUE(j["timing"]["camera_render_ms"].contains("median"));
+  // The exact configuration is reusable as a scenario file.
+  const Result again = sag("run " + (out / "config.yaml").string() + " --no-video --duration 0.2 --out " +
+                           (out / "again").string());
+  EXPECT_EQ(again.code, 0) << again.output;
+}

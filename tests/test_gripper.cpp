@@ -1,0 +1,52 @@
+// The 2F-85-like gripper holds a 0.4 kg bottle by friction (real finger contacts), and drops it when open.
+#include <gtest/gtest.h>
+
+#include "app/scenario.h"
+#include "app/setup.h"
+#include "locomotion/posture_controller.h"
+#include "model/robot_model.h"
+#include "sim/world.h"
+
+using namespace sag;
+
+namespace {
+
+// Stands the robot with the arm at home, puts the bottle upright between the open pads, applies the
+// gripper force and returns the bottle's drop relative to the TCP after `seconds`.
+double bottleSlipAfter(double gripper_force_n, double seconds) {
+  auto s = app::loadScenario("stand", {});
+  sim::World world(s.scene_path);
+  app::setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  model.update(world.measure().state);
+  const Eigen::Vector3d tcp = model.eePosition();
+  world.setFreeBodyPosition("bottle", tcp);
+  world.forward();
+  locomotion::PostureParams p = s.posture;
+  p.gripper_force_n = gripper_force_n;
+  locomotion::PostureController controller(p);
+  const int bottle = world.bodyId("bottle");
+  const int n = static_cast<int>(seconds / world.timestep());
+  for (int k = 0; k < n; ++k) {
+    const RobotState st = world.measure().state;
+    model.update(st);
+    world.setCommand(controller.compute(model, st));
+    world.step();
+  }
+  EXPECT_EQ(world.warnings().total, 0);
+  const mjtNum* pb = world.data()->xpos + 3 * bottle;
+  return model.eePosition().z() - pb[2];
+}
+
+}  // namespace
+
+TEST(Gripper, Closing100NHoldsA0p4kgBottle) {
+  // Needed: 2 mu N >= m g -> N >= 0.4 * 9.81 / (2 * 1.0) ~ 2 N per pad; 100 N tendon force gives 50 N.
+  const double slip = bottleSlipAfter(-100.0, 2.0);
+  EXPECT_LT(std::fabs(slip), 0.01);
+}
+
+TEST(Gripper, AnOpenGripperDropsTheBottle) {
+  // Free fall for 0.3 s is 0.44 m; the bottle lands on the floor ~0.9 m below the TCP.
+  EXPECT_GT(bottleSlipAfter(+20.0, 0.5), 0.3);
+}

@@ -1,0 +1,43 @@
+// Scenario test: the real pipeline (sim, RobotModel, stand controller, camera at 30 Hz) end to end.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/runner.h"
+#include "app/scenario.h"
+
+using namespace sag;
+
+TEST(ScenarioStand, HoldsTheBaseWithin2cmFor5sWithoutWarnings) {
+  const auto s = app::loadScenario("stand", {});
+  ASSERT_DOUBLE_EQ(s.duration_s, 5.0);
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand").string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  const auto& m = r.summary["metrics"];
+  EXPECT_TRUE(r.summary["completed"].get<bool>());
+  EXPECT_FALSE(r.summary["fell"].get<bool>());
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_LT(m["base_height_max_error_m"].get<double>(), 0.02);
+  // Nominal stance height of the home posture: 0.460 m (HFE over the foot) + 0.032 m foot radius.
+  EXPECT_NEAR(m["final_base_height_m"].get<double>(), 0.492, 0.02);
+  EXPECT_LT(m["max_tilt_deg"].get<double>(), 1.0);
+  EXPECT_TRUE(r.success);
+  // The camera rendered at 30 Hz for 5 s.
+  EXPECT_NEAR(r.summary["timing"]["camera_render_ms"]["samples"].get<int>(), 150, 1);
+}
+
+TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {
+  auto s = app::loadScenario("stand-push", {});
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand_push").string();
+  o.video = false;
+  o.progress = false;
+  s.camera_enabled = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_FALSE(r.summary["fell"].get<bool>());
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_TRUE(r.success) << r.summary.dump(2);
+}
