@@ -38,6 +38,8 @@ target_link_libraries(sag_core PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
 # Simulation: the MuJoCo world, sensors, renderer, scripted actors.
 file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
+# EGL and OSMesa are dlopen()ed by the renderer (see renderer.cpp: MuJoCo binds GL functions once per
+# process); these targets bring their headers, and --as-needed drops the unused link entries.
 target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA)
 
 # The application layer (everything of the CLI but main) and the CLI itself.

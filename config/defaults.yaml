@@ -6,7 +6,8 @@ scenario:
   scene: models/scene_arena.xml   # MJCF world, relative to the repository root or absolute
   duration_s: 5.0                 # simulated time [s]
   seed: 0                         # seeds every random draw of the run
-  controller: posture             # posture: joint PD + floating-base gravity compensation (stand)
+  controller: posture             # posture: joint PD + floating-base gravity compensation (foundation)
+                                  # locomotion: trunk controller (QP) + leg controller + trot gait
 
 robot:
   base_position: [0.0, 0.0, 0.50]  # initial trunk origin, world [m]
@@ -25,6 +26,43 @@ posture:                          # stand controller gains (per joint group)
   arm_kp: [100.0, 100.0, 100.0, 100.0, 30.0, 30.0, 30.0]  # J1..J7 [N m/rad]
   arm_kd: [5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 1.0]             # [N m s/rad]
   gripper_force_n: 20.0           # tendon force holding the gripper open [N]
+
+locomotion:
+  gait:
+    step_frequency_hz: 1.3        # walking trot (paper, Sec. IV)
+    duty_factor: 0.6
+    swing_height_m: 0.10
+    start_s: 0.5                  # the trot starts here (-1: never, the robot stands)
+    stop_s: -1.0                  # and stops here (-1: never)
+  trunk:                          # eq. 3-4 gains (x, y, z / roll, pitch, yaw, horizontal-frame axes)
+    kp_lin: [2000.0, 2000.0, 6000.0]  # [N/m]
+    kd_lin: [700.0, 700.0, 900.0]     # [N s/m]
+    kp_ang: [2000.0, 3000.0, 1500.0]  # [N m/rad]
+    kd_ang: [200.0, 300.0, 250.0]     # [N m s/rad]
+    mu: 0.6                       # friction coefficient assumed by the QP (floor: 0.8)
+    f_min_n: 10.0                 # normal force bounds of a stance foot [N]
+    f_max_n: 1500.0
+    wrench_weights: [1.0, 1.0, 1.0, 20.0, 20.0, 20.0]  # Q of eq. 2 (force, moment)
+    force_regularisation: 0.005   # R of eq. 2 (penalises internal forces; smaller lets the optimum jump)
+  legs:
+    swing_kp: [2500.0, 2500.0, 2500.0]  # swing-foot Cartesian PD [N/m]
+    swing_kd: [80.0, 80.0, 80.0]        # [N s/m]
+    stance_kd: 5.0                # stance joint damping [N m s/rad]
+  foothold:
+    capture_gain: 1.0             # capture-point feedback gain
+    max_step_m: 0.35              # [m]
+  supervisor:
+    max_tilt_deg: 40.0            # roll or pitch beyond this: fall, damping mode
+    min_height_m: 0.25            # trunk origin above the ground [m]
+
+command:                          # base commands, horizontal frame, rate-limited
+  start_s: 1.5                    # velocity commands apply from here [s]
+  vx: 0.0                         # forward [m/s]
+  vy: 0.0                         # lateral [m/s]
+  yaw_rate: 0.0                   # [rad/s]
+  yaw_delta_deg: 0.0              # turn task: change the heading by this much (0: off) [deg]
+  height_m: 0.49                  # trunk origin above the ground [m]
+  pitch_deg: 0.0                  # base pitch [deg], positive nose down
 
 camera:                           # eye-in-hand RGB-D (D435i-like, colour and depth aligned)
   enabled: true
@@ -45,6 +83,10 @@ log:
   rate_hz: 100.0                  # rows of log.csv per simulated second
 
 success:                          # criteria checked at the end of the run
+  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered
+  max_drift_m: 0.3                # drift: horizontal distance from the start [m]
+  speed_tolerance_rel: 0.15       # speed: |mean forward speed / command.vx - 1|
+  heading_tolerance_deg: 15.0     # heading: |heading change - command.yaw_delta_deg|
   max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
   max_tilt_deg: 5.0               # trunk tilt [deg]
   settle_s: 0.5                   # time allowed to settle after the start [s]

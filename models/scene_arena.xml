@@ -10,8 +10,8 @@
   <option timestep="0.001" cone="elliptic" impratio="100" integrator="Euler"/>
   <visual>
     <!-- near/far planes are fractions of the model extent; RGB-D depth is linearised with them. -->
-    <map znear="0.002" zfar="0.6"/>
-    <quality shadowsize="0"/>
+    <map znear="0.002" zfar="0.8"/>
+    <quality shadowsize="0" offsamples="0"/>  <!-- no multisampling: 3x faster, colour and depth from one surface at edges -->
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
     <global offwidth="1280" offheight="720"/>
   </visual>

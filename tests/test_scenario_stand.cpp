@@ -8,7 +8,7 @@
 
 using namespace sag;
 
-TEST(ScenarioStand, HoldsTheBaseWithin2cmFor5sWithoutWarnings) {
+TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   const auto s = app::loadScenario("stand", {});
   ASSERT_DOUBLE_EQ(s.duration_s, 5.0);
   app::RunOptions o;
@@ -39,5 +39,17 @@ TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {
   const auto r = app::runScenario(s, o);
   EXPECT_FALSE(r.summary["fell"].get<bool>());
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_TRUE(r.success) << r.summary.dump(2);
+}
+
+TEST(ScenarioStand, FoundationPostureControllerHoldsTheBaseWithin2cm) {
+  auto s = app::loadScenario("stand-posture", {"camera.enabled=false"});
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand_posture").string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_LT(r.summary["metrics"]["base_height_max_error_m"].get<double>(), 0.02);
   EXPECT_TRUE(r.success) << r.summary.dump(2);
 }

@@ -13,6 +13,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "app/scenario_controller.h"
 #include "app/setup.h"
 #include "common/math.h"
 #include "model/robot_model.h"
@@ -106,7 +107,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   sim::World world(s.scene_path);
   setUpWorld(s, world);
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.posture);
+  ScenarioController controller(s, model);
 
   RunResult result;
   result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
@@ -137,7 +138,9 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   for (const auto& n : kJointNames) log << ",q_" << n;
   for (const auto& n : kActuatorNames) log << ",tau_" << n;
   for (const auto& n : kLegNames) log << ",fz_" << n << "_N";
-  log << ",wrist_x_m,wrist_y_m,wrist_z_m\n";
+  log << ",wrist_x_m,wrist_y_m,wrist_z_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
+  for (const auto& n : kLegNames) log << ",stance_" << n;
+  log << ",qp_status\n";
   std::ofstream events(out / "events.jsonl");
   auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
@@ -158,8 +161,18 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   std::vector<uint8_t> view_rgb;
 
   const double z0 = s.base_position.z();
-  double z_ref = z0, max_height_err = 0, max_tilt = 0;
+  double z_ref = z0, max_height_err = 0, max_tilt = 0, height_sq = 0;
+  long height_n = 0;
   bool z_ref_set = false, fell = false;
+  // Forward speed over the commanded window (after a 1 s ramp), in the initial heading frame.
+  const double speed_t0 = s.command_start_s + 1.0;
+  Eigen::Vector3d p_speed0 = Eigen::Vector3d::Zero();
+  double t_speed0 = -1, yaw0 = s.base_yaw_rad, yaw_prev = s.base_yaw_rad, yaw_unwrapped = s.base_yaw_rad;
+  double push_end = 0;
+  for (const auto& p : s.pushes) push_end = std::max(push_end, p.start_s + p.duration_s);
+  double tilt_after_push = 0, speed_after_push = 0;
+  double max_torque_step = 0;  // largest tick-to-tick change of a leg torque [N m]
+  ActuatorVector tau_prev = ActuatorVector::Zero();
   std::string fall_reason;
   long saturated = 0;
   Eigen::Vector3d p_start = s.base_position;
@@ -174,10 +187,18 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
     const auto c0 = Clock::now();
     model.update(st);
-    const ActuatorVector tau = controller.compute(model, st);
+    const ActuatorVector tau = controller.tick(model, st, dt);
     const auto c1 = Clock::now();
     t_control.push_back(elapsedUs(c0, c1));
     saturated += world.setCommand(tau);
+    if (tick > 0) {
+      max_torque_step = std::max(max_torque_step,
+                                 (world.appliedCommand() - tau_prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
+    }
+    tau_prev = world.appliedCommand();
+    for (const auto& e : controller.events()) event(e.t_s, e.what);
+    controller.events().clear();
+    const locomotion::LocomotionController* loco = controller.locomotion();
 
     // Outcome bookkeeping.
     const Eigen::Matrix3d& R = model.baseRotation();
@@ -189,6 +210,19 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       }
       max_height_err = std::max(max_height_err, std::fabs(st.base_pos.z() - z_ref));
       max_tilt = std::max(max_tilt, tilt);
+      const double z_cmd = loco ? loco->telemetry().ref.pos.z() : z_ref;
+      height_sq += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
+      ++height_n;
+    }
+    yaw_unwrapped += wrapAngle(headingOf(R) - yaw_prev);
+    yaw_prev = headingOf(R);
+    if (t_speed0 < 0 && t >= speed_t0) {
+      t_speed0 = t;
+      p_speed0 = st.base_pos;
+    }
+    if (!s.pushes.empty() && t >= push_end + 2.0) {
+      tilt_after_push = std::max(tilt_after_push, tilt);
+      speed_after_push = std::max(speed_after_push, st.base_linvel_world.head<2>().norm());
     }
     if (st.base_pos.z() < s.fall_min_height_m || tilt > s.fall_max_tilt_deg || !st.base_pos.allFinite()) {
       fell = true;
@@ -206,7 +240,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       for (int a = 0; a < kNumActuators; ++a) log << ',' << world.appliedCommand()[a];
       for (int l = 0; l < kNumLegs; ++l) log << ',' << meas.foot_force[l].z();
       const Eigen::Vector3d pw = model.wristPosition();
-      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z() << '\n';
+      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z();
+      const auto& cmd = controller.command();
+      log << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
+          << (loco ? loco->telemetry().ref.pos.z() : z_ref);
+      for (int l = 0; l < kNumLegs; ++l) log << ',' << (loco ? int(loco->gait().isStance(l)) : 1);
+      log << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none") << '\n';
     }
 
     // The camera renders only at its own rate; the video at its own.
@@ -235,8 +274,50 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   const sim::WarningReport warn = world.warnings();
   const Eigen::Vector3d p_end = world.measure().state.base_pos;
   const bool completed = !fell && tick == n_ticks;
-  const bool success = completed && warn.total == 0 && max_height_err <= s.max_base_height_error_m &&
-                       max_tilt <= s.max_tilt_deg;
+  const locomotion::LocomotionController* loco = controller.locomotion();
+  const bool damping = loco && loco->supervisor().tripped();
+  if (damping && fall_reason.empty()) fall_reason = std::string(locomotion::toString(loco->supervisor().reason()));
+
+  nlohmann::json metrics;
+  metrics["base_height_max_error_m"] = max_height_err;
+  metrics["base_height_rms_m"] = height_n ? std::sqrt(height_sq / height_n) : 0.0;
+  metrics["max_tilt_deg"] = max_tilt;
+  metrics["drift_m"] = (p_end - p_start).head<2>().norm();
+  metrics["final_base_height_m"] = p_end.z();
+  metrics["torque_saturations"] = saturated;
+  metrics["max_leg_torque_step_nm"] = max_torque_step;
+  metrics["heading_change_deg"] = (yaw_unwrapped - yaw0) * 180.0 / M_PI;
+  double mean_speed = 0;
+  if (t_speed0 >= 0 && world.time() > t_speed0 + 0.5) {
+    const Eigen::Vector3d d = rotZ(yaw0).transpose() * (p_end - p_speed0);
+    mean_speed = d.x() / (world.time() - t_speed0);
+  }
+  metrics["mean_forward_speed"] = mean_speed;
+  const bool recovered = !fell && !damping && !s.pushes.empty() && world.time() >= push_end + 2.5 &&
+                         tilt_after_push < 5.0 && speed_after_push < 0.3;
+  if (!s.pushes.empty()) metrics["recovered"] = recovered;
+  if (loco) {
+    metrics["command_clamped_ticks"] = loco->supervisor().clampedCommands();
+    metrics["supervisor"] = std::string(locomotion::toString(loco->supervisor().reason()));
+  }
+
+  nlohmann::json checks = nlohmann::json::object();
+  for (const auto& c : s.checks) {
+    bool ok = false;
+    if (c == "height") ok = max_height_err <= s.max_base_height_error_m;
+    if (c == "tilt") ok = max_tilt <= s.max_tilt_deg;
+    if (c == "drift") ok = metrics["drift_m"].get<double>() <= s.max_drift_m;
+    if (c == "speed") ok = s.command.vx != 0 && std::fabs(mean_speed / s.command.vx - 1.0) <= s.speed_tolerance_rel;
+    if (c == "heading") {
+      ok = std::fabs(metrics["heading_change_deg"].get<double>() - s.yaw_delta_rad * 180.0 / M_PI) <=
+           s.heading_tolerance_deg;
+    }
+    if (c == "recovered") ok = recovered;
+    checks[c] = ok;
+  }
+  bool all_checks = true;
+  for (const auto& [k, v] : checks.items()) all_checks &= v.get<bool>();
+  const bool success = completed && !damping && warn.total == 0 && all_checks;
   event(world.time(), "end", {{"success", success}});
 
   nlohmann::json j;
@@ -253,15 +334,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["fall_reason"] = fall_reason;
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
-  j["metrics"] = {
-      {"base_height_max_error_m", max_height_err},
-      {"max_tilt_deg", max_tilt},
-      {"base_drift_m", (p_end - p_start).head<2>().norm()},
-      {"final_base_height_m", p_end.z()},
-      {"torque_saturations", saturated},
-  };
+  j["metrics"] = metrics;
+  j["checks"] = checks;
   j["criteria"] = {{"max_base_height_error_m", s.max_base_height_error_m}, {"max_tilt_deg", s.max_tilt_deg},
-                   {"no_mujoco_warnings", true}, {"no_fall", true}};
+                   {"max_drift_m", s.max_drift_m}, {"speed_tolerance_rel", s.speed_tolerance_rel},
+                   {"heading_tolerance_deg", s.heading_tolerance_deg}, {"no_mujoco_warnings", true},
+                   {"no_fall", true}};
   j["timing"] = {{"control_tick_us", stats(t_control, "us")},
                  {"physics_step_us", stats(t_physics, "us")},
                  {"camera_render_ms", stats(t_render, "ms")},

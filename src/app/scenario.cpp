@@ -47,6 +47,53 @@ int positiveInt(const Config& c, const std::string& key, int max) {
   return v;
 }
 
+Eigen::Vector3d vec3(const Config& c, const std::string& key) { return vec(c, key, 3); }
+
+void loadLocomotion(const Config& c, Scenario& s) {
+  locomotion::LocomotionParams& p = s.locomotion;
+  p.gait.step_frequency_hz = c.getPositive("locomotion.gait.step_frequency_hz");
+  p.gait.duty_factor = c.getPositive("locomotion.gait.duty_factor");
+  if (p.gait.duty_factor <= 0.5 || p.gait.duty_factor >= 1.0) {
+    throw InputError(c.origin("locomotion.gait.duty_factor") +
+                     ": key 'locomotion.gait.duty_factor': expected a number in (0.5, 1) for a walking trot");
+  }
+  p.swing.height_m = c.getPositive("locomotion.gait.swing_height_m");
+  s.gait_start_s = c.getDouble("locomotion.gait.start_s");
+  s.gait_stop_s = c.getDouble("locomotion.gait.stop_s");
+  p.trunk.kp_lin = vec3(c, "locomotion.trunk.kp_lin");
+  p.trunk.kd_lin = vec3(c, "locomotion.trunk.kd_lin");
+  p.trunk.kp_ang = vec3(c, "locomotion.trunk.kp_ang");
+  p.trunk.kd_ang = vec3(c, "locomotion.trunk.kd_ang");
+  p.trunk.mu = c.getPositive("locomotion.trunk.mu");
+  p.trunk.f_min = c.getNonNegative("locomotion.trunk.f_min_n");
+  p.trunk.f_max = c.getPositive("locomotion.trunk.f_max_n");
+  if (p.trunk.f_max <= p.trunk.f_min) {
+    throw InputError(c.origin("locomotion.trunk.f_max_n") + ": key 'locomotion.trunk.f_max_n': expected > f_min_n");
+  }
+  p.trunk.Q = vec(c, "locomotion.trunk.wrench_weights", 6);
+  p.trunk.R = c.getPositive("locomotion.trunk.force_regularisation");
+  p.legs.swing_kp = vec3(c, "locomotion.legs.swing_kp");
+  p.legs.swing_kd = vec3(c, "locomotion.legs.swing_kd");
+  p.legs.stance_kd = c.getNonNegative("locomotion.legs.stance_kd");
+  p.foothold.capture_gain = c.getNonNegative("locomotion.foothold.capture_gain");
+  p.foothold.max_step_m = c.getPositive("locomotion.foothold.max_step_m");
+  p.supervisor.max_tilt_rad = c.getPositive("locomotion.supervisor.max_tilt_deg") * M_PI / 180.0;
+  p.supervisor.min_height_m = c.getNonNegative("locomotion.supervisor.min_height_m");
+  p.arm_q_des = s.posture.q_des;
+  p.arm_kp = s.posture.kp;
+  p.arm_kd = s.posture.kd;
+  p.gripper_force_n = s.posture.gripper_force_n;
+
+  s.command_start_s = c.getNonNegative("command.start_s");
+  s.command.vx = c.getDouble("command.vx");
+  s.command.vy = c.getDouble("command.vy");
+  s.command.yaw_rate = c.getDouble("command.yaw_rate");
+  s.yaw_delta_rad = c.getDouble("command.yaw_delta_deg") * M_PI / 180.0;
+  s.command.height = c.getPositive("command.height_m");
+  s.command.pitch = c.getDouble("command.pitch_deg") * M_PI / 180.0;
+  p.initial_height_m = s.command.height;
+}
+
 std::vector<sim::Push> parsePushes(const Config& c) {
   const std::string key = "pushes";
   const YAML::Node& node = c.getNode(key);
@@ -99,9 +146,9 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   if (seed < 0) throw InputError(c.origin("scenario.seed") + ": key 'scenario.seed': expected an integer >= 0");
   s.seed = static_cast<unsigned>(seed);
   s.controller = c.getString("scenario.controller");
-  if (s.controller != "posture") {
-    throw InputError(c.origin("scenario.controller") + ": key 'scenario.controller': expected one of: posture, got '" +
-                     s.controller + "'");
+  if (s.controller != "posture" && s.controller != "locomotion") {
+    throw InputError(c.origin("scenario.controller") +
+                     ": key 'scenario.controller': expected one of: posture, locomotion, got '" + s.controller + "'");
   }
 
   s.base_position = vec(c, "robot.base_position", 3);
@@ -126,6 +173,8 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.posture.kd.segment<kNumArmJoints>(kArmJoint) = akd;
   s.posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
 
+  loadLocomotion(c, s);
+
   s.camera_enabled = c.getBool("camera.enabled");
   s.camera_width = positiveInt(c, "camera.width", 1280);
   s.camera_height = positiveInt(c, "camera.height", 720);
@@ -138,6 +187,21 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.view_azimuth_deg = c.getDouble("video.azimuth_deg");
   s.view_elevation_deg = c.getDouble("video.elevation_deg");
   s.log_rate_hz = c.getPositive("log.rate_hz");
+  s.checks.clear();
+  const YAML::Node& checks = c.getNode("success.checks");
+  static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered"};
+  if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
+  for (const auto& item : checks) {
+    const std::string name = item.IsScalar() ? item.Scalar() : "";
+    if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
+      throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
+                       "', expected any of: height, tilt, drift, speed, heading, recovered");
+    }
+    s.checks.push_back(name);
+  }
+  s.max_drift_m = c.getPositive("success.max_drift_m");
+  s.speed_tolerance_rel = c.getPositive("success.speed_tolerance_rel");
+  s.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
   s.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
   s.max_tilt_deg = c.getPositive("success.max_tilt_deg");
   s.settle_s = c.getNonNegative("success.settle_s");

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "common/config.h"
+#include "locomotion/locomotion_controller.h"
 #include "locomotion/posture_controller.h"
 #include "sim/world.h"
 
@@ -29,6 +30,13 @@ struct Scenario {
   Eigen::Vector2d stool_xy;
   Eigen::Vector3d bottle_position;
   locomotion::PostureParams posture;
+  locomotion::LocomotionParams locomotion;  // nominal_feet_hf is filled from the model at run time
+  double gait_start_s = -1, gait_stop_s = -1;
+
+  // Base command script.
+  double command_start_s = 1.5;
+  locomotion::BaseCommand command;
+  double yaw_delta_rad = 0;
 
   bool camera_enabled = true;
   int camera_width = 640, camera_height = 480;
@@ -40,7 +48,9 @@ struct Scenario {
   double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
   double log_rate_hz = 100;
 
+  std::vector<std::string> checks;
   double max_base_height_error_m = 0.02, max_tilt_deg = 5, settle_s = 0.5;
+  double max_drift_m = 0.3, speed_tolerance_rel = 0.15, heading_tolerance_deg = 15;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;
   std::vector<sim::Push> pushes;
 };

@@ -154,18 +154,31 @@ const YAML::Node& Config::getNode(const std::string& key) const { return leaf(ke
 std::string Config::origin(const std::string& key) const { return leaf(key).origin; }
 
 std::string Config::dump() const {
-  YAML::Node root;
+  // Keys are sorted, so the leaves of one mapping are contiguous: emit the nesting from the dotted paths.
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  std::vector<std::string> open;  // the mappings currently open
   for (const auto& [key, l] : leaves_) {
-    // Rebuild the nested mapping from the dotted key.
     std::vector<std::string> parts;
     std::stringstream ss(key);
     for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-    std::vector<YAML::Node> chain{root};
-    for (size_t i = 0; i + 1 < parts.size(); ++i) chain.push_back(chain.back()[parts[i]]);
-    chain.back()[parts.back()] = l.value;
+    size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    while (open.size() > common) {
+      out << YAML::EndMap;
+      open.pop_back();
+    }
+    for (size_t i = common; i + 1 < parts.size(); ++i) {
+      out << YAML::Key << parts[i] << YAML::Value << YAML::BeginMap;
+      open.push_back(parts[i]);
+    }
+    out << YAML::Key << parts.back() << YAML::Value << l.value;
   }
-  YAML::Emitter out;
-  out << root;
+  while (!open.empty()) {
+    out << YAML::EndMap;
+    open.pop_back();
+  }
+  out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 

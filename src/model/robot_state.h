@@ -2,6 +2,8 @@
 // controllers never read the simulator's data.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Dense>
 
 #include "model/robot_layout.h"
@@ -22,6 +24,8 @@ struct RobotState {
   Eigen::Vector3d base_angvel_body = Eigen::Vector3d::Zero();   // [rad/s]
   JointVector q = JointVector::Zero();   // kJointNames order [rad, m]
   JointVector qd = JointVector::Zero();  // [rad/s, m/s]
+  // Foot contact sensors (kLegNames order): true when the foot carries load.
+  std::array<bool, kNumLegs> foot_contact{};
 };
 
 }  // namespace sag

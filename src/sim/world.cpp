@@ -7,6 +7,9 @@
 namespace sag::sim {
 
 namespace {
+// A foot is in contact when it carries more than this normal force (a foot switch threshold) [N].
+constexpr double kContactThresholdN = 5.0;
+
 int sensorAdr(const mjModel* m, const char* name, const std::string& file) {
   const int id = mj_name2id(m, mjOBJ_SENSOR, name);
   if (id < 0) throw InputError(file + ": the model has no sensor '" + name + "'");
@@ -172,7 +175,10 @@ Measurements World::measure() const {
       out.foot_force[l] += first ? Eigen::Vector3d(-f) : f;
     }
   }
-  for (int l = 0; l < kNumLegs; ++l) out.foot_contact[l] = out.foot_force[l].z() > 1.0;
+  for (int l = 0; l < kNumLegs; ++l) {
+    out.foot_contact[l] = out.foot_force[l].z() > kContactThresholdN;
+    s.foot_contact[l] = out.foot_contact[l];
+  }
   return out;
 }
 

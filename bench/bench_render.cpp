@@ -1,0 +1,90 @@
+// Cost of one eye-in-hand RGB-D frame on scene_arena.xml: mjv_updateScene + mjr_render + readback + flip +
+// depth linearisation. Wall-clock time (UseRealTime): Mesa's llvmpipe rasterises on worker threads, so the
+// CPU time of the calling thread would under-report.
+#include "sim/renderer.h"
+
+#include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+struct Arena {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  int cam = -1;
+  std::unique_ptr<sag::sim::Renderer> renderer;       // the model's MSAA (offsamples, MuJoCo default 4)
+  std::unique_ptr<sag::sim::Renderer> renderer_no_aa;  // multisamples = 0
+
+  Arena() {
+    char err[1024] = "";
+    const std::string path = std::string(SAG_SOURCE_DIR) + "/models/scene_arena.xml";
+    m = mj_loadXML(path.c_str(), nullptr, err, sizeof(err));
+    if (!m) throw std::runtime_error("cannot load " + path + ": " + err);
+    d = mj_makeData(m);
+    mj_forward(m, d);
+    cam = mj_name2id(m, mjOBJ_CAMERA, "eye_in_hand");
+    if (cam < 0) throw std::runtime_error("no camera eye_in_hand");
+    lookAtStool();
+    renderer = std::make_unique<sag::sim::Renderer>(m, 640, 480);
+    renderer_no_aa = std::make_unique<sag::sim::Renderer>(m, 640, 480, 0);
+    std::fprintf(stderr, "render backend: %s\n", renderer->backend());
+  }
+  // A typical approach view instead of the default pose (arm straight up, camera seeing sky): turn the
+  // whole robot (free base) so that the camera at (0.3, 0.3, 1.1) m looks along +x, 25 deg down, at the
+  // stool and the bottle, with the textured floor filling the image.
+  void lookAtStool() {
+    const double* Rc = d->cam_xmat + 9 * cam;
+    const double t = 25.0 * M_PI / 180.0;
+    const double fwd[3] = {std::cos(t), 0, -std::sin(t)}, x[3] = {0, -1, 0}, z[3] = {-fwd[0], -fwd[1], -fwd[2]};
+    double y[3];
+    mju_cross(y, z, x);
+    const double Rd[9] = {x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]};
+    double Q[9];
+    mju_mulMatMatT(Q, Rd, Rc, 3, 3, 3);  // base starts unrotated, so its new orientation is Rd Rc^T
+    mju_mat2Quat(d->qpos + 3, Q);
+    mj_forward(m, d);
+    const double target[3] = {0.3, 0.3, 1.1};
+    for (int i = 0; i < 3; ++i) d->qpos[i] += target[i] - d->cam_xpos[3 * cam + i];
+    mj_forward(m, d);
+  }
+
+  ~Arena() {
+    renderer.reset();  // GL resources before the model
+    renderer_no_aa.reset();
+    mj_deleteData(d);
+    mj_deleteModel(m);
+  }
+};
+
+Arena& arena() {
+  static Arena a;  // one GL context for all benchmarks
+  return a;
+}
+
+void renderLoop(benchmark::State& state, sag::sim::Renderer& r) {
+  Arena& a = arena();
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  sag::sim::RgbdFrame frame;
+  r.renderCamera(a.d, a.cam, w, h, frame);  // first call sizes the buffers
+  for (auto _ : state) {
+    r.renderCamera(a.d, a.cam, w, h, frame);
+    benchmark::DoNotOptimize(frame.depth_m.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(r.backend());
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_EyeInHandRgbd(benchmark::State& state) { renderLoop(state, *arena().renderer); }
+void BM_EyeInHandRgbdNoMsaa(benchmark::State& state) { renderLoop(state, *arena().renderer_no_aa); }
+
+BENCHMARK(BM_EyeInHandRgbd)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EyeInHandRgbdNoMsaa)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,40 @@
+// The controller a scenario runs (posture or locomotion) and the script of base commands it follows:
+// gait start/stop times, velocity commands from command.start_s, and the turn task (a heading change).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/scenario.h"
+#include "locomotion/locomotion_controller.h"
+#include "locomotion/posture_controller.h"
+#include "model/robot_model.h"
+
+namespace sag::app {
+
+struct ControllerEvent {
+  double t_s;
+  std::string what;
+};
+
+class ScenarioController {
+ public:
+  ScenarioController(const Scenario& s, RobotModel& model);
+  ActuatorVector tick(const RobotModel& model, const RobotState& st, double dt);
+  // Events since the last call (gait start/stop, supervisor trip); drained by the runner.
+  std::vector<ControllerEvent>& events() { return events_; }
+  const locomotion::LocomotionController* locomotion() const { return loco_.get(); }
+  const locomotion::BaseCommand& command() const { return cmd_; }
+
+ private:
+  const Scenario& s_;
+  std::unique_ptr<locomotion::PostureController> posture_;
+  std::unique_ptr<locomotion::LocomotionController> loco_;
+  locomotion::BaseCommand cmd_;
+  double yaw_start_ = 0, yaw_unwrapped_ = 0, yaw_prev_ = 0;
+  bool started_ = false, stopped_ = false, tripped_reported_ = false, yaw_init_ = false;
+  std::vector<ControllerEvent> events_;
+};
+
+}  // namespace sag::app

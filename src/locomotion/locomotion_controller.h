@@ -1,0 +1,71 @@
+// LocomotionController: one 1 kHz locomotion tick, composed of the paper's components:
+// BasePlanner (commands -> desired base motion) -> GaitScheduler (trot) -> footholds and swing trajectories
+// -> TrunkController (wrench PD + QP, eq. 2-4) -> LegController (eq. 5), with the Supervisor watching.
+// The arm is held in its posture (joint PD + full-model gravity compensation) until the arm controllers take
+// over. Allocation-free after construction.
+#pragma once
+
+#include <array>
+
+#include "locomotion/base_planner.h"
+#include "locomotion/gait.h"
+#include "locomotion/leg_controller.h"
+#include "locomotion/supervisor.h"
+#include "locomotion/swing.h"
+#include "locomotion/trunk_controller.h"
+
+namespace sag::locomotion {
+
+struct LocomotionParams {
+  GaitParams gait;
+  SwingParams swing;
+  FootholdParams foothold;
+  TrunkParams trunk;
+  LegParams legs;
+  BaseLimits limits;
+  SupervisorParams supervisor;
+  std::array<Eigen::Vector2d, kNumLegs> nominal_feet_hf;  // foot places under the hips, horizontal frame [m]
+  JointVector arm_q_des = JointVector::Zero();
+  JointVector arm_kp = JointVector::Zero(), arm_kd = JointVector::Zero();
+  double gripper_force_n = 20;
+  double initial_height_m = 0.49;
+};
+
+// Nominal foot places: the feet of `q_home` in the trunk frame (x, y), as the horizontal frame sees them.
+std::array<Eigen::Vector2d, kNumLegs> nominalFeet(RobotModel& model, const JointVector& q_home);
+
+struct LocomotionTelemetry {
+  GroundForces forces;
+  BaseReference ref;
+  std::array<Eigen::Vector3d, kNumLegs> foothold;
+  SwingTargets swing;
+};
+
+class LocomotionController {
+ public:
+  explicit LocomotionController(const LocomotionParams& p);
+  void startGait() { gait_.start(); }
+  void stopGait() { gait_.requestStop(); }
+  // Allocation-free.
+  ActuatorVector update(const RobotModel& model, const RobotState& s, const BaseCommand& cmd, double dt);
+
+  const GaitState& gait() const { return gait_.state(); }
+  const Supervisor& supervisor() const { return supervisor_; }
+  const BasePlanner& planner() const { return planner_; }
+  const LocomotionTelemetry& telemetry() const { return tel_; }
+  const LocomotionParams& params() const { return p_; }
+
+ private:
+  LocomotionParams p_;
+  BasePlanner planner_;
+  GaitScheduler gait_;
+  TrunkController trunk_;
+  LegController legs_;
+  Supervisor supervisor_;
+  LocomotionTelemetry tel_;
+  std::array<Eigen::Vector3d, kNumLegs> liftoff_;
+  std::array<double, kNumLegs> late_t_{};
+  bool initialised_ = false;
+};
+
+}  // namespace sag::locomotion

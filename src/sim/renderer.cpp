@@ -1,0 +1,466 @@
+#include "sim/renderer.h"
+
+// No X11 types from the EGL headers: we only use the surfaceless platform.
+#ifndef EGL_NO_X11
+#define EGL_NO_X11
+#endif
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/osmesa.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
+#include <mutex>
+#include <stdexcept>
+
+#ifndef EGL_PLATFORM_SURFACELESS_MESA
+#define EGL_PLATFORM_SURFACELESS_MESA 0x31DD
+#endif
+
+namespace sag::sim {
+
+namespace {
+
+// Why EGL and OSMesa are dlopen()ed instead of linked: MuJoCo 2.2 resolves GL functions once per process,
+// through the first of eglGetProcAddress / OSMesaGetProcAddress / glXGetProcAddressARB that is visible in
+// the global symbol table. A linked libEGL would therefore always win, and GL calls made in an OSMesa
+// context would go to GLVND's dispatch stubs (nothing current there): the OSMesa fallback could never work.
+// So libEGL is opened RTLD_LOCAL and promoted to RTLD_GLOBAL only once its context works, and libOSMesa is
+// opened RTLD_GLOBAL only when it is used.
+struct EglApi {
+  void* lib = nullptr;
+  PFNEGLGETPLATFORMDISPLAYPROC GetPlatformDisplay = nullptr;
+  PFNEGLGETDISPLAYPROC GetDisplay = nullptr;
+  PFNEGLINITIALIZEPROC Initialize = nullptr;
+  PFNEGLTERMINATEPROC Terminate = nullptr;
+  PFNEGLBINDAPIPROC BindAPI = nullptr;
+  PFNEGLCHOOSECONFIGPROC ChooseConfig = nullptr;
+  PFNEGLCREATECONTEXTPROC CreateContext = nullptr;
+  PFNEGLDESTROYCONTEXTPROC DestroyContext = nullptr;
+  PFNEGLMAKECURRENTPROC MakeCurrent = nullptr;
+  PFNEGLGETCURRENTCONTEXTPROC GetCurrentContext = nullptr;
+  PFNEGLGETERRORPROC GetError = nullptr;
+  PFNEGLRELEASETHREADPROC ReleaseThread = nullptr;
+};
+
+struct OsMesaApi {
+  void* lib = nullptr;
+  OSMesaContext (*CreateContextExt)(GLenum, GLint, GLint, GLint, OSMesaContext) = nullptr;
+  GLboolean (*MakeCurrent)(OSMesaContext, void*, GLenum, GLsizei, GLsizei) = nullptr;
+  OSMesaContext (*GetCurrentContext)() = nullptr;
+  void (*DestroyContext)(OSMesaContext) = nullptr;
+};
+
+template <typename F>
+bool loadSym(void* lib, const char* name, F& f) {
+  f = reinterpret_cast<F>(dlsym(lib, name));
+  return f != nullptr;
+}
+
+void* openFirst(std::initializer_list<const char*> names, int flags, std::string& err) {
+  for (const char* n : names)
+    if (void* h = dlopen(n, flags)) return h;
+  const char* e = dlerror();
+  err = std::string("cannot dlopen ") + *names.begin() + (e ? std::string(" (") + e + ")" : std::string());
+  return nullptr;
+}
+
+// All state below is process-wide and guarded by g_mutex: EGL displays are per-process singletons (and
+// eglTerminate() kills every context on them), and MuJoCo binds GL entry points once per process, so the
+// first backend that works is kept for every later Renderer.
+std::mutex g_mutex;
+EglApi g_egl;
+OsMesaApi g_osm;
+int g_egl_users = 0;
+const char* g_backend_in_use = nullptr;  // "egl" / "osmesa" once a context worked
+
+std::string loadEgl() {
+  if (g_egl.lib) return {};
+  std::string err;
+  void* lib = openFirst({"libEGL.so.1", "libEGL.so"}, RTLD_NOW | RTLD_LOCAL, err);
+  if (!lib) return err;
+  EglApi a;
+  a.lib = lib;
+  const bool ok = loadSym(lib, "eglGetDisplay", a.GetDisplay) && loadSym(lib, "eglInitialize", a.Initialize) &&
+                  loadSym(lib, "eglTerminate", a.Terminate) && loadSym(lib, "eglBindAPI", a.BindAPI) &&
+                  loadSym(lib, "eglChooseConfig", a.ChooseConfig) &&
+                  loadSym(lib, "eglCreateContext", a.CreateContext) &&
+                  loadSym(lib, "eglDestroyContext", a.DestroyContext) &&
+                  loadSym(lib, "eglMakeCurrent", a.MakeCurrent) &&
+                  loadSym(lib, "eglGetCurrentContext", a.GetCurrentContext) &&
+                  loadSym(lib, "eglGetError", a.GetError) && loadSym(lib, "eglReleaseThread", a.ReleaseThread);
+  if (!ok) return "libEGL lacks EGL 1.4 entry points";
+  loadSym(lib, "eglGetPlatformDisplay", a.GetPlatformDisplay);  // EGL 1.5, optional
+  g_egl = a;  // the library stays loaded for the process: Mesa's drivers do not like being unloaded
+  return {};
+}
+
+std::string loadOsMesa() {
+  if (g_osm.lib) return {};
+  std::string err;
+  void* lib = openFirst({"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"}, RTLD_NOW | RTLD_GLOBAL, err);
+  if (!lib) return err;
+  OsMesaApi a;
+  a.lib = lib;
+  const bool ok = loadSym(lib, "OSMesaCreateContextExt", a.CreateContextExt) &&
+                  loadSym(lib, "OSMesaMakeCurrent", a.MakeCurrent) &&
+                  loadSym(lib, "OSMesaGetCurrentContext", a.GetCurrentContext) &&
+                  loadSym(lib, "OSMesaDestroyContext", a.DestroyContext);
+  if (!ok) return "libOSMesa lacks OSMesaCreateContextExt/MakeCurrent/DestroyContext";
+  g_osm = a;
+  return {};
+}
+
+std::string eglErrorString(const char* call) {
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), "%s failed (EGL error 0x%04X)", call,
+                g_egl.GetError ? static_cast<unsigned>(g_egl.GetError()) : 0u);
+  return buf;
+}
+
+// mju_error() normally prints, waits for Enter and exits; while the GL resources are created it throws.
+void throwMujocoError(const char* msg) { throw std::runtime_error(std::string("MuJoCo: ") + msg); }
+
+struct MujocoErrorsThrow {
+  void (*saved)(const char*);
+  MujocoErrorsThrow() : saved(mju_user_error) { mju_user_error = throwMujocoError; }
+  ~MujocoErrorsThrow() { mju_user_error = saved; }
+};
+
+}  // namespace
+
+struct Renderer::Gl {
+  enum class Kind { None, Egl, OsMesa } kind = Kind::None;
+  EGLDisplay dpy = EGL_NO_DISPLAY;
+  EGLContext ctx = EGL_NO_CONTEXT;
+  bool egl_initialised = false;
+  OSMesaContext osm = nullptr;
+  std::vector<uint8_t> osm_buffer;  // OSMesa needs a colour buffer to bind; MuJoCo renders into its own FBO
+  int osm_w = 0, osm_h = 0;
+
+  // Returns an empty string on success, otherwise why EGL could not be used. Caller holds g_mutex.
+  std::string tryEgl() {
+    if (std::string e = loadEgl(); !e.empty()) return e;
+    kind = Kind::Egl;
+    if (g_egl.GetPlatformDisplay)
+      dpy = g_egl.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (dpy == EGL_NO_DISPLAY) {
+      // libEGL without EGL 1.5 platform displays: Mesa honours EGL_PLATFORM for eglGetDisplay.
+      setenv("EGL_PLATFORM", "surfaceless", 0);
+      dpy = g_egl.GetDisplay(EGL_DEFAULT_DISPLAY);
+    }
+    if (dpy == EGL_NO_DISPLAY) return eglErrorString("eglGetPlatformDisplay(SURFACELESS_MESA)/eglGetDisplay");
+    EGLint major = 0, minor = 0;
+    if (!g_egl.Initialize(dpy, &major, &minor)) return eglErrorString("eglInitialize");
+    egl_initialised = true;
+    ++g_egl_users;  // balanced in release()
+    if (!g_egl.BindAPI(EGL_OPENGL_API)) return eglErrorString("eglBindAPI(EGL_OPENGL_API)");
+    // No surface is ever created, so the surface type is irrelevant (0 matches every config).
+    const EGLint cfg_attr[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+                               EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                               EGL_SURFACE_TYPE, 0, EGL_NONE};
+    EGLConfig cfg = nullptr;
+    EGLint ncfg = 0;
+    if (!g_egl.ChooseConfig(dpy, cfg_attr, &cfg, 1, &ncfg)) return eglErrorString("eglChooseConfig");
+    if (ncfg < 1) return "eglChooseConfig found no RGBA8/depth24 desktop-GL config";
+    // Default attributes give a compatibility-profile context: MuJoCo 2.2 uses fixed-function GL.
+    ctx = g_egl.CreateContext(dpy, cfg, EGL_NO_CONTEXT, nullptr);
+    if (ctx == EGL_NO_CONTEXT) return eglErrorString("eglCreateContext(desktop GL)");
+    if (!g_egl.MakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+      return eglErrorString("eglMakeCurrent(EGL_NO_SURFACE)");
+    // Works: make eglGetProcAddress globally visible, so that MuJoCo (which looks for it first) binds GL
+    // through EGL even if libOSMesa or libGLX are loaded too.
+    const int promote = RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL;
+    if (!dlopen("libEGL.so.1", promote) && !dlopen("libEGL.so", promote))
+      return "cannot make libEGL global for MuJoCo's GL loader";
+    return {};
+  }
+
+  // Caller holds g_mutex.
+  std::string tryOsMesa(int w, int h) {
+    if (dlsym(RTLD_DEFAULT, "eglGetProcAddress"))
+      return "libEGL is loaded globally (linked into the program?), so MuJoCo 2.2 would bind GL through "
+             "EGL, not OSMesa";
+    if (std::string e = loadOsMesa(); !e.empty()) return e;
+    osm = g_osm.CreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+    if (!osm) return "OSMesaCreateContextExt(OSMESA_RGBA, depth 24, stencil 8) returned null";
+    kind = Kind::OsMesa;
+    osm_w = w;
+    osm_h = h;
+    osm_buffer.assign(static_cast<size_t>(w) * h * 4, 0);
+    if (!g_osm.MakeCurrent(osm, osm_buffer.data(), GL_UNSIGNED_BYTE, w, h)) return "OSMesaMakeCurrent failed";
+    return {};
+  }
+
+  void makeCurrent() {
+    if (kind == Kind::Egl) {
+      if (g_egl.GetCurrentContext() != ctx) g_egl.MakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
+    } else if (kind == Kind::OsMesa) {
+      if (g_osm.GetCurrentContext() != osm)
+        g_osm.MakeCurrent(osm, osm_buffer.data(), GL_UNSIGNED_BYTE, osm_w, osm_h);
+    }
+  }
+
+  void release() {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    releaseLocked();
+  }
+
+  void releaseLocked() {
+    if (kind == Kind::Egl) {
+      if (ctx != EGL_NO_CONTEXT) {
+        if (g_egl.GetCurrentContext() == ctx)
+          g_egl.MakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        g_egl.DestroyContext(dpy, ctx);
+      }
+      ctx = EGL_NO_CONTEXT;
+      if (egl_initialised && --g_egl_users == 0) {
+        g_egl.Terminate(dpy);
+        g_egl.ReleaseThread();
+      }
+      egl_initialised = false;
+      dpy = EGL_NO_DISPLAY;
+    } else if (kind == Kind::OsMesa) {
+      if (osm) {
+        if (g_osm.GetCurrentContext() == osm) g_osm.MakeCurrent(nullptr, nullptr, 0, 0, 0);
+        g_osm.DestroyContext(osm);
+      }
+      osm = nullptr;
+      osm_buffer.clear();
+      osm_buffer.shrink_to_fit();
+    }
+    kind = Kind::None;
+  }
+};
+
+Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisamples)
+    : gl_(std::make_unique<Gl>()), m_(m), max_w_(max_width), max_h_(max_height) {
+  if (!m) throw std::invalid_argument("Renderer: null mjModel");
+  if (max_width <= 0 || max_height <= 0)
+    throw std::invalid_argument("Renderer: max size must be positive, got " + std::to_string(max_width) + "x" +
+                                std::to_string(max_height));
+  // Check before creating any GL state: MuJoCo sizes its offscreen FBO from the model.
+  if (max_width > m->vis.global.offwidth || max_height > m->vis.global.offheight)
+    throw std::runtime_error("Renderer: requested " + std::to_string(max_width) + "x" +
+                             std::to_string(max_height) + " exceeds the model's offscreen buffer " +
+                             std::to_string(m->vis.global.offwidth) + "x" +
+                             std::to_string(m->vis.global.offheight) +
+                             " (raise <visual><global offwidth/offheight>)");
+
+  const char* force = std::getenv("SAG_GL");
+  std::string want = force ? force : "";
+  if (!want.empty() && want != "egl" && want != "osmesa")
+    throw std::runtime_error("Renderer: SAG_GL must be 'egl' or 'osmesa', got '" + want + "'");
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    // MuJoCo keeps the GL entry points of the first context for the whole process.
+    if (g_backend_in_use) {
+      if (!want.empty() && want != g_backend_in_use)
+        throw std::runtime_error("Renderer: SAG_GL=" + want + " but this process already renders with " +
+                                 g_backend_in_use + " (MuJoCo binds GL once per process)");
+      want = g_backend_in_use;
+    }
+    std::string egl_err = "not tried (SAG_GL=osmesa)", osm_err = "not tried (SAG_GL=egl)";
+    bool ok = false;
+    if (want != "osmesa") {
+      egl_err = gl_->tryEgl();
+      ok = egl_err.empty();
+      if (!ok) gl_->releaseLocked();
+    }
+    if (!ok && want != "egl") {
+      osm_err = gl_->tryOsMesa(max_width, max_height);
+      ok = osm_err.empty();
+      if (!ok) gl_->releaseLocked();
+    }
+    if (!ok)
+      throw std::runtime_error("Renderer: no offscreen OpenGL context. EGL surfaceless: " + egl_err +
+                               ". OSMesa: " + osm_err + ".");
+  }
+
+  mjv_defaultOption(&opt_);
+  // Sites are markers (the TCP dot), not things a real camera sees.
+  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
+  mjv_defaultPerturb(&pert_);
+  mjv_defaultScene(&scn_);
+  mjr_defaultContext(&con_);
+  try {
+    MujocoErrorsThrow trap;
+    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
+    scene_made_ = true;
+    // Nothing the colour segmentation needs: shadows and reflections cost extra passes on a CPU rasteriser.
+    // The skybox is switched per call (renderScene).
+    scn_.flags[mjRND_SHADOW] = 0;
+    scn_.flags[mjRND_REFLECTION] = 0;
+
+    if (multisamples >= 0 && multisamples != m->vis.quality.offsamples) {
+      // mjr_makeContext takes the sample count from the model: hand it a shallow copy (it keeps no pointer).
+      auto tweaked = std::make_unique<mjModel>(*m);
+      tweaked->vis.quality.offsamples = multisamples;
+      mjr_makeContext(tweaked.get(), &con_, mjFONTSCALE_100);
+    } else {
+      mjr_makeContext(m, &con_, mjFONTSCALE_100);
+    }
+    context_made_ = true;
+    mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+    if (con_.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo offscreen framebuffer unavailable");
+    if (con_.offWidth < max_width || con_.offHeight < max_height)
+      throw std::runtime_error("MuJoCo offscreen buffer is " + std::to_string(con_.offWidth) + "x" +
+                               std::to_string(con_.offHeight) + ", smaller than requested");
+  } catch (const std::exception& e) {
+    // A throwing constructor skips the destructor: free by hand.
+    const std::string which = backend();
+    if (context_made_) mjr_freeContext(&con_);
+    if (scene_made_) mjv_freeScene(&scn_);
+    gl_->release();
+    throw std::runtime_error("Renderer (" + which + "): " + e.what());
+  }
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_backend_in_use = backend();
+  }
+
+  const size_t n = static_cast<size_t>(max_width) * max_height;
+  rgb_bottom_up_.resize(3 * n);
+  depth_raw_.resize(n);
+}
+
+Renderer::~Renderer() {
+  if (gl_ && gl_->kind != Gl::Kind::None) gl_->makeCurrent();  // mjr_freeContext deletes GL objects
+  if (context_made_) mjr_freeContext(&con_);
+  if (scene_made_) mjv_freeScene(&scn_);
+  if (gl_) gl_->release();
+}
+
+const char* Renderer::backend() const { return gl_->kind == Gl::Kind::Egl ? "egl" : "osmesa"; }
+
+void Renderer::makeCurrent() { gl_->makeCurrent(); }
+
+CameraIntrinsics Renderer::intrinsics(int cam_id, int width, int height) const {
+  if (cam_id < 0 || cam_id >= m_->ncam)
+    throw std::out_of_range("Renderer::intrinsics: camera id " + std::to_string(cam_id) + " not in model");
+  return vision::cameraIntrinsics(m_, cam_id, width, height);
+}
+
+void Renderer::checkSize(int width, int height, const char* what) const {
+  if (width <= 0 || height <= 0 || width > max_w_ || height > max_h_)
+    throw std::invalid_argument(std::string("Renderer::") + what + ": size " + std::to_string(width) + "x" +
+                                std::to_string(height) + " outside 1.." + std::to_string(max_w_) + "x" +
+                                std::to_string(max_h_));
+}
+
+void Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth) {
+  gl_->makeCurrent();
+  // The skybox is a textured box at ~0.7 far that writes depth: off for RGB-D so that the background reads
+  // exactly far (and one full-screen pass less); on for the external views.
+  scn_.flags[mjRND_SKYBOX] = with_depth ? 0 : 1;
+  // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
+  mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
+  const mjrRect vp{0, 0, width, height};
+  mjr_render(vp, &scn_, &con_);
+  mjr_readPixels(rgb_bottom_up_.data(), with_depth ? depth_raw_.data() : nullptr, vp, &con_);
+}
+
+void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
+  const size_t row = 3 * static_cast<size_t>(width);
+  for (int r = 0; r < height; ++r)
+    std::memcpy(dst + row * r, rgb_bottom_up_.data() + row * (height - 1 - r), row);
+}
+
+void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out) {
+  checkSize(width, height, "renderCamera");
+  if (cam_id < 0 || cam_id >= m_->ncam)
+    throw std::out_of_range("Renderer::renderCamera: camera id " + std::to_string(cam_id) + " not in model");
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FIXED;
+  cam.fixedcamid = cam_id;
+  renderScene(d, cam, width, height, true);
+
+  const size_t n = static_cast<size_t>(width) * height;
+  if (out.width != width || out.height != height || out.rgb.size() != 3 * n || out.depth_m.size() != n) {
+    out.width = width;
+    out.height = height;
+    out.rgb.resize(3 * n);
+    out.depth_m.resize(n);
+  }
+  copyRgbTopDown(width, height, out.rgb.data());
+
+  // Perspective depth buffer d in [0, 1] -> eye-space z: z = near / (1 - d (1 - near/far)); d = 1 -> far.
+  const double near = m_->vis.map.znear * m_->stat.extent;
+  const double far = m_->vis.map.zfar * m_->stat.extent;
+  const float nearf = static_cast<float>(near), farf = static_cast<float>(far);
+  const float k = static_cast<float>(1.0 - near / far);
+  for (int r = 0; r < height; ++r) {
+    const float* src = depth_raw_.data() + static_cast<size_t>(height - 1 - r) * width;
+    float* dst = out.depth_m.data() + static_cast<size_t>(r) * width;
+    // Cleared pixels (d = 1) are set to far exactly, without the float round-off of the formula.
+    for (int c = 0; c < width; ++c) dst[c] = src[c] >= 1.0f ? farf : nearf / (1.0f - src[c] * k);
+  }
+}
+
+void Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,
+                          std::vector<uint8_t>& rgb_top_down) {
+  checkSize(width, height, "renderView");
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = v.lookat[i];
+  cam.distance = v.distance;
+  cam.azimuth = v.azimuth_deg;
+  cam.elevation = v.elevation_deg;
+  renderScene(d, cam, width, height, false);
+  rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
+  copyRgbTopDown(width, height, rgb_top_down.data());
+}
+
+void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, int h) {
+  if (w <= 0 || h <= 0 || rgb.size() != 3 * static_cast<size_t>(w) * h)
+    throw std::runtime_error("writePng(" + path + "): buffer size does not match " + std::to_string(w) + "x" +
+                             std::to_string(h) + "x3");
+  const cv::Mat view(h, w, CV_8UC3, const_cast<uint8_t*>(rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);  // OpenCV writes BGR
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, bgr);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("writePng(" + path + "): " + e.what());
+  }
+  if (!ok) throw std::runtime_error("writePng: cannot write " + path);
+}
+
+void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m, int w, int h, double far_m) {
+  if (w <= 0 || h <= 0 || depth_m.size() != static_cast<size_t>(w) * h)
+    throw std::runtime_error("writeDepthPng16(" + path + "): buffer size does not match " + std::to_string(w) +
+                             "x" + std::to_string(h));
+  // 0.1 mm below far: the far value itself went through float arithmetic.
+  const double limit = std::min(far_m - 1e-4, 65.5355);
+  cv::Mat mm(h, w, CV_16UC1);
+  for (int r = 0; r < h; ++r) {
+    uint16_t* dst = mm.ptr<uint16_t>(r);
+    const float* src = depth_m.data() + static_cast<size_t>(r) * w;
+    for (int c = 0; c < w; ++c) {
+      const double z = src[c];
+      dst[c] = (std::isfinite(z) && z > 0.0 && z < limit) ? static_cast<uint16_t>(std::lround(z * 1000.0)) : 0;
+    }
+  }
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, mm);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("writeDepthPng16(" + path + "): " + e.what());
+  }
+  if (!ok) throw std::runtime_error("writeDepthPng16: cannot write " + path);
+}
+
+}  // namespace sag::sim

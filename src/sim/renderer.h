@@ -1,0 +1,107 @@
+// Headless offscreen MuJoCo rendering on the CPU (Mesa llvmpipe/softpipe): RGB + metric depth from a model
+// camera, and an RGB "free" view for videos.
+//
+// OpenGL context selection: EGL surfaceless first (no X server, no pbuffer), OSMesa as fallback.
+// Environment variable SAG_GL forces one backend:
+//   SAG_GL=egl     only try EGL (surfaceless Mesa platform, desktop GL API);
+//   SAG_GL=osmesa  only try OSMesa;
+//   unset/empty    EGL, then OSMesa.
+// MuJoCo 2.2 binds the GL entry points once per process, so the first backend that works is kept for every
+// later Renderer of the process (SAG_GL asking for the other one then throws).
+// The context is made current on the constructing thread; renderCamera()/renderView() re-make it current
+// if another Renderer's context took over. Use each Renderer from the thread that created it.
+// libEGL / libOSMesa are dlopen()ed at run time (see renderer.cpp for why); they must not be linked into
+// the program with --no-as-needed, or the OSMesa fallback cannot work.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vision/camera_model.h"
+
+namespace sag::sim {
+
+// Pinhole intrinsics (OpenCV convention, square pixels): the camera model of vision/.
+using CameraIntrinsics = vision::CameraIntrinsics;
+
+// One RGB-D image. Rows are stored top-down (row 0 is the top of the image).
+struct RgbdFrame {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;    // 3 bytes/pixel, R G B
+  std::vector<float> depth_m;  // z-depth along the optical axis [m]; background / far plane reads far_m
+};
+
+// External orbit view (mjCAMERA_FREE); uses the model's <visual><global fovy>.
+struct FreeView {
+  double lookat[3] = {0, 0, 0};  // [m] world
+  double distance = 3.0;         // [m]
+  double azimuth_deg = 90.0;
+  double elevation_deg = -20.0;
+};
+
+class Renderer {
+ public:
+  // m must outlive the Renderer. max_width x max_height must fit the model's offscreen buffer
+  // (<visual><global offwidth/offheight>). multisamples: MSAA samples of the offscreen buffer; -1 keeps the model's <visual><quality offsamples>
+  // (MuJoCo's default is 4). 0 is ~3x faster on llvmpipe and gives depth and colour from the same sample at
+  // silhouettes (with MSAA, edge colours are blends but depth is one sample's).
+  // Throws std::runtime_error if no GL context can be created or the size does not fit.
+  Renderer(const mjModel* m, int max_width, int max_height, int multisamples = -1);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const char* backend() const;  // "egl" or "osmesa"
+  int maxWidth() const { return max_w_; }
+  int maxHeight() const { return max_h_; }
+
+  // Intrinsics of model camera cam_id rendered at width x height.
+  CameraIntrinsics intrinsics(int cam_id, int width, int height) const;
+
+  // Render model camera cam_id (pose from d->cam_xpos/cam_xmat, so call mj_forward/mj_kinematics first).
+  // No skybox, shadows or reflections: the skybox is a box at ~0.7 far that would write depth, so with it
+  // off the background is black and reads far_m exactly. Sites (markers) are hidden; geom groups 0-2 shown.
+  // d is only read, but MuJoCo's mjv_updateScene takes mjData* (it may use d's scratch stack): do not step
+  // d concurrently. out's buffers are reallocated only when the size changes.
+  void renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out);
+
+  // Render an external view (with the skybox); rgb_top_down is resized to width*height*3 (no reallocation
+  // at a fixed size).
+  void renderView(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down);
+
+  // Make this renderer's GL context current on the calling thread (done automatically by the render calls).
+  void makeCurrent();
+
+ private:
+  void checkSize(int width, int height, const char* what) const;
+  void renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth);
+  void copyRgbTopDown(int width, int height, uint8_t* dst) const;
+
+  struct Gl;  // EGL / OSMesa handles, hidden so that GL headers stay out of the rest of the project
+  std::unique_ptr<Gl> gl_;
+  const mjModel* m_;
+  int max_w_, max_h_;
+  mjvScene scn_;
+  mjrContext con_;
+  mjvOption opt_;
+  mjvPerturb pert_;
+  bool scene_made_ = false, context_made_ = false;
+  std::vector<uint8_t> rgb_bottom_up_;  // readback scratch, max size, allocated once
+  std::vector<float> depth_raw_;        // non-linear depth buffer in [0, 1], bottom-up
+};
+
+// Write an RGB (top-down) image as PNG. Throws std::runtime_error naming the path on failure.
+void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, int h);
+
+// Write metric depth as a 16-bit PNG in millimetres (rows top-down). 0 marks invalid pixels: non-finite,
+// <= 0, beyond the 16-bit range (65.535 m), or at/behind far_m. Pass CameraIntrinsics::far_m so that the
+// background (which reads far) is written as 0; the default keeps every depth that fits.
+void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m, int w, int h,
+                     double far_m = std::numeric_limits<double>::infinity());
+
+}  // namespace sag::sim

@@ -1,0 +1,42 @@
+// H.264 mp4 writer that pipes raw RGB frames into an ffmpeg process (no libav* link dependency).
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace sag::sim {
+
+class VideoWriter {
+ public:
+  VideoWriter() = default;
+  ~VideoWriter();  // closes (waits for ffmpeg) if still open
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  // Start `ffmpeg ... -i - -c:v libx264 -pix_fmt yuv420p path`; ffmpeg's messages go to path + ".log".
+  // width and height must be even (yuv420p). Returns false with *error set (if given) when ffmpeg is not on
+  // PATH or cannot be started; the caller can go on without video.
+  bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr);
+
+  // Append one frame: width*height*3 bytes, RGB, rows top-down. Wrong sizes and writes after ffmpeg died are
+  // dropped and make close() report failure.
+  void write(const std::vector<uint8_t>& rgb);
+
+  // Finish the file; true if every frame was accepted and ffmpeg exited with status 0.
+  bool close();
+
+  bool isOpen() const { return pipe_ != nullptr; }
+  long framesWritten() const { return frames_; }
+  const std::string& logPath() const { return log_path_; }
+
+ private:
+  FILE* pipe_ = nullptr;
+  int width_ = 0, height_ = 0;
+  long frames_ = 0;
+  bool failed_ = false;
+  std::string log_path_;
+};
+
+}  // namespace sag::sim

@@ -1,0 +1,95 @@
+// Scenario tests of the locomotion issue: the real pipeline (MuJoCo world, RobotModel, trunk controller with
+// the QP, leg controller, trot) end to end. Camera rendering is off: it plays no part in these outcomes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/runner.h"
+#include "app/scenario.h"
+#include "app/scenario_controller.h"
+#include "app/setup.h"
+
+using namespace sag;
+
+namespace {
+
+nlohmann::json run(const std::string& name, std::vector<std::string> sets = {}) {
+  sets.push_back("camera.enabled=false");
+  const auto s = app::loadScenario(name, sets);
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_scenario_" + name)).string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_TRUE(r.summary["completed"].get<bool>()) << r.summary.dump(2);
+  EXPECT_FALSE(r.summary["fell"].get<bool>());
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_EQ(r.summary["metrics"]["supervisor"].get<std::string>(), "none");
+  EXPECT_TRUE(r.success) << r.summary.dump(2);
+  return r.summary;
+}
+
+}  // namespace
+
+TEST(ScenarioLocomotion, TrunkControllerStands10sWithin1cmAnd1deg) {
+  const auto j = run("stand", {"scenario.duration_s=10"});
+  EXPECT_LT(j["metrics"]["base_height_max_error_m"].get<double>(), 0.01);
+  EXPECT_LT(j["metrics"]["max_tilt_deg"].get<double>(), 1.0);
+}
+
+TEST(ScenarioLocomotion, TrotsInPlace30sWithTheArmOnBoard) {
+  const auto j = run("trot-in-place");
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), 30.0, 1e-6);
+  EXPECT_LT(j["metrics"]["drift_m"].get<double>(), 0.3);
+  EXPECT_LT(j["metrics"]["max_tilt_deg"].get<double>(), 5.0);
+}
+
+TEST(ScenarioLocomotion, WalksAt0p3mpsWithin15Percent) {
+  const auto j = run("walk");
+  EXPECT_NEAR(j["metrics"]["mean_forward_speed"].get<double>(), 0.3, 0.15 * 0.3);
+}
+
+TEST(ScenarioLocomotion, TurnsInPlace180degWithin15deg) {
+  const auto j = run("turn");
+  EXPECT_NEAR(j["metrics"]["heading_change_deg"].get<double>(), 180.0, 15.0);
+}
+
+TEST(ScenarioLocomotion, RecoversFromA200NSidePushWhileTrotting) {
+  const auto j = run("push");
+  EXPECT_TRUE(j["metrics"]["recovered"].get<bool>());
+}
+
+TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
+  // Stand -> trot -> walk -> trot -> stand. The largest tick-to-tick leg torque change within 0.3 s of the
+  // gait starting and stopping must not exceed the largest one of the steady gait in between (touchdown
+  // load ramps set that scale).
+  const auto s = app::loadScenario("trot-start-stop", {"camera.enabled=false"});
+  sim::World world(s.scene_path);
+  app::setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  app::ScenarioController controller(s, model);
+  ActuatorVector prev = ActuatorVector::Zero();
+  double t_stop = -1, step_transition = 0, step_steady = 0;
+  bool was_trotting = false;
+  std::vector<std::pair<double, double>> steps;  // (t, step)
+  for (int k = 0; k < static_cast<int>(s.duration_s / world.timestep()); ++k) {
+    const RobotState st = world.measure().state;
+    model.update(st);
+    world.setCommand(controller.tick(model, st, world.timestep()));
+    if (k > 0) steps.emplace_back(st.time_s, (world.appliedCommand() - prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
+    prev = world.appliedCommand();
+    const bool trotting = controller.locomotion()->gait().trotting;
+    if (was_trotting && !trotting) t_stop = st.time_s;
+    was_trotting = trotting;
+    world.step();
+  }
+  ASSERT_GT(t_stop, s.gait_stop_s);  // the gait did stop, at a four-feet window after the request
+  for (const auto& [t, step] : steps) {
+    const bool near = std::fabs(t - s.gait_start_s) < 0.3 || std::fabs(t - t_stop) < 0.3;
+    (near ? step_transition : step_steady) = std::max(near ? step_transition : step_steady, step);
+  }
+  EXPECT_LE(step_transition, step_steady);
+  // And that scale is a ramp, not a jump: well under 15% of the smallest leg torque limit (173 N m) per ms.
+  EXPECT_LT(step_steady, 0.15 * 173.0);
+  EXPECT_EQ(world.warnings().total, 0);
+}
