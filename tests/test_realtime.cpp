@@ -6,6 +6,9 @@
 #include <new>
 
 #include "app/scenario.h"
+#include "app/scenario_controller.h"
+#include "app/setup.h"
+#include "sim/world.h"
 #include "locomotion/posture_controller.h"
 #include "model/robot_model.h"
 
@@ -44,4 +47,26 @@ TEST(RealTime, RobotModelUpdateAndStandControllerDoNotAllocate) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(tau.allFinite());
+}
+
+TEST(RealTime, FullLocomotionTickDoesNotAllocate) {
+  // Model update + base planner + gait + footholds + trunk QP + legs, while trotting.
+  const auto s = app::loadScenario("trot-in-place", {"camera.enabled=false"});
+  sim::World world(s.scene_path);
+  app::setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  app::ScenarioController controller(s, model);
+  long allocations = 0;
+  for (int k = 0; k < 3000; ++k) {  // 3 s: stance, swings, touchdowns, QP warm and cold starts
+    const RobotState st = world.measure().state;
+    const long before = g_allocations.load();
+    model.update(st);
+    const ActuatorVector tau = controller.tick(model, st, world.timestep());
+    if (k > 0) allocations += g_allocations.load() - before;  // the first tick may size the event list
+    world.setCommand(tau);
+    world.step();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(controller.locomotion()->gait().trotting);
+  EXPECT_FALSE(controller.locomotion()->supervisor().tripped());
 }

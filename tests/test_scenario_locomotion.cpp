@@ -93,3 +93,33 @@ TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
   EXPECT_LT(step_steady, 0.15 * 173.0);
   EXPECT_EQ(world.warnings().total, 0);
 }
+
+TEST(ScenarioLocomotion, AnImpossibleCommandIsClampedAndRecorded) {
+  // 5 m/s forward is beyond max_vx (0.6 m/s): the planner clamps it, the run records it, the robot walks.
+  const auto s = app::loadScenario("walk", {"camera.enabled=false", "scenario.duration_s=6", "command.vx=5.0",
+                                            "success.checks=[tilt]"});
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_fast").string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_GT(r.summary["metrics"]["command_clamped_ticks"].get<int>(), 1000);
+  EXPECT_NEAR(r.summary["metrics"]["mean_forward_speed"].get<double>(), 0.6, 0.15 * 0.6);
+  EXPECT_FALSE(r.summary["fell"].get<bool>());
+}
+
+TEST(ScenarioLocomotion, AFallTripsTheSupervisorIntoDampingAndIsRecorded) {
+  // 3000 N for 0.3 s (900 N s, 6.4 m/s on 140 kg) knocks the robot over.
+  const auto s = app::loadScenario(
+      "trot-in-place", {"camera.enabled=false", "scenario.duration_s=6",
+                        "pushes=[{body: trunk, force: [0, 3000, 0], start_s: 2.0, duration_s: 0.3}]"});
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_fall").string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.summary["fell"].get<bool>());
+  EXPECT_EQ(r.summary["metrics"]["supervisor"].get<std::string>(), "trunk roll/pitch beyond the fall bound");
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+}

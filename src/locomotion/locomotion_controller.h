@@ -53,6 +53,7 @@ class LocomotionController {
   const Supervisor& supervisor() const { return supervisor_; }
   const BasePlanner& planner() const { return planner_; }
   const LocomotionTelemetry& telemetry() const { return tel_; }
+  const TrunkController& trunk() const { return trunk_; }
   const LocomotionParams& params() const { return p_; }
 
  private:

@@ -54,6 +54,14 @@ class TrunkController {
   const GroundForces& update(const RobotModel& model, const BaseReference& ref, const GaitState& gait);
   const TrunkParams& params() const { return p_; }
   const QpSolver& solver() const { return qp_; }
+  // The QP of the last update (0.5 x'Hx + g'x, lb <= Cx <= ub), for benchmarks and tests.
+  int lastVars() const { return 3 * out_.stance_count; }
+  int lastRows() const { return 5 * out_.stance_count; }
+  auto lastH() const { return H_.topLeftCorner(lastVars(), lastVars()); }
+  auto lastG() const { return g_.head(lastVars()); }
+  auto lastC() const { return C_.topLeftCorner(lastRows(), lastVars()); }
+  auto lastLb() const { return lb_.head(lastRows()); }
+  auto lastUb() const { return ub_.head(lastRows()); }
 
  private:
   TrunkParams p_;
