@@ -55,6 +55,28 @@ locomotion:
     max_tilt_deg: 40.0            # roll or pitch beyond this: fall, damping mode
     min_height_m: 0.25            # trunk origin above the ground [m]
 
+arm:                              # the arm controller (paper, Sec. II-D), horizontal-frame (HF) references
+  mode: hold                      # hold: joint PD + gravity compensation (posture.arm_* gains)
+                                  # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
+  wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
+  shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
+  shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
+  nullspace_kp: 5.0               # elbow self-motion posture term [N m/rad]
+  nullspace_kd: 1.0               # [N m s/rad]
+  wrist_kpj: [100.0, 100.0, 100.0]  # K_pj^wr [N m/rad] (paper: 100)
+  wrist_kdj: [5.0, 5.0, 5.0]        # K_dj^wr [N m s/rad] (paper: 5)
+  wrist_kpc: [300.0, 300.0, 300.0]  # K_pc^wr, end-effector [N/m]
+  wrist_kdc: [10.0, 10.0, 10.0]     # K_dc^wr [N s/m]
+  wrist_k_roll: 5.0               # camera roll about the tool axis [N m/rad]
+  wrist_d_roll: 0.3               # [N m s/rad]
+  velocity_task_gain: 5.0         # baseline: task-space gain [1/s]
+  gripper: open                   # open | close
+  grip_force_n: 100.0             # closing force [N] (2F-85: 20-235 N)
+  task: hold                      # hold: home wrist/end-effector; circle: the end-effector circles the wrist
+  circle_radius_m: 0.05           # [m]
+  circle_period_s: 4.0            # [s]
+  wrist_offset_hf: [0.0, 0.0, 0.0]  # added to the home wrist position [m]
+
 command:                          # base commands, horizontal frame, rate-limited
   start_s: 1.5                    # velocity commands apply from here [s]
   vx: 0.0                         # forward [m/s]
@@ -83,10 +105,12 @@ log:
   rate_hz: 100.0                  # rows of log.csv per simulated second
 
 success:                          # criteria checked at the end of the run
-  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered
+  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist
   max_drift_m: 0.3                # drift: horizontal distance from the start [m]
   speed_tolerance_rel: 0.15       # speed: |mean forward speed / command.vx - 1|
   heading_tolerance_deg: 15.0     # heading: |heading change - command.yaw_delta_deg|
+  stiffness_tolerance_rel: 0.15   # stiffness: |measured / arm.shelbow_kp - 1| on every pushed axis
+  max_wrist_error_mm: 20.0        # wrist: largest wrist-point error from its reference, HF [mm]
   max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
   max_tilt_deg: 5.0               # trunk tilt [deg]
   settle_s: 0.5                   # time allowed to settle after the start [s]

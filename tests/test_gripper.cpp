@@ -3,6 +3,7 @@
 
 #include "app/scenario.h"
 #include "app/setup.h"
+#include "arm/gripper.h"
 #include "locomotion/posture_controller.h"
 #include "model/robot_model.h"
 #include "sim/world.h"
@@ -13,14 +14,15 @@ namespace {
 
 // Stands the robot with the arm at home, puts the bottle upright between the open pads, applies the
 // gripper force and returns the bottle's drop relative to the TCP after `seconds`.
-double bottleSlipAfter(double gripper_force_n, double seconds) {
+double bottleSlipAfter(double gripper_force_n, double seconds, arm::Gripper* gripper = nullptr,
+                       bool with_bottle = true) {
   auto s = app::loadScenario("stand", {});
   sim::World world(s.scene_path);
   app::setUpWorld(s, world);
   RobotModel model(robotModelPath());
   model.update(world.measure().state);
   const Eigen::Vector3d tcp = model.eePosition();
-  world.setFreeBodyPosition("bottle", tcp);
+  world.setFreeBodyPosition("bottle", with_bottle ? tcp : Eigen::Vector3d(3.0, 3.0, 0.2));
   world.forward();
   locomotion::PostureParams p = s.posture;
   p.gripper_force_n = gripper_force_n;
@@ -30,7 +32,12 @@ double bottleSlipAfter(double gripper_force_n, double seconds) {
   for (int k = 0; k < n; ++k) {
     const RobotState st = world.measure().state;
     model.update(st);
-    world.setCommand(controller.compute(model, st));
+    ActuatorVector tau = controller.compute(model, st);
+    if (gripper) {
+      tau[kGripperActuator] = gripper->update(arm::GripperCommand::Close, st);
+      EXPECT_LE(std::fabs(tau[kGripperActuator]), arm::GripperParams{}.max_force_n);
+    }
+    world.setCommand(tau);
     world.step();
   }
   EXPECT_EQ(world.warnings().total, 0);
@@ -49,4 +56,17 @@ TEST(Gripper, Closing100NHoldsA0p4kgBottle) {
 TEST(Gripper, AnOpenGripperDropsTheBottle) {
   // Free fall for 0.3 s is 0.44 m; the bottle lands on the floor ~0.9 m below the TCP.
   EXPECT_GT(bottleSlipAfter(+20.0, 0.5), 0.3);
+}
+
+TEST(Gripper, DetectsTheGraspFromBothPadContacts) {
+  arm::Gripper g(arm::GripperParams{});
+  EXPECT_LT(std::fabs(bottleSlipAfter(0.0, 1.0, &g)), 0.01);
+  EXPECT_EQ(g.state(), arm::GripperState::Holding);
+}
+
+TEST(Gripper, ClosingOnNothingIsReportedEmpty) {
+  arm::Gripper g(arm::GripperParams{});
+  bottleSlipAfter(0.0, 1.0, &g, /*with_bottle=*/false);
+  EXPECT_EQ(g.state(), arm::GripperState::ClosedEmpty);
+  EXPECT_FALSE(g.holding());
 }

@@ -12,20 +12,7 @@
 #include "locomotion/posture_controller.h"
 #include "model/robot_model.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.h"
 
 using namespace sag;
 
@@ -38,14 +25,18 @@ TEST(RealTime, RobotModelUpdateAndStandControllerDoNotAllocate) {
   st.q = s.q_init;
   st.qd.setConstant(0.1);
   model.update(st);  // warm-up outside the count
-  const long before = g_allocations.load();
   ActuatorVector tau = ActuatorVector::Zero();
-  for (int k = 0; k < 100; ++k) {
-    st.q[k % kNumJoints] += 1e-3;
-    model.update(st);
-    tau += controller.compute(model, st);
+  long allocations = 0;
+  {
+    AllocationScope scope;
+    for (int k = 0; k < 100; ++k) {
+      st.q[k % kNumJoints] += 1e-3;
+      model.update(st);
+      tau += controller.compute(model, st);
+    }
+    allocations = scope.count();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(tau.allFinite());
 }
 
@@ -59,14 +50,39 @@ TEST(RealTime, FullLocomotionTickDoesNotAllocate) {
   long allocations = 0;
   for (int k = 0; k < 3000; ++k) {  // 3 s: stance, swings, touchdowns, QP warm and cold starts
     const RobotState st = world.measure().state;
-    const long before = g_allocations.load();
-    model.update(st);
-    const ActuatorVector tau = controller.tick(model, st, world.timestep());
-    if (k > 0) allocations += g_allocations.load() - before;  // the first tick may size the event list
+    ActuatorVector tau;
+    {
+      AllocationScope scope;
+      model.update(st);
+      tau = controller.tick(model, st, world.timestep());
+      if (k > 0) allocations += scope.count();  // the first tick may size the event list
+    }  // the first tick may size the event list
     world.setCommand(tau);
     world.step();
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(controller.locomotion()->gait().trotting);
   EXPECT_FALSE(controller.locomotion()->supervisor().tripped());
+}
+
+TEST(RealTime, ArmImpedanceTickDoesNotAllocate) {
+  const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
+  sim::World world(s.scene_path);
+  app::setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  app::ScenarioController controller(s, model);
+  long allocations = 0;
+  for (int k = 0; k < 1500; ++k) {  // impedance Shelbow + Cartesian wrist while trotting
+    const RobotState st = world.measure().state;
+    ActuatorVector tau;
+    {
+      AllocationScope scope;
+      model.update(st);
+      tau = controller.tick(model, st, world.timestep());
+      if (k > 0) allocations += scope.count();  // the first tick may size the event list
+    }
+    world.setCommand(tau);
+    world.step();
+  }
+  EXPECT_EQ(allocations, 0);
 }

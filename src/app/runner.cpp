@@ -13,6 +13,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "app/metrics.h"
 #include "app/scenario_controller.h"
 #include "app/setup.h"
 #include "common/math.h"
@@ -138,7 +139,9 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   for (const auto& n : kJointNames) log << ",q_" << n;
   for (const auto& n : kActuatorNames) log << ",tau_" << n;
   for (const auto& n : kLegNames) log << ",fz_" << n << "_N";
-  log << ",wrist_x_m,wrist_y_m,wrist_z_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
+  log << ",wrist_hf_x_m,wrist_hf_y_m,wrist_hf_z_m,ee_hf_x_m,ee_hf_y_m,ee_hf_z_m";
+  log << ",wrist_ref_hf_x_m,wrist_ref_hf_y_m,wrist_ref_hf_z_m,ee_ref_hf_x_m,ee_ref_hf_y_m,ee_ref_hf_z_m";
+  log << ",cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
   for (const auto& n : kLegNames) log << ",stance_" << n;
   log << ",qp_status\n";
   std::ofstream events(out / "events.jsonl");
@@ -160,22 +163,10 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   sim::RgbdFrame cam_frame;
   std::vector<uint8_t> view_rgb;
 
-  const double z0 = s.base_position.z();
-  double z_ref = z0, max_height_err = 0, max_tilt = 0, height_sq = 0;
-  long height_n = 0;
-  bool z_ref_set = false, fell = false;
-  // Forward speed over the commanded window (after a 1 s ramp), in the initial heading frame.
-  const double speed_t0 = s.command_start_s + 1.0;
-  Eigen::Vector3d p_speed0 = Eigen::Vector3d::Zero();
-  double t_speed0 = -1, yaw0 = s.base_yaw_rad, yaw_prev = s.base_yaw_rad, yaw_unwrapped = s.base_yaw_rad;
-  double push_end = 0;
-  for (const auto& p : s.pushes) push_end = std::max(push_end, p.start_s + p.duration_s);
-  double tilt_after_push = 0, speed_after_push = 0;
-  double max_torque_step = 0;  // largest tick-to-tick change of a leg torque [N m]
-  ActuatorVector tau_prev = ActuatorVector::Zero();
+  RunMetrics metrics(s);
+  bool fell = false;
   std::string fall_reason;
   long saturated = 0;
-  Eigen::Vector3d p_start = s.base_position;
   Progress progress(s.name, s.duration_s, o.progress);
   const auto wall_start = Clock::now();
 
@@ -191,39 +182,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     const auto c1 = Clock::now();
     t_control.push_back(elapsedUs(c0, c1));
     saturated += world.setCommand(tau);
-    if (tick > 0) {
-      max_torque_step = std::max(max_torque_step,
-                                 (world.appliedCommand() - tau_prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
-    }
-    tau_prev = world.appliedCommand();
+    metrics.onTick(st, model, controller, world.appliedCommand());
     for (const auto& e : controller.events()) event(e.t_s, e.what);
     controller.events().clear();
     const locomotion::LocomotionController* loco = controller.locomotion();
 
-    // Outcome bookkeeping.
     const Eigen::Matrix3d& R = model.baseRotation();
-    const double tilt = tiltOf(R) * 180.0 / M_PI;
-    if (t >= s.settle_s) {
-      if (!z_ref_set) {
-        z_ref = st.base_pos.z();
-        z_ref_set = true;
-      }
-      max_height_err = std::max(max_height_err, std::fabs(st.base_pos.z() - z_ref));
-      max_tilt = std::max(max_tilt, tilt);
-      const double z_cmd = loco ? loco->telemetry().ref.pos.z() : z_ref;
-      height_sq += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
-      ++height_n;
-    }
-    yaw_unwrapped += wrapAngle(headingOf(R) - yaw_prev);
-    yaw_prev = headingOf(R);
-    if (t_speed0 < 0 && t >= speed_t0) {
-      t_speed0 = t;
-      p_speed0 = st.base_pos;
-    }
-    if (!s.pushes.empty() && t >= push_end + 2.0) {
-      tilt_after_push = std::max(tilt_after_push, tilt);
-      speed_after_push = std::max(speed_after_push, st.base_linvel_world.head<2>().norm());
-    }
+    const double tilt = metrics.tilt();
     if (st.base_pos.z() < s.fall_min_height_m || tilt > s.fall_max_tilt_deg || !st.base_pos.allFinite()) {
       fell = true;
       fall_reason = st.base_pos.z() < s.fall_min_height_m ? "trunk below fall.min_base_height_m"
@@ -239,11 +204,15 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       for (int j = 0; j < kNumJoints; ++j) log << ',' << st.q[j];
       for (int a = 0; a < kNumActuators; ++a) log << ',' << world.appliedCommand()[a];
       for (int l = 0; l < kNumLegs; ++l) log << ',' << meas.foot_force[l].z();
-      const Eigen::Vector3d pw = model.wristPosition();
-      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z();
+      const Eigen::Vector3d pw = model.toHorizontal(model.wristPosition());
+      const Eigen::Vector3d pe = model.toHorizontal(model.eePosition());
+      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z() << ',' << pe.x() << ',' << pe.y() << ',' << pe.z();
+      const arm::ArmReference& aref = controller.armReference();
+      log << ',' << aref.wrist_pos_hf.x() << ',' << aref.wrist_pos_hf.y() << ',' << aref.wrist_pos_hf.z() << ','
+          << aref.ee_pos_hf.x() << ',' << aref.ee_pos_hf.y() << ',' << aref.ee_pos_hf.z();
       const auto& cmd = controller.command();
       log << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
-          << (loco ? loco->telemetry().ref.pos.z() : z_ref);
+          << (loco ? loco->telemetry().ref.pos.z() : st.base_pos.z());
       for (int l = 0; l < kNumLegs; ++l) log << ',' << (loco ? int(loco->gait().isStance(l)) : 1);
       log << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none") << '\n';
     }
@@ -278,42 +247,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   const bool damping = loco && loco->supervisor().tripped();
   if (damping && fall_reason.empty()) fall_reason = std::string(locomotion::toString(loco->supervisor().reason()));
 
-  nlohmann::json metrics;
-  metrics["base_height_max_error_m"] = max_height_err;
-  metrics["base_height_rms_m"] = height_n ? std::sqrt(height_sq / height_n) : 0.0;
-  metrics["max_tilt_deg"] = max_tilt;
-  metrics["drift_m"] = (p_end - p_start).head<2>().norm();
-  metrics["final_base_height_m"] = p_end.z();
-  metrics["torque_saturations"] = saturated;
-  metrics["max_leg_torque_step_nm"] = max_torque_step;
-  metrics["heading_change_deg"] = (yaw_unwrapped - yaw0) * 180.0 / M_PI;
-  double mean_speed = 0;
-  if (t_speed0 >= 0 && world.time() > t_speed0 + 0.5) {
-    const Eigen::Vector3d d = rotZ(yaw0).transpose() * (p_end - p_speed0);
-    mean_speed = d.x() / (world.time() - t_speed0);
-  }
-  metrics["mean_forward_speed"] = mean_speed;
-  const bool recovered = !fell && !damping && !s.pushes.empty() && world.time() >= push_end + 2.5 &&
-                         tilt_after_push < 5.0 && speed_after_push < 0.3;
-  if (!s.pushes.empty()) metrics["recovered"] = recovered;
+  nlohmann::json m, checks = nlohmann::json::object();
+  metrics.finish(p_end, world.time(), fell, m, checks);
+  m["torque_saturations"] = saturated;
   if (loco) {
-    metrics["command_clamped_ticks"] = loco->supervisor().clampedCommands();
-    metrics["supervisor"] = std::string(locomotion::toString(loco->supervisor().reason()));
-  }
-
-  nlohmann::json checks = nlohmann::json::object();
-  for (const auto& c : s.checks) {
-    bool ok = false;
-    if (c == "height") ok = max_height_err <= s.max_base_height_error_m;
-    if (c == "tilt") ok = max_tilt <= s.max_tilt_deg;
-    if (c == "drift") ok = metrics["drift_m"].get<double>() <= s.max_drift_m;
-    if (c == "speed") ok = s.command.vx != 0 && std::fabs(mean_speed / s.command.vx - 1.0) <= s.speed_tolerance_rel;
-    if (c == "heading") {
-      ok = std::fabs(metrics["heading_change_deg"].get<double>() - s.yaw_delta_rad * 180.0 / M_PI) <=
-           s.heading_tolerance_deg;
-    }
-    if (c == "recovered") ok = recovered;
-    checks[c] = ok;
+    m["command_clamped_ticks"] = loco->supervisor().clampedCommands();
+    m["supervisor"] = std::string(locomotion::toString(loco->supervisor().reason()));
   }
   bool all_checks = true;
   for (const auto& [k, v] : checks.items()) all_checks &= v.get<bool>();
@@ -334,11 +273,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["fall_reason"] = fall_reason;
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
-  j["metrics"] = metrics;
+  j["metrics"] = m;
   j["checks"] = checks;
   j["criteria"] = {{"max_base_height_error_m", s.max_base_height_error_m}, {"max_tilt_deg", s.max_tilt_deg},
                    {"max_drift_m", s.max_drift_m}, {"speed_tolerance_rel", s.speed_tolerance_rel},
-                   {"heading_tolerance_deg", s.heading_tolerance_deg}, {"no_mujoco_warnings", true},
+                   {"heading_tolerance_deg", s.heading_tolerance_deg},
+                   {"stiffness_tolerance_rel", s.stiffness_tolerance_rel},
+                   {"max_wrist_error_mm", s.max_wrist_error_mm}, {"no_mujoco_warnings", true},
                    {"no_fall", true}};
   j["timing"] = {{"control_tick_us", stats(t_control, "us")},
                  {"physics_step_us", stats(t_physics, "us")},

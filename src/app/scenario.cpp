@@ -79,10 +79,6 @@ void loadLocomotion(const Config& c, Scenario& s) {
   p.foothold.max_step_m = c.getPositive("locomotion.foothold.max_step_m");
   p.supervisor.max_tilt_rad = c.getPositive("locomotion.supervisor.max_tilt_deg") * M_PI / 180.0;
   p.supervisor.min_height_m = c.getNonNegative("locomotion.supervisor.min_height_m");
-  p.arm_q_des = s.posture.q_des;
-  p.arm_kp = s.posture.kp;
-  p.arm_kd = s.posture.kd;
-  p.gripper_force_n = s.posture.gripper_force_n;
 
   s.command_start_s = c.getNonNegative("command.start_s");
   s.command.vx = c.getDouble("command.vx");
@@ -92,6 +88,46 @@ void loadLocomotion(const Config& c, Scenario& s) {
   s.command.height = c.getPositive("command.height_m");
   s.command.pitch = c.getDouble("command.pitch_deg") * M_PI / 180.0;
   p.initial_height_m = s.command.height;
+}
+
+std::string oneOf(const Config& c, const std::string& key, const std::vector<std::string>& options) {
+  const std::string v = c.getString(key);
+  std::string list;
+  for (const auto& o : options) {
+    if (v == o) return v;
+    list += (list.empty() ? "" : ", ") + o;
+  }
+  throw InputError(c.origin(key) + ": key '" + key + "': expected one of: " + list + ", got '" + v + "'");
+}
+
+void loadArm(const Config& c, Scenario& s) {
+  arm::ArmParams& p = s.arm;
+  const std::string mode = oneOf(c, "arm.mode", {"hold", "impedance", "velocity"});
+  p.mode = mode == "hold" ? arm::ArmMode::Hold : mode == "impedance" ? arm::ArmMode::Impedance : arm::ArmMode::Velocity;
+  s.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
+                                                                               : arm::WristMode::Cartesian;
+  p.shelbow.kp = vec3(c, "arm.shelbow_kp");
+  p.shelbow.kd = vec3(c, "arm.shelbow_kd");
+  p.shelbow.null_kp = c.getNonNegative("arm.nullspace_kp");
+  p.shelbow.null_kd = c.getNonNegative("arm.nullspace_kd");
+  p.shelbow.q_null = s.q_init.segment<kNumShelbowJoints>(kArmJoint);
+  p.wrist_joint.kpj = vec3(c, "arm.wrist_kpj");
+  p.wrist_joint.kdj = vec3(c, "arm.wrist_kdj");
+  p.wrist_cartesian.kpc = vec3(c, "arm.wrist_kpc");
+  p.wrist_cartesian.kdc = vec3(c, "arm.wrist_kdc");
+  p.wrist_cartesian.k_roll = c.getNonNegative("arm.wrist_k_roll");
+  p.wrist_cartesian.d_roll = c.getNonNegative("arm.wrist_d_roll");
+  p.velocity.k_pos = p.velocity.k_rot = c.getPositive("arm.velocity_task_gain");
+  p.gripper.open_force_n = s.posture.gripper_force_n;
+  p.gripper.grip_force_n = c.getPositive("arm.grip_force_n");
+  s.gripper_close = oneOf(c, "arm.gripper", {"open", "close"}) == "close";
+  p.hold_q = s.posture.q_des;
+  p.hold_kp = s.posture.kp;
+  p.hold_kd = s.posture.kd;
+  s.arm_task = oneOf(c, "arm.task", {"hold", "circle"});
+  s.circle_radius_m = c.getPositive("arm.circle_radius_m");
+  s.circle_period_s = c.getPositive("arm.circle_period_s");
+  s.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf");
 }
 
 std::vector<sim::Push> parsePushes(const Config& c) {
@@ -105,11 +141,13 @@ std::vector<sim::Push> parsePushes(const Config& c) {
     const YAML::Node& p = node[i];
     const std::string where = c.origin(key) + ": key 'pushes[" + std::to_string(i) + "]'";
     try {
-      if (!p.IsMap() || !p["body"] || !p["force"] || !p["start_s"] || !p["duration_s"] || p.size() != 4) {
-        throw InputError(where + ": expected exactly {body, force: [fx, fy, fz], start_s, duration_s}");
+      const bool has_body = p.IsMap() && p["body"], has_site = p.IsMap() && p["site"];
+      if (!p.IsMap() || has_body == has_site || !p["force"] || !p["start_s"] || !p["duration_s"] || p.size() != 4) {
+        throw InputError(where + ": expected exactly {body or site, force: [fx, fy, fz], start_s, duration_s}");
       }
       sim::Push push;
-      push.body = p["body"].as<std::string>();
+      if (has_body) push.body = p["body"].as<std::string>();
+      if (has_site) push.site = p["site"].as<std::string>();
       const auto f = p["force"].as<std::vector<double>>();
       if (f.size() != 3) throw InputError(where + ": force: expected 3 numbers [N], world frame");
       push.force = Eigen::Vector3d(f[0], f[1], f[2]);
@@ -174,6 +212,7 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
 
   loadLocomotion(c, s);
+  loadArm(c, s);
 
   s.camera_enabled = c.getBool("camera.enabled");
   s.camera_width = positiveInt(c, "camera.width", 1280);
@@ -189,19 +228,22 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.log_rate_hz = c.getPositive("log.rate_hz");
   s.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
-  static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered"};
+  static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
+                                                   "stiffness", "wrist"};
   if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
   for (const auto& item : checks) {
     const std::string name = item.IsScalar() ? item.Scalar() : "";
     if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
-                       "', expected any of: height, tilt, drift, speed, heading, recovered");
+                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist");
     }
     s.checks.push_back(name);
   }
   s.max_drift_m = c.getPositive("success.max_drift_m");
   s.speed_tolerance_rel = c.getPositive("success.speed_tolerance_rel");
   s.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
+  s.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
+  s.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
   s.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
   s.max_tilt_deg = c.getPositive("success.max_tilt_deg");
   s.settle_s = c.getNonNegative("success.settle_s");

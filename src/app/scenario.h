@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "arm/arm_controller.h"
 #include "common/config.h"
 #include "locomotion/locomotion_controller.h"
 #include "locomotion/posture_controller.h"
@@ -33,6 +34,14 @@ struct Scenario {
   locomotion::LocomotionParams locomotion;  // nominal_feet_hf is filled from the model at run time
   double gait_start_s = -1, gait_stop_s = -1;
 
+  // Arm controller and its task.
+  arm::ArmParams arm;
+  arm::WristMode wrist_mode = arm::WristMode::Joint;
+  bool gripper_close = false;
+  std::string arm_task = "hold";  // hold | circle
+  double circle_radius_m = 0.05, circle_period_s = 4.0;
+  Eigen::Vector3d wrist_offset_hf = Eigen::Vector3d::Zero();
+
   // Base command script.
   double command_start_s = 1.5;
   locomotion::BaseCommand command;
@@ -51,6 +60,7 @@ struct Scenario {
   std::vector<std::string> checks;
   double max_base_height_error_m = 0.02, max_tilt_deg = 5, settle_s = 0.5;
   double max_drift_m = 0.3, speed_tolerance_rel = 0.15, heading_tolerance_deg = 15;
+  double stiffness_tolerance_rel = 0.15, max_wrist_error_mm = 20;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;
   std::vector<sim::Push> pushes;
 };

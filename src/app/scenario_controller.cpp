@@ -16,6 +16,30 @@ ScenarioController::ScenarioController(const Scenario& s, RobotModel& model) : s
   p.nominal_feet_hf = locomotion::nominalFeet(model, s.q_init);
   loco_ = std::make_unique<locomotion::LocomotionController>(p);
   cmd_.height = s.command.height;
+  arm_ = std::make_unique<arm::ArmController>(s.arm);
+  home_ = arm::homeReference(model, s.q_init);
+  home_.wrist_pos_hf += s.wrist_offset_hf;
+  home_.ee_pos_hf += s.wrist_offset_hf;
+  home_.wrist_mode = s.wrist_mode;
+  arm_ref_ = home_;
+}
+
+void ScenarioController::armTask(double t) {
+  arm_ref_ = home_;
+  arm_ref_.gripper = s_.gripper_close ? arm::GripperCommand::Close : arm::GripperCommand::Open;
+  if (s_.arm_task == "circle") {
+    // The end-effector circles the wrist point in the plane normal to its home direction, at constant
+    // distance from the wrist (what three wrist joints can do).
+    const Eigen::Vector3d d = home_.ee_pos_hf - home_.wrist_pos_hf;
+    const Eigen::Vector3d ax = d.normalized();
+    const Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ().cross(ax).normalized();  // horizontal, left
+    const Eigen::Vector3d e2 = ax.cross(e1);                                     // up
+    const double r = std::min(s_.circle_radius_m, 0.5 * d.norm());
+    const double w = 2.0 * M_PI / s_.circle_period_s;
+    const double along = std::sqrt(d.squaredNorm() - r * r);
+    arm_ref_.ee_pos_hf = home_.wrist_pos_hf + along * ax + r * (std::cos(w * t) * e1 + std::sin(w * t) * e2);
+    arm_ref_.ee_vel_hf = r * w * (-std::sin(w * t) * e1 + std::cos(w * t) * e2);
+  }
 }
 
 ActuatorVector ScenarioController::tick(const RobotModel& model, const RobotState& st, double dt) {
@@ -55,7 +79,9 @@ ActuatorVector ScenarioController::tick(const RobotModel& model, const RobotStat
       cmd_.yaw_rate = std::clamp(1.5 * remaining, -max_rate, max_rate);
     }
   }
-  const ActuatorVector tau = loco_->update(model, st, cmd_, dt);
+  ActuatorVector tau = loco_->update(model, st, cmd_, dt);
+  armTask(t);
+  if (!loco_->supervisor().tripped()) arm_->update(model, st, arm_ref_, dt, tau);
   if (loco_->supervisor().tripped() && !tripped_reported_) {
     tripped_reported_ = true;
     events_.push_back({t, "supervisor_damping: " + std::string(locomotion::toString(loco_->supervisor().reason()))});

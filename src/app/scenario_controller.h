@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/scenario.h"
+#include "arm/arm_controller.h"
 #include "locomotion/locomotion_controller.h"
 #include "locomotion/posture_controller.h"
 #include "model/robot_model.h"
@@ -25,12 +26,17 @@ class ScenarioController {
   // Events since the last call (gait start/stop, supervisor trip); drained by the runner.
   std::vector<ControllerEvent>& events() { return events_; }
   const locomotion::LocomotionController* locomotion() const { return loco_.get(); }
+  const arm::ArmController* arm() const { return arm_.get(); }
+  const arm::ArmReference& armReference() const { return arm_ref_; }
   const locomotion::BaseCommand& command() const { return cmd_; }
 
  private:
   const Scenario& s_;
   std::unique_ptr<locomotion::PostureController> posture_;
   std::unique_ptr<locomotion::LocomotionController> loco_;
+  std::unique_ptr<arm::ArmController> arm_;
+  arm::ArmReference home_, arm_ref_;
+  void armTask(double t);
   locomotion::BaseCommand cmd_;
   double yaw_start_ = 0, yaw_unwrapped_ = 0, yaw_prev_ = 0;
   bool started_ = false, stopped_ = false, tripped_reported_ = false, yaw_init_ = false;

@@ -1,6 +1,7 @@
 // Small frame/rotation helpers shared by the controllers (no robot knowledge here).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -32,5 +33,11 @@ inline double rollOf(const Mat3& R) { return std::atan2(R(2, 1), R(2, 2)); }
 inline double tiltOf(const Mat3& R) { return std::acos(std::clamp(R(2, 2), -1.0, 1.0)); }
 
 inline double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// Rotation error e with R_des = exp([e]x) R (axis-angle, in the frame both rotations are expressed in).
+inline Vec3 rotationError(const Mat3& R_des, const Mat3& R) {
+  const Eigen::AngleAxisd aa(R_des * R.transpose());
+  return aa.angle() * aa.axis();
+}
 
 }  // namespace sag

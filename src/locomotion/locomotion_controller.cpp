@@ -1,7 +1,5 @@
 #include "locomotion/locomotion_controller.h"
 
-#include "arm/joint_hold.h"
-
 namespace sag::locomotion {
 
 std::array<Eigen::Vector2d, kNumLegs> nominalFeet(RobotModel& model, const JointVector& q_home) {
@@ -58,8 +56,6 @@ ActuatorVector LocomotionController::update(const RobotModel& model, const Robot
 
   tel_.forces = trunk_.update(model, tel_.ref, g);
   legs_.update(model, g, tel_.forces, tel_.swing, tel_.ref, tau);
-  arm::holdArmJoints(model, s, p_.arm_q_des, p_.arm_kp, p_.arm_kd, tau);
-  tau[kGripperActuator] = p_.gripper_force_n;
   if (supervisor_.checkCommand(tau)) supervisor_.damping(s, tau);
   return tau;
 }

@@ -1,8 +1,8 @@
 // LocomotionController: one 1 kHz locomotion tick, composed of the paper's components:
 // BasePlanner (commands -> desired base motion) -> GaitScheduler (trot) -> footholds and swing trajectories
 // -> TrunkController (wrench PD + QP, eq. 2-4) -> LegController (eq. 5), with the Supervisor watching.
-// The arm is held in its posture (joint PD + full-model gravity compensation) until the arm controllers take
-// over. Allocation-free after construction.
+// Writes the leg torques; the arm's are the ArmController's (zero here, all joints damped after a fall).
+// Allocation-free after construction.
 #pragma once
 
 #include <array>
@@ -25,9 +25,6 @@ struct LocomotionParams {
   BaseLimits limits;
   SupervisorParams supervisor;
   std::array<Eigen::Vector2d, kNumLegs> nominal_feet_hf;  // foot places under the hips, horizontal frame [m]
-  JointVector arm_q_des = JointVector::Zero();
-  JointVector arm_kp = JointVector::Zero(), arm_kd = JointVector::Zero();
-  double gripper_force_n = 20;
   double initial_height_m = 0.49;
 };
 

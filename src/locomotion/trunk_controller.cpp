@@ -11,15 +11,11 @@ constexpr int kRowsPerFoot = 5;  // four pyramid faces + normal-force bounds
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_des, const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R_des * R.transpose());
-  return aa.angle() * aa.axis();
-}
-
 TrunkController::TrunkController(const TrunkParams& p)
     : p_(p),
       qp_(3 * kNumLegs, kRowsPerFoot * kNumLegs),
       A_(6, 3 * kNumLegs),
+      AtQ_(3 * kNumLegs, 6),
       H_(3 * kNumLegs, 3 * kNumLegs),
       C_(kRowsPerFoot * kNumLegs, 3 * kNumLegs),
       g_(3 * kNumLegs),
@@ -72,9 +68,11 @@ const GroundForces& TrunkController::update(const RobotModel& model, const BaseR
   const int nv = 3 * n, m = kRowsPerFoot * n;
   auto A = A_.leftCols(nv);
   auto H = H_.topLeftCorner(nv, nv);
-  H.noalias() = 2.0 * A.transpose() * p_.Q.asDiagonal() * A;
+  auto AtQ = AtQ_.topRows(nv);
+  AtQ.noalias() = A.transpose() * p_.Q.asDiagonal();  // in two steps: the triple product would allocate
+  H.noalias() = 2.0 * AtQ * A;
   H.diagonal().array() += 2.0 * p_.R;
-  g_.head(nv).noalias() = -2.0 * A.transpose() * p_.Q.asDiagonal() * out_.wrench_des;
+  g_.head(nv).noalias() = -2.0 * AtQ * out_.wrench_des;
 
   // Inscribed friction pyramid |f_x|, |f_y| <= mu/sqrt(2) f_z stays inside the true (elliptic) cone.
   const double mu = p_.mu / std::sqrt(2.0);

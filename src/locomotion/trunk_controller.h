@@ -67,12 +67,9 @@ class TrunkController {
   TrunkParams p_;
   QpSolver qp_;
   GroundForces out_;
-  Eigen::MatrixXd A_, H_, C_;  // sized for four stance feet at construction
+  Eigen::MatrixXd A_, AtQ_, H_, C_;  // sized for four stance feet at construction
   Eigen::VectorXd g_, lb_, ub_, x_;
   int last_stance_mask_ = -1;
 };
-
-// Rotation error e_r with R_des = exp([e_r]x) R (world frame, axis-angle).
-Eigen::Vector3d rotationError(const Eigen::Matrix3d& R_des, const Eigen::Matrix3d& R);
 
 }  // namespace sag::locomotion

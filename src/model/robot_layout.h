@@ -44,6 +44,7 @@ inline constexpr int kGripperActuator = kNumActuators - 1;
 
 inline constexpr std::array<std::string_view, kNumLegs> kFootSites = {"LF_foot", "RF_foot", "LH_foot",
                                                                      "RH_foot"};
+inline constexpr std::array<std::string_view, kNumGripperJoints> kPadGeoms = {"pad_left", "pad_right"};
 inline constexpr const char* kBaseBody = "trunk";
 inline constexpr const char* kBaseJoint = "base";
 inline constexpr const char* kWristSite = "wrist";

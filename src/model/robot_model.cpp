@@ -1,5 +1,6 @@
 #include "model/robot_model.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -55,6 +56,10 @@ RobotModel::RobotModel(const std::string& robot_xml) {
   arm_base_body_ = requireId(m_, mjOBJ_BODY, kArmBaseBody, robot_xml);
   base_body_ = requireId(m_, mjOBJ_BODY, kBaseBody, robot_xml);
   mass_ = m_->body_subtreemass[base_body_];
+  for (int a = 0; a < kNumActuators; ++a) {
+    const int id = requireId(m_, mjOBJ_ACTUATOR, std::string(kActuatorNames[a]).c_str(), robot_xml);
+    limits_[a] = std::min(std::fabs(m_->actuator_ctrlrange[2 * id]), std::fabs(m_->actuator_ctrlrange[2 * id + 1]));
+  }
   M_.setZero();
   h_.setZero();
   u_.setZero();

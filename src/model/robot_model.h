@@ -80,6 +80,8 @@ class RobotModel {
   const Eigen::Vector3d& armBasePosition() const { return p_arm_base_; }
 
   double totalMass() const { return mass_; }
+  // Actuator limits from the model's ctrlrange (kActuatorNames order): [N m], gripper [N].
+  const std::array<double, kNumActuators>& actuatorLimits() const { return limits_; }
   const Eigen::Vector3d& comPosition() const { return p_com_; }
 
   const mjModel* mjmodel() const { return m_; }
@@ -104,6 +106,7 @@ class RobotModel {
   Eigen::Vector3d p_b_, w_b_, p_wrist_, p_ee_, p_cam_, p_arm_base_, p_com_;
   Eigen::Matrix3d R_b_, R_hf_, R_ee_, R_cam_;
   double yaw_ = 0, mass_ = 0;
+  std::array<double, kNumActuators> limits_{};
   std::array<Eigen::Vector3d, kNumLegs> p_foot_;
   std::array<Jacobian3, kNumLegs> J_foot_;
   Jacobian3 J_wrist_;

@@ -50,6 +50,11 @@ World::World(const std::string& scene_xml) : file_(scene_xml) {
     foot_geom_[l] = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
     if (foot_geom_[l] < 0) throw InputError(scene_xml + ": the model has no foot geom '" + name + "'");
   }
+  for (int k = 0; k < kNumGripperJoints; ++k) {
+    const std::string name(kPadGeoms[k]);
+    pad_geom_[k] = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
+    if (pad_geom_[k] < 0) throw InputError(scene_xml + ": the model has no gripper pad geom '" + name + "'");
+  }
   imu_acc_adr_ = sensorAdr(m_, "imu_acc", scene_xml);
   imu_gyro_adr_ = sensorAdr(m_, "imu_gyro", scene_xml);
   mj_forward(m_, d_);
@@ -111,7 +116,13 @@ void World::setStaticBodyPosition(const std::string& body, const Eigen::Vector3d
 void World::forward() { mj_forward(m_, d_); }
 
 void World::addPush(Push push) {
-  push.body_id = bodyId(push.body);
+  if (!push.site.empty()) {
+    push.site_id = mj_name2id(m_, mjOBJ_SITE, push.site.c_str());
+    if (push.site_id < 0) throw InputError(file_ + ": the scene has no site '" + push.site + "'");
+    push.body_id = m_->site_bodyid[push.site_id];
+  } else {
+    push.body_id = bodyId(push.body);
+  }
   pushes_.push_back(push);
 }
 
@@ -133,11 +144,15 @@ int World::setCommand(const ActuatorVector& tau) {
 }
 
 void World::step() {
-  // Pushes act during [start, start + duration).
+  // Pushes act during [start, start + duration), as generalized forces of a force at a point.
+  mju_zero(d_->qfrc_applied, m_->nv);
   for (const Push& p : pushes_) {
-    mjtNum* f = d_->xfrc_applied + 6 * p.body_id;
     const bool on = d_->time >= p.start_s - 1e-9 && d_->time < p.start_s + p.duration_s - 1e-9;
-    for (int i = 0; i < 3; ++i) f[i] = on ? p.force[i] : 0.0;
+    if (!on) continue;
+    mjtNum force[3] = {p.force.x(), p.force.y(), p.force.z()}, torque[3] = {0, 0, 0};
+    const mjtNum* point = p.site_id >= 0 ? d_->site_xpos + 3 * p.site_id : d_->xipos + 3 * p.body_id;
+    mjtNum pt[3] = {point[0], point[1], point[2]};
+    mj_applyFT(m_, d_, force, torque, pt, p.body_id, d_->qfrc_applied);
   }
   mj_step(m_, d_);
 }
@@ -163,6 +178,12 @@ Measurements World::measure() const {
   for (int l = 0; l < kNumLegs; ++l) out.foot_force[l].setZero();
   for (int c = 0; c < d_->ncon; ++c) {
     const mjContact& con = d_->contact[c];
+    for (int k = 0; k < kNumGripperJoints; ++k) {
+      if (con.geom1 != pad_geom_[k] && con.geom2 != pad_geom_[k]) continue;
+      mjtNum f6[6];
+      mj_contactForce(m_, d_, c, f6);
+      s.pad_force_n[k] += std::fabs(f6[0]);  // normal component
+    }
     for (int l = 0; l < kNumLegs; ++l) {
       const bool first = con.geom1 == foot_geom_[l];
       if (!first && con.geom2 != foot_geom_[l]) continue;

@@ -25,12 +25,13 @@ struct Measurements {
   std::array<bool, kNumLegs> foot_contact{};
 };
 
-// An external force on a body for a time window (pushes), world frame, applied at the body's COM.
+// An external force for a time window (pushes), world frame, applied at a body's COM or at a site.
 struct Push {
-  std::string body;
+  std::string body;  // either a body ...
+  std::string site;  // ... or a site (the force acts at the site's position)
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // [N]
   double start_s = 0, duration_s = 0;
-  int body_id = -1;
+  int body_id = -1, site_id = -1;
 };
 
 struct WarningReport {
@@ -83,6 +84,7 @@ class World {
   std::array<int, kNumActuators> act_id_{};
   std::array<double, kNumActuators> limit_{};
   std::array<int, kNumLegs> foot_geom_{};
+  std::array<int, kNumGripperJoints> pad_geom_{};
   int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
   std::vector<Push> pushes_;
   ActuatorVector applied_ = ActuatorVector::Zero();

@@ -1,0 +1,146 @@
+#include "app/metrics.h"
+
+#include <cmath>
+
+#include "common/math.h"
+
+namespace sag::app {
+
+namespace {
+// Tracking metrics skip the first seconds, while the arm settles from its initial posture.
+constexpr double kArmSettleS = 1.0;
+// Stiffness: the wrist displacement from its reference, averaged over the last second of a push (the spring
+// has settled by then: the Shelbow dampers are near critical).
+constexpr double kSteadyS = 1.0;
+}  // namespace
+
+RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
+  yaw_prev_ = yaw_unwrapped_ = s.base_yaw_rad;
+  for (const auto& p : s.pushes) {
+    push_end_ = std::max(push_end_, p.start_s + p.duration_s);
+    if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s, p.start_s + p.duration_s});
+  }
+}
+
+void RunMetrics::onTick(const RobotState& st, const RobotModel& model, const ScenarioController& controller,
+                        const ActuatorVector& applied) {
+  const double t = st.time_s;
+  const auto* loco = controller.locomotion();
+  const Eigen::Matrix3d& R = model.baseRotation();
+  tilt_ = tiltOf(R) * 180.0 / M_PI;
+  if (!first_) {
+    max_torque_step_ = std::max(max_torque_step_, (applied - prev_).head<kNumLegJoints>().cwiseAbs().maxCoeff());
+  }
+  first_ = false;
+  prev_ = applied;
+  if (t >= s_.settle_s) {
+    if (!z_ref_set_) {
+      z_ref_ = st.base_pos.z();
+      z_ref_set_ = true;
+    }
+    max_height_err_ = std::max(max_height_err_, std::fabs(st.base_pos.z() - z_ref_));
+    max_tilt_ = std::max(max_tilt_, tilt_);
+    const double z_cmd = loco ? loco->telemetry().ref.pos.z() : z_ref_;
+    height_sq_ += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
+    ++height_n_;
+  }
+  yaw_unwrapped_ += wrapAngle(headingOf(R) - yaw_prev_);
+  yaw_prev_ = headingOf(R);
+  if (t_speed0_ < 0 && t >= s_.command_start_s + 1.0) {  // after the command's ramp
+    t_speed0_ = t;
+    p_speed0_ = st.base_pos;
+  }
+  if (!s_.pushes.empty() && t >= push_end_ + 2.0) {
+    tilt_after_push_ = std::max(tilt_after_push_, tilt_);
+    speed_after_push_ = std::max(speed_after_push_, st.base_linvel_world.head<2>().norm());
+  }
+
+  // Arm.
+  const auto* arm = controller.arm();
+  if (!arm) return;
+  arm_saturated_ = arm->telemetry().saturated;
+  const Eigen::Vector3d wrist_hf = model.toHorizontal(model.wristPosition());
+  for (auto& w : wrist_pushes_) {
+    if (t >= w.end - kSteadyS && t < w.end) {
+      w.before += controller.armReference().wrist_pos_hf;
+      w.during += wrist_hf;
+      ++w.n_during;
+    }
+  }
+  if (t >= kArmSettleS) {
+    const double e_w = (controller.armReference().wrist_pos_hf - wrist_hf).norm();
+    wrist_sq_ += e_w * e_w;
+    wrist_max_ = std::max(wrist_max_, e_w);
+    const double e_e = (controller.armReference().ee_pos_hf - model.toHorizontal(model.eePosition())).norm();
+    ee_sq_ += e_e * e_e;
+    ++arm_n_;
+  }
+}
+
+void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& m,
+                        nlohmann::json& checks) const {
+  m["base_height_max_error_m"] = max_height_err_;
+  m["base_height_rms_m"] = height_n_ ? std::sqrt(height_sq_ / height_n_) : 0.0;
+  m["max_tilt_deg"] = max_tilt_;
+  m["drift_m"] = (p_end - s_.base_position).head<2>().norm();
+  m["final_base_height_m"] = p_end.z();
+  m["max_leg_torque_step_nm"] = max_torque_step_;
+  m["heading_change_deg"] = (yaw_unwrapped_ - s_.base_yaw_rad) * 180.0 / M_PI;
+  double mean_speed = 0;
+  if (t_speed0_ >= 0 && t_end > t_speed0_ + 0.5) {
+    mean_speed = (rotZ(s_.base_yaw_rad).transpose() * (p_end - p_speed0_)).x() / (t_end - t_speed0_);
+  }
+  m["mean_forward_speed"] = mean_speed;
+  const bool recovered = !fell && !s_.pushes.empty() && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
+                         speed_after_push_ < 0.3;
+  if (!s_.pushes.empty()) m["recovered"] = recovered;
+
+  // Arm: stiffness K = |F| / (displacement along F), per axis of the pushes at the wrist.
+  double k_sum[3] = {0, 0, 0};
+  int k_n[3] = {0, 0, 0};
+  for (const auto& w : wrist_pushes_) {
+    if (w.n_during == 0) continue;
+    const Eigen::Vector3d dx = (w.during - w.before) / w.n_during;
+    Eigen::Index axis;
+    w.force.cwiseAbs().maxCoeff(&axis);
+    // A displacement below 0.1 um (a stiff arm) is reported as 0.1 um: K <= |F| 1e7.
+    const double along = std::max(dx.dot(w.force.normalized()), 1e-7);
+    k_sum[axis] += w.force.norm() / along;
+    ++k_n[axis];
+  }
+  const char* names[3] = {"x", "y", "z"};
+  double err = 0;
+  bool any = false;
+  for (int a = 0; a < 3; ++a) {
+    if (k_n[a] == 0) continue;
+    const double k = k_sum[a] / k_n[a];
+    m[std::string("stiffness_measured_") + names[a]] = k;
+    err = std::max(err, std::fabs(k / s_.arm.shelbow.kp[a] - 1.0));
+    any = true;
+  }
+  if (any) m["stiffness_error_rel"] = err;
+  if (arm_n_ > 0) {
+    m["wrist_rms_mm"] = 1e3 * std::sqrt(wrist_sq_ / arm_n_);
+    m["wrist_max_mm"] = 1e3 * wrist_max_;
+    m["ee_rms_mm"] = 1e3 * std::sqrt(ee_sq_ / arm_n_);
+    m["arm_torque_saturations"] = arm_saturated_;
+  }
+
+  for (const auto& c : s_.checks) {
+    bool ok = false;
+    if (c == "height") ok = max_height_err_ <= s_.max_base_height_error_m;
+    if (c == "tilt") ok = max_tilt_ <= s_.max_tilt_deg;
+    if (c == "drift") ok = m["drift_m"].get<double>() <= s_.max_drift_m;
+    if (c == "speed") ok = s_.command.vx != 0 && std::fabs(mean_speed / s_.command.vx - 1.0) <= s_.speed_tolerance_rel;
+    if (c == "heading") {
+      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.yaw_delta_rad * 180.0 / M_PI) <=
+           s_.heading_tolerance_deg;
+    }
+    if (c == "recovered") ok = recovered;
+    if (c == "stiffness") ok = any && err <= s_.stiffness_tolerance_rel;
+    if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.max_wrist_error_mm;
+    checks[c] = ok;
+  }
+}
+
+}  // namespace sag::app

@@ -1,0 +1,54 @@
+// RunMetrics: the outcome bookkeeping of a run, one tick at a time, and the metrics/checks of summary.json.
+// Locomotion: height, tilt, drift, speed, heading, push recovery, torque steps. Arm: rendered stiffness under
+// pushes at the wrist site, wrist and end-effector tracking (horizontal frame).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "app/scenario.h"
+#include "app/scenario_controller.h"
+#include "model/robot_model.h"
+
+namespace sag::app {
+
+class RunMetrics {
+ public:
+  explicit RunMetrics(const Scenario& s);
+  // After the controller's tick (tau = the command the world applied).
+  void onTick(const RobotState& st, const RobotModel& model, const ScenarioController& controller,
+              const ActuatorVector& applied);
+  // Metrics and checks; `ran_to_end` is false after a fall.
+  void finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& metrics,
+              nlohmann::json& checks) const;
+  double tilt() const { return tilt_; }  // of the last tick [deg]
+
+ private:
+  struct PushWindow {
+    Eigen::Vector3d force;
+    double start, end;
+    Eigen::Vector3d before = Eigen::Vector3d::Zero();  // sum of the wrist reference (HF)
+    Eigen::Vector3d during = Eigen::Vector3d::Zero();  // sum of the wrist position (HF)
+    int n_during = 0;
+  };
+  const Scenario& s_;
+  double tilt_ = 0;
+  double z_ref_ = 0, max_height_err_ = 0, max_tilt_ = 0, height_sq_ = 0;
+  long height_n_ = 0;
+  bool z_ref_set_ = false;
+  double t_speed0_ = -1, yaw_prev_ = 0, yaw_unwrapped_ = 0;
+  Eigen::Vector3d p_speed0_ = Eigen::Vector3d::Zero();
+  double push_end_ = 0, tilt_after_push_ = 0, speed_after_push_ = 0;
+  double max_torque_step_ = 0;
+  ActuatorVector prev_ = ActuatorVector::Zero();
+  bool first_ = true;
+  long arm_saturated_ = 0;
+  std::vector<PushWindow> wrist_pushes_;
+  double wrist_sq_ = 0, wrist_max_ = 0, ee_sq_ = 0;
+  long arm_n_ = 0;
+};
+
+}  // namespace sag::app

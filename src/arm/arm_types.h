@@ -1,0 +1,34 @@
+// Plain data shared by the arm controllers (paper, Sec. II-D). References are in the horizontal frame (HF):
+// origin at the trunk, z up, x along the trunk heading.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "model/robot_layout.h"
+
+namespace sag::arm {
+
+// How the last three joints are driven.
+enum class WristMode {
+  Cartesian,  // eq. 7: end-effector position (and roll) impedance, used in Search
+  Joint,      // eq. 8: joint impedance on q_wr^d, qd_wr^d, used when vision is active
+};
+
+enum class GripperCommand { Open, Close };
+
+struct ArmReference {
+  // Shelbow, eq. 6: the wrist point WR.
+  Eigen::Vector3d wrist_pos_hf = Eigen::Vector3d::Zero();  // [m]
+  Eigen::Vector3d wrist_vel_hf = Eigen::Vector3d::Zero();  // [m/s]
+  WristMode wrist_mode = WristMode::Joint;
+  // Wrist, eq. 7: end-effector (TCP) position, and the direction its camera roll keeps (HF).
+  Eigen::Vector3d ee_pos_hf = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_vel_hf = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d ee_rot_hf = Eigen::Matrix3d::Identity();  // only its roll about the tool axis is held
+  // Wrist, eq. 8.
+  Eigen::Vector3d q_wr = Eigen::Vector3d::Zero();   // J5..J7 [rad]
+  Eigen::Vector3d qd_wr = Eigen::Vector3d::Zero();  // [rad/s]
+  GripperCommand gripper = GripperCommand::Open;
+};
+
+}  // namespace sag::arm
