@@ -91,6 +91,21 @@ camera:                           # eye-in-hand RGB-D (D435i-like, colour and de
   width: 640                      # [px]
   height: 480                     # [px]
   rate_hz: 30.0                   # frames per simulated second
+  latency_s: 0.0333               # capture -> delivery to the vision pipeline [s] (one frame)
+  depth_noise_scale: 1.0          # x the D435i RMS law Z^2 * 0.08 / (390 px * 0.05 m); 0: noiseless
+  drop_probability: 0.0           # each frame is lost with this probability
+
+vision:                           # colour segmentation + IBVS on the wrist (paper, Sec. III-B)
+  enabled: false                  # true: the wrist follows the visual servo (eq. 8 references, eq. 10)
+  start_s: 0.5                    # visual servoing starts here [s]
+  law: paper                      # paper: xi_c = -lambda L^+ e, qd = J_wr^+ xi_c; joint_space: qd = -lambda (L V J_wr)^+ e
+  lambda: 3.0                     # IBVS gain [1/s] (paper: 3.0)
+  max_qd: 2.0                     # wrist joint velocity bound [rad/s]
+  lost_timeout_s: 0.5             # no detection for this long: the object is lost [s]
+  compensate_ego_motion: false    # also cancel the image motion caused by base, legs and Shelbow (not in the paper)
+  hsv_min: [100, 120, 40]         # colour segmentation thresholds, OpenCV HSV (H 0-180, S, V 0-255)
+  hsv_max: [130, 255, 255]
+  metrics_start_s: 0.5            # feature error statistics from here [s]
 
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true
@@ -105,12 +120,15 @@ log:
   rate_hz: 100.0                  # rows of log.csv per simulated second
 
 success:                          # criteria checked at the end of the run
-  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist
+  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist,
+                                  #         centred, in_view
   max_drift_m: 0.3                # drift: horizontal distance from the start [m]
   speed_tolerance_rel: 0.15       # speed: |mean forward speed / command.vx - 1|
   heading_tolerance_deg: 15.0     # heading: |heading change - command.yaw_delta_deg|
   stiffness_tolerance_rel: 0.15   # stiffness: |measured / arm.shelbow_kp - 1| on every pushed axis
   max_wrist_error_mm: 20.0        # wrist: largest wrist-point error from its reference, HF [mm]
+  max_time_to_center_s: 1.5       # centred: |(x, y)| < 0.01 within this time of the visual servo start [s]
+  max_feature_err: 0.15           # in_view: the object seen in every frame, |(x, y)| below this
   max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
   max_tilt_deg: 5.0               # trunk tilt [deg]
   settle_s: 0.5                   # time allowed to settle after the start [s]

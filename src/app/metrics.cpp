@@ -77,6 +77,25 @@ void RunMetrics::onTick(const RobotState& st, const RobotModel& model, const Sce
   }
 }
 
+void RunMetrics::onFrame(const ScenarioController& c) {
+  if (!c.visualServoing()) return;
+  const vision::Detection& d = c.detection();
+  const bool window = d.stamp_s >= s_.vision_metrics_start_s;
+  if (window) {
+    ++frames_;
+    frames_seen_ += d.valid;
+  }
+  if (!d.valid || !c.ibvs()) return;
+  const double e = c.ibvs()->error().head<2>().norm();
+  feature_.emplace_back(d.stamp_s, e);
+  feat_last_ = e;
+  if (window) {
+    feat_sq_ += e * e;
+    feat_max_ = std::max(feat_max_, e);
+    ++feat_n_;
+  }
+}
+
 void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& m,
                         nlohmann::json& checks) const {
   m["base_height_max_error_m"] = max_height_err_;
@@ -126,6 +145,41 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     m["arm_torque_saturations"] = arm_saturated_;
   }
 
+  // Vision: convergence of |(x, y)| (normalised image coordinates) and its exponential rate.
+  if (!feature_.empty()) {
+    constexpr double kCentered = 0.01;
+    double t_center = NAN;
+    for (const auto& [t, e] : feature_) {
+      if (e < kCentered) {
+        t_center = t - s_.vision_start_s;
+        break;
+      }
+    }
+    // Least-squares slope of ln|e| over the decay: from the first frame until |e| first drops below
+    // 2 kCentered (past that, noise and the compliant Shelbow's motion dominate), at most 2 s.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    const double t0 = feature_.front().first;
+    for (const auto& [t, e] : feature_) {
+      if (t > t0 + 2.0 || e < 2 * kCentered) break;
+      const double y = std::log(e);
+      sx += t;
+      sy += y;
+      sxx += t * t;
+      sxy += t * y;
+      ++n;
+    }
+    if (n >= 3 && n * sxx - sx * sx > 1e-12) m["decay_rate_fit"] = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
+    m["time_to_center_s"] = std::isfinite(t_center) ? nlohmann::json(t_center) : nlohmann::json(nullptr);
+    m["feature_err_initial"] = feature_.front().second;
+    m["feature_err_final"] = feat_last_;
+    if (feat_n_ > 0) {
+      m["feature_err_rms"] = std::sqrt(feat_sq_ / feat_n_);
+      m["feature_err_max"] = feat_max_;
+    }
+  }
+  if (frames_ > 0) m["in_view_fraction"] = static_cast<double>(frames_seen_) / frames_;
+
   for (const auto& c : s_.checks) {
     bool ok = false;
     if (c == "height") ok = max_height_err_ <= s_.max_base_height_error_m;
@@ -139,6 +193,9 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (c == "recovered") ok = recovered;
     if (c == "stiffness") ok = any && err <= s_.stiffness_tolerance_rel;
     if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.max_wrist_error_mm;
+    if (c == "centred") ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
+                             m["time_to_center_s"].get<double>() <= s_.max_time_to_center_s;
+    if (c == "in_view") ok = frames_ > 0 && frames_seen_ == frames_ && feat_max_ <= s_.max_feature_err;
     checks[c] = ok;
   }
 }

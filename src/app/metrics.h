@@ -3,7 +3,9 @@
 // pushes at the wrist site, wrist and end-effector tracking (horizontal frame).
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -25,6 +27,8 @@ class RunMetrics {
   void finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& metrics,
               nlohmann::json& checks) const;
   double tilt() const { return tilt_; }  // of the last tick [deg]
+  // After the vision pipeline processed a delivered frame.
+  void onFrame(const ScenarioController& controller);
 
  private:
   struct PushWindow {
@@ -49,6 +53,11 @@ class RunMetrics {
   std::vector<PushWindow> wrist_pushes_;
   double wrist_sq_ = 0, wrist_max_ = 0, ee_sq_ = 0;
   long arm_n_ = 0;
+  // Vision: (stamp, |(x, y)|) of every frame processed while servoing, and view statistics.
+  std::vector<std::pair<double, double>> feature_;
+  long frames_ = 0, frames_seen_ = 0;
+  double feat_sq_ = 0, feat_max_ = 0, feat_last_ = NAN;
+  long feat_n_ = 0;
 };
 
 }  // namespace sag::app

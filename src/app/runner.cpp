@@ -18,6 +18,8 @@
 #include "app/setup.h"
 #include "common/math.h"
 #include "model/robot_model.h"
+#include "app/plots.h"
+#include "sim/camera_sensor.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
 #include "vision/camera_model.h"
@@ -143,7 +145,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   log << ",wrist_ref_hf_x_m,wrist_ref_hf_y_m,wrist_ref_hf_z_m,ee_ref_hf_x_m,ee_ref_hf_y_m,ee_ref_hf_z_m";
   log << ",cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
   for (const auto& n : kLegNames) log << ",stance_" << n;
-  log << ",qp_status\n";
+  log << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
+  log << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m\n";
   std::ofstream events(out / "events.jsonl");
   auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
@@ -154,13 +157,15 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
   const double dt = world.timestep();
   const long n_ticks = std::lround(s.duration_s / dt);
-  std::vector<double> t_control, t_physics, t_render;
+  std::vector<double> t_control, t_physics, t_render, t_detect;
   t_control.reserve(n_ticks);
   t_physics.reserve(n_ticks);
   const long log_every = std::max(1L, std::lround(1.0 / (s.log_rate_hz * dt)));
-  const double cam_period = 1.0 / s.camera_rate_hz, video_period = 1.0 / s.video_fps;
-  double next_cam = 0, next_video = 0;
+  const double video_period = 1.0 / s.video_fps;
+  double next_video = 0;
   sim::RgbdFrame cam_frame;
+  std::vector<uint8_t> inset_rgb;
+  sim::CameraSensor camera(s.camera_sensor);
   std::vector<uint8_t> view_rgb;
 
   RunMetrics metrics(s);
@@ -214,19 +219,49 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       log << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
           << (loco ? loco->telemetry().ref.pos.z() : st.base_pos.z());
       for (int l = 0; l < kNumLegs; ++l) log << ',' << (loco ? int(loco->gait().isStance(l)) : 1);
-      log << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none") << '\n';
+      log << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none");
+      // Wrist point velocity relative to the horizontal frame (paper Fig. 3).
+      Jacobian3 J_hf;
+      model.horizontalJacobian(model.wristPosition(), model.wristJacobian(), J_hf);
+      const Eigen::Vector3d vw = J_hf * model.u();
+      log << ',' << vw.x() << ',' << vw.y() << ',' << vw.z();
+      for (int k = 0; k < kNumWristJoints; ++k) log << ',' << aref.q_wr[k];
+      const vision::Detection& det = controller.detection();
+      const vision::Ibvs* ibvs = controller.ibvs();
+      const bool have = controller.visualServoing() && det.valid;
+      log << ',' << int(det.valid) << ',' << (det.valid ? det.center_px.x() : NAN) << ','
+          << (det.valid ? det.center_px.y() : NAN) << ',' << (det.valid ? det.depth_m : NAN);
+      for (int k = 0; k < 3; ++k) log << ',' << (have ? ibvs->error()[k] : NAN);
+      const Eigen::Vector3d& ow = controller.objectWorld();
+      log << ',' << ow.x() << ',' << ow.y() << ',' << ow.z() << '\n';
     }
 
     // The camera renders only at its own rate; the video at its own.
-    if (renderer && s.camera_enabled && t + 1e-9 >= next_cam) {
-      const auto r0 = Clock::now();
-      renderer->renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, cam_frame);
-      t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
-      next_cam += cam_period;
+    // The camera renders only at its own rate; frames reach the vision pipeline after the latency.
+    if (renderer && s.camera_enabled) {
+      if (const sim::CameraFrame* f = camera.deliver(t)) {
+        const auto d0 = Clock::now();
+        controller.onFrame(f->image.rgb.data(), f->image.depth_m.data(), f->stamp_s, f->cam_pos, f->cam_rot, model);
+        t_detect.push_back(elapsedUs(d0, Clock::now()) * 1e-3);
+        metrics.onFrame(controller);
+      }
+      if (camera.due(t)) {
+        const auto r0 = Clock::now();
+        renderer->renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, cam_frame);
+        t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
+        camera.capture(cam_frame, t, model.cameraPosition(), model.cameraRotation());
+      }
     }
     if (video_open && t + 1e-9 >= next_video) {
       renderer->renderView(world.data(), viewOf(s, st.base_pos), s.video_width, s.video_height, view_rgb);
-      composeInset(view_rgb, s.video_width, s.video_height, cam_frame);
+      inset_rgb = cam_frame.rgb;
+      if (controller.hasVision() && controller.detection().valid) {
+        vision::drawDetection(inset_rgb.data(), cam_frame.width, cam_frame.height, controller.detection());
+      }
+      sim::RgbdFrame inset = cam_frame;
+      inset.rgb.swap(inset_rgb);
+      composeInset(view_rgb, s.video_width, s.video_height, inset);
+      inset_rgb.swap(inset.rgb);
       video.write(view_rgb);
       next_video += video_period;
     }
@@ -239,6 +274,12 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   progress.done();
   const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
   const bool video_ok = video_open ? video.close() : false;
+  {
+    std::error_code ec;  // ffmpeg's log is kept only when it says something
+    if (video_open && fs::exists(video.logPath(), ec) && fs::file_size(video.logPath(), ec) == 0) {
+      fs::remove(video.logPath(), ec);
+    }
+  }
 
   const sim::WarningReport warn = world.warnings();
   const Eigen::Vector3d p_end = world.measure().state.base_pos;
@@ -284,8 +325,15 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["timing"] = {{"control_tick_us", stats(t_control, "us")},
                  {"physics_step_us", stats(t_physics, "us")},
                  {"camera_render_ms", stats(t_render, "ms")},
+                 {"detection_ms", stats(t_detect, "ms")},
                  {"render_backend", renderer ? renderer->backend() : "none"}};
   j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
+  log.close();
+  std::string plot_error;
+  const auto plots = writePlots(out.string(), controller.visualServoing(), &plot_error);
+  j["plots"] = plots;
+  if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
+  j["camera_frames"] = {{"captured", camera.captured()}, {"dropped", camera.dropped()}};
   std::ofstream(out / "summary.json") << j.dump(2) << "\n";
   result.success = success;
   result.summary = j;

@@ -130,6 +130,38 @@ void loadArm(const Config& c, Scenario& s) {
   s.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf");
 }
 
+void loadVision(const Config& c, Scenario& s) {
+  s.vision_enabled = c.getBool("vision.enabled");
+  s.vision_start_s = c.getNonNegative("vision.start_s");
+  s.vision_metrics_start_s = c.getNonNegative("vision.metrics_start_s");
+  s.ibvs.law = oneOf(c, "vision.law", {"paper", "joint_space"}) == "paper" ? vision::IbvsParams::Law::Paper
+                                                                          : vision::IbvsParams::Law::JointSpace;
+  s.ibvs.lambda = c.getPositive("vision.lambda");
+  s.ibvs.max_qd = c.getPositive("vision.max_qd");
+  s.ibvs.lost_timeout_s = c.getPositive("vision.lost_timeout_s");
+  s.ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
+  const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3), hi = vec(c, "vision.hsv_max", 3);
+  const double top[3] = {180, 255, 255};
+  for (int i = 0; i < 3; ++i) {
+    if (lo[i] < 0 || hi[i] > top[i] || lo[i] > hi[i]) {
+      throw InputError(c.origin("vision.hsv_min") +
+                       ": keys 'vision.hsv_min'/'vision.hsv_max': expected 0 <= min <= max <= (180, 255, 255)");
+    }
+  }
+  s.segmentation.h_min = static_cast<int>(lo[0]);
+  s.segmentation.s_min = static_cast<int>(lo[1]);
+  s.segmentation.v_min = static_cast<int>(lo[2]);
+  s.segmentation.h_max = static_cast<int>(hi[0]);
+  s.segmentation.s_max = static_cast<int>(hi[1]);
+  s.segmentation.v_max = static_cast<int>(hi[2]);
+  if (s.vision_enabled && !c.getBool("camera.enabled")) {
+    throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs camera.enabled: true");
+  }
+  if (s.vision_enabled && c.getString("arm.mode") != "impedance") {
+    throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs arm.mode: impedance (eq. 8)");
+  }
+}
+
 std::vector<sim::Push> parsePushes(const Config& c) {
   const std::string key = "pushes";
   const YAML::Node& node = c.getNode(key);
@@ -218,6 +250,15 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.camera_width = positiveInt(c, "camera.width", 1280);
   s.camera_height = positiveInt(c, "camera.height", 720);
   s.camera_rate_hz = c.getPositive("camera.rate_hz");
+  s.camera_sensor.rate_hz = s.camera_rate_hz;
+  s.camera_sensor.latency_s = c.getNonNegative("camera.latency_s");
+  s.camera_sensor.noise_scale = c.getNonNegative("camera.depth_noise_scale");
+  s.camera_sensor.drop_probability = c.getNonNegative("camera.drop_probability");
+  if (s.camera_sensor.drop_probability > 1.0) {
+    throw InputError(c.origin("camera.drop_probability") + ": key 'camera.drop_probability': expected 0..1");
+  }
+  s.camera_sensor.seed = s.seed;
+  loadVision(c, s);
   s.video_enabled = c.getBool("video.enabled");
   s.video_fps = c.getPositive("video.fps");
   s.video_width = positiveInt(c, "video.width", 1280) / 2 * 2;  // H.264 wants even sizes
@@ -229,13 +270,13 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
   static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
-                                                   "stiffness", "wrist"};
+                                                   "stiffness", "wrist", "centred", "in_view"};
   if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
   for (const auto& item : checks) {
     const std::string name = item.IsScalar() ? item.Scalar() : "";
     if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
-                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist");
+                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view");
     }
     s.checks.push_back(name);
   }
@@ -244,6 +285,8 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   s.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
   s.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
   s.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
+  s.max_time_to_center_s = c.getPositive("success.max_time_to_center_s");
+  s.max_feature_err = c.getPositive("success.max_feature_err");
   s.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
   s.max_tilt_deg = c.getPositive("success.max_tilt_deg");
   s.settle_s = c.getNonNegative("success.settle_s");

@@ -10,7 +10,10 @@
 #include "common/config.h"
 #include "locomotion/locomotion_controller.h"
 #include "locomotion/posture_controller.h"
+#include "sim/camera_sensor.h"
 #include "sim/world.h"
+#include "vision/ibvs.h"
+#include "vision/segmentation.h"
 
 namespace sag::app {
 
@@ -47,6 +50,13 @@ struct Scenario {
   locomotion::BaseCommand command;
   double yaw_delta_rad = 0;
 
+  // Vision: colour segmentation + IBVS on the wrist.
+  bool vision_enabled = false;
+  double vision_start_s = 0.5, vision_metrics_start_s = 0.5;
+  vision::IbvsParams ibvs;
+  vision::SegmentationParams segmentation;
+  sim::CameraSensorParams camera_sensor;
+
   bool camera_enabled = true;
   int camera_width = 640, camera_height = 480;
   double camera_rate_hz = 30;
@@ -61,6 +71,7 @@ struct Scenario {
   double max_base_height_error_m = 0.02, max_tilt_deg = 5, settle_s = 0.5;
   double max_drift_m = 0.3, speed_tolerance_rel = 0.15, heading_tolerance_deg = 15;
   double stiffness_tolerance_rel = 0.15, max_wrist_error_mm = 20;
+  double max_time_to_center_s = 1.5, max_feature_err = 0.15;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;
   std::vector<sim::Push> pushes;
 };

@@ -22,6 +22,21 @@ ScenarioController::ScenarioController(const Scenario& s, RobotModel& model) : s
   home_.ee_pos_hf += s.wrist_offset_hf;
   home_.wrist_mode = s.wrist_mode;
   arm_ref_ = home_;
+  if (s.camera_enabled) {
+    segmenter_ = std::make_unique<vision::ColorSegmenter>(s.segmentation, s.camera_width, s.camera_height);
+    const int cam = mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName);
+    K_ = vision::cameraIntrinsics(model.mjmodel(), cam, s.camera_width, s.camera_height);
+  }
+  if (s.vision_enabled) ibvs_ = std::make_unique<vision::Ibvs>(s.ibvs);
+}
+
+void ScenarioController::onFrame(const uint8_t* rgb, const float* depth, double stamp,
+                                 const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
+                                 const RobotModel& model) {
+  if (!segmenter_) return;
+  segmenter_->detect(rgb, depth, K_, stamp, det_);
+  if (det_.valid && det_.hasDepth()) object_world_ = cam_pos + cam_rot * det_.p_optical;
+  if (servoing_) ibvs_->onDetection(det_, K_, model);
 }
 
 void ScenarioController::armTask(double t) {
@@ -81,6 +96,15 @@ ActuatorVector ScenarioController::tick(const RobotModel& model, const RobotStat
   }
   ActuatorVector tau = loco_->update(model, st, cmd_, dt);
   armTask(t);
+  if (ibvs_ && !servoing_ && t >= s_.vision_start_s) {
+    ibvs_->reset(st.q.segment<kNumWristJoints>(kArmJoint + kNumShelbowJoints));  // q_wr^d(0) of eq. 10
+    servoing_ = true;
+    events_.push_back({t, "visual_servo"});  // short: no allocation in the tick
+  }
+  if (servoing_) {
+    arm_ref_.wrist_mode = arm::WristMode::Joint;  // eq. 8 with the references of eq. 10
+    ibvs_->update(t, dt, arm_ref_);
+  }
   if (!loco_->supervisor().tripped()) arm_->update(model, st, arm_ref_, dt, tau);
   if (loco_->supervisor().tripped() && !tripped_reported_) {
     tripped_reported_ = true;

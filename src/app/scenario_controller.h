@@ -2,6 +2,7 @@
 // gait start/stop times, velocity commands from command.start_s, and the turn task (a heading change).
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,15 @@ class ScenarioController {
   std::vector<ControllerEvent>& events() { return events_; }
   const locomotion::LocomotionController* locomotion() const { return loco_.get(); }
   const arm::ArmController* arm() const { return arm_.get(); }
+  // The vision pipeline (the robot's vision computer): segmentation of a delivered frame, the object's
+  // 3-D position with the camera pose of the capture time, and, when visual servoing is on, the IBVS update.
+  void onFrame(const uint8_t* rgb, const float* depth, double stamp, const Eigen::Vector3d& cam_pos,
+               const Eigen::Matrix3d& cam_rot, const RobotModel& model);
+  bool hasVision() const { return segmenter_ != nullptr; }
+  bool visualServoing() const { return servoing_; }
+  const vision::Detection& detection() const { return det_; }
+  const Eigen::Vector3d& objectWorld() const { return object_world_; }  // NaN until seen
+  const vision::Ibvs* ibvs() const { return ibvs_.get(); }
   const arm::ArmReference& armReference() const { return arm_ref_; }
   const locomotion::BaseCommand& command() const { return cmd_; }
 
@@ -35,6 +45,12 @@ class ScenarioController {
   std::unique_ptr<locomotion::PostureController> posture_;
   std::unique_ptr<locomotion::LocomotionController> loco_;
   std::unique_ptr<arm::ArmController> arm_;
+  std::unique_ptr<vision::ColorSegmenter> segmenter_;
+  std::unique_ptr<vision::Ibvs> ibvs_;
+  vision::CameraIntrinsics K_;
+  vision::Detection det_;
+  Eigen::Vector3d object_world_ = Eigen::Vector3d::Constant(std::nan(""));
+  bool servoing_ = false;
   arm::ArmReference home_, arm_ref_;
   void armTask(double t);
   locomotion::BaseCommand cmd_;

@@ -1,0 +1,14 @@
+// Plots of a run as PNG files (gnuplot, from log.csv), like the paper's figures: base track and height,
+// leg torques, wrist position in the horizontal frame, and, when vision ran, the visual features.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace sag::app {
+
+// Writes plots.gp and the PNGs into run_dir. Returns the PNG names written (empty if gnuplot is missing;
+// `error` then says why).
+std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision, std::string* error);
+
+}  // namespace sag::app

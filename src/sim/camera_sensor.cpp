@@ -1,0 +1,52 @@
+#include "sim/camera_sensor.h"
+
+#include <cmath>
+
+namespace sag::sim {
+
+CameraSensor::CameraSensor(const CameraSensorParams& p) : p_(p), rng_(p.seed) {
+  // Enough buffers for every frame in flight during the latency, plus the one being delivered.
+  const int in_flight = static_cast<int>(std::ceil(p.latency_s * p.rate_hz)) + 2;
+  ring_.resize(in_flight);
+}
+
+bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos,
+                           const Eigen::Matrix3d& cam_rot) {
+  next_capture_ += 1.0 / p_.rate_hz;
+  ++captured_;
+  if (p_.drop_probability > 0 && uni_(rng_) < p_.drop_probability) {
+    ++dropped_;
+    return false;
+  }
+  if (count_ == static_cast<int>(ring_.size())) {  // the oldest was never delivered: overwrite it
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
+  }
+  CameraFrame& f = ring_[(head_ + count_) % ring_.size()];
+  ++count_;
+  f.stamp_s = t;
+  f.cam_pos = cam_pos;
+  f.cam_rot = cam_rot;
+  f.image.width = rendered.width;
+  f.image.height = rendered.height;
+  f.image.rgb.assign(rendered.rgb.begin(), rendered.rgb.end());  // no reallocation at a fixed size
+  f.image.depth_m.resize(rendered.depth_m.size());
+  for (size_t i = 0; i < rendered.depth_m.size(); ++i) {
+    const float z = rendered.depth_m[i];
+    float out = z;
+    if (p_.noise_scale > 0) out = z + static_cast<float>(depthRms(z)) * gauss_(rng_);
+    f.image.depth_m[i] = (z < p_.min_depth_m || z > p_.max_depth_m) ? 0.0f : out;  // no return: invalid
+  }
+  return true;
+}
+
+const CameraFrame* CameraSensor::deliver(double t) {
+  if (count_ == 0) return nullptr;
+  const CameraFrame& f = ring_[head_];
+  if (t + 1e-9 < f.stamp_s + p_.latency_s) return nullptr;
+  head_ = (head_ + 1) % ring_.size();
+  --count_;
+  return &f;
+}
+
+}  // namespace sag::sim

@@ -1,0 +1,66 @@
+// CameraSensor: what makes the rendered eye-in-hand image a D435i-like sensor (configurable per scenario).
+//  - frame rate: frames are taken at rate_hz (default 30 Hz);
+//  - latency: a frame is delivered latency_s after it was taken (default one frame, 1/30 s);
+//  - depth noise: zero-mean Gaussian with the Intel RMS law RMS(Z) = Z^2 * subpixel / (f_depth * B)
+//    (facts 4.1: subpixel 0.08, B = 50 mm, f_depth = 390 px for the 640x480 depth imager), times noise_scale
+//    (measured noise on walls is 3-5x this floor); depth outside [min_depth_m, max_depth_m] reads 0 (invalid);
+//  - dropped frames: each frame is lost with drop_probability.
+// Deterministic: the noise and the drops come from one generator seeded by the scenario seed.
+// Frames are kept in a fixed ring of buffers: no allocation after the first frames.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "sim/renderer.h"
+
+namespace sag::sim {
+
+struct CameraSensorParams {
+  double rate_hz = 30.0;
+  double latency_s = 1.0 / 30.0;
+  double subpixel = 0.08;
+  double baseline_m = 0.050;
+  double depth_focal_px = 390.0;
+  double noise_scale = 1.0;
+  double min_depth_m = 0.2;   // D435i min-Z: closer reads 0 (no depth)
+  double max_depth_m = 10.0;  // beyond its range (and the background) reads 0
+  double drop_probability = 0.0;
+  unsigned seed = 0;
+};
+
+// A delivered frame with the estimated camera pose at its capture time (as a robot's tf would give it).
+struct CameraFrame {
+  double stamp_s = 0;
+  RgbdFrame image;
+  Eigen::Vector3d cam_pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cam_rot = Eigen::Matrix3d::Identity();  // world <- optical
+};
+
+class CameraSensor {
+ public:
+  explicit CameraSensor(const CameraSensorParams& p);
+  // True when a frame is due at time t (the caller then renders and calls capture()).
+  bool due(double t) const { return t + 1e-9 >= next_capture_; }
+  // Takes the rendered frame: applies the depth noise, or drops it. Returns false if dropped.
+  bool capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot);
+  // The oldest frame whose delivery time has come, or nullptr. Valid until the next capture().
+  const CameraFrame* deliver(double t);
+  long captured() const { return captured_; }
+  long dropped() const { return dropped_; }
+  double depthRms(double z) const { return p_.noise_scale * z * z * p_.subpixel / (p_.depth_focal_px * p_.baseline_m); }
+
+ private:
+  CameraSensorParams p_;
+  std::mt19937 rng_;
+  std::normal_distribution<float> gauss_{0.0f, 1.0f};
+  std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  std::vector<CameraFrame> ring_;
+  int head_ = 0, count_ = 0;  // queued frames: ring_[head_ .. head_ + count_)
+  double next_capture_ = 0;
+  long captured_ = 0, dropped_ = 0;
+};
+
+}  // namespace sag::sim

@@ -1,0 +1,104 @@
+// Image-based visual servoing on the wrist joints J5-J7 (paper, Sec. III-B "Approach", eq. 9-10).
+//
+// Features e_s = [x, y, (R_cb)_zx] (interaction_matrix.h), desired value 0: the target centred in the image and
+// the camera x axis horizontal in the base frame. On each detection (camera rate) a wrist joint velocity
+// reference qd_wr^d is computed and held; every control tick integrates it into q_wr^d (eq. 10) for the wrist
+// joint impedance (eq. 8). Two laws:
+//   Law::Paper       xi_c = -lambda L^+ e_s (6-D camera twist, optical frame), then
+//                    qd_wr^d = J_wr^+ [R_c 0; 0 R_c] xi_c, J_wr = wrist (J5-J7) columns of the CAMERA Jacobian
+//                    (world frame, linear part at the camera origin), R_c = world <- optical.
+//   Law::JointSpace  qd_wr^d = -lambda (L V J_wr)^+ e_s, V = blockdiag(R_c^T, R_c^T): the 3x3 map from wrist
+//                    joint rates to feature rates, so e_s decays as exp(-lambda t) wherever it is regular.
+// See docs/ibvs.md for the frames, the transport of the paper's J_wr and the measured decay rates.
+//
+// onDetection() and update() allocate nothing (fixed-size Eigen only).
+#pragma once
+
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "arm/arm_types.h"
+#include "common/pinv.h"
+#include "model/robot_model.h"
+#include "vision/camera_model.h"
+#include "vision/detection.h"
+#include "vision/interaction_matrix.h"
+
+namespace sag::vision {
+
+struct IbvsParams {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kJ6Limit = 2.0996;  // Gen3 J6 range [rad] (models/hyqreal_gen3.xml)
+  static constexpr double kLimitMargin = 0.05;  // kept from the J6 stops [rad]
+
+  double lambda = 3.0;  // IBVS gain [1/s] (paper: 3.0)
+  enum class Law { Paper, JointSpace } law = Law::Paper;
+  double max_qd = 2.0;  // wrist joint velocity bound [rad/s]; the whole vector is scaled (direction kept)
+  // Limits on q_wr^d: J5 and J7 are continuous, J6 is limited (margin from the stops).
+  Eigen::Vector3d q_min{-kInf, -kJ6Limit + kLimitMargin, -kInf};  // [rad]
+  Eigen::Vector3d q_max{kInf, kJ6Limit - kLimitMargin, kInf};     // [rad]
+  DampingParams damping;        // for L^+, J_wr^+ and (L V J_wr)^+
+  double lost_timeout_s = 0.5;  // no valid detection for this long: lost() [s]
+  double min_depth_m = 0.15;    // below: the object is too close to servo on, hold [m]
+  // Feed-forward of the camera motion caused by the other joints (base, legs, Shelbow): the measured twist
+  // J_cam,other u_other is removed, in feature space, from what the wrist must produce. Not in the paper.
+  bool compensate_ego_motion = false;
+};
+
+enum class IbvsStatus {
+  Idle,      // no detection since reset()
+  Tracking,  // the last detection was used
+  NoTarget,  // the last detection was invalid or had no depth: holding
+  TooClose,  // the last detection was closer than min_depth_m: holding
+};
+
+class Ibvs {
+ public:
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Interaction = Eigen::Matrix<double, 3, 6>;
+
+  explicit Ibvs(const IbvsParams& p = {});
+
+  // Eq. 10's q_wr^d(0): the integration restarts from the current wrist joints (J5..J7) and qd_wr^d = 0.
+  void reset(const Eigen::Vector3d& q_wr_now);
+
+  // A new detection (camera rate). `model` must be updated with the state at (or near) the capture time.
+  // Computes e_s, L and the new qd_wr^d, which is then held until the next detection. Invalid detection or no
+  // depth: qd_wr^d = 0 (the lost timer runs from the last valid one). Too close: qd_wr^d = 0, not lost.
+  // A detection touching the image border is used: its box centre is biased towards the image centre, so the
+  // commanded motion still brings the target in (only its magnitude is underestimated).
+  void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model);
+
+  // Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to [q_min, q_max] (a velocity component pushing
+  // into a limit is zeroed); qd_wr^d = 0 once lost(t). Writes ref.q_wr and ref.qd_wr.
+  void update(double t, double dt, arm::ArmReference& ref);
+
+  // No valid detection (capture stamp) within lost_timeout_s before t (also true before the first one).
+  bool lost(double t) const { return t - last_detection_s_ > p_.lost_timeout_s; }
+
+  const Eigen::Vector3d& error() const { return e_; }         // e_s = [x, y, (R_cb)_zx] of the last detection
+  double lastDetectionTime() const { return last_detection_s_; }  // stamp of the last valid one [s]
+  const Eigen::Vector3d& qdDesired() const { return qd_; }    // qd_wr^d [rad/s]
+  const Eigen::Vector3d& qDesired() const { return q_; }      // q_wr^d [rad]
+  const Interaction& interaction() const { return L_; }       // L_s (3x6) of the last detection
+  const Vector6d& cameraTwist() const { return xi_c_; }       // camera twist the wrist should produce, optical
+  bool saturated() const { return saturated_; }               // the last qd_wr^d was scaled by max_qd
+  IbvsStatus status() const { return status_; }
+  const IbvsParams& params() const { return p_; }
+
+ private:
+  void hold(IbvsStatus s);
+
+  IbvsParams p_;
+  Eigen::Vector3d q_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d qd_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d e_ = Eigen::Vector3d::Zero();
+  Interaction L_ = Interaction::Zero();
+  Vector6d xi_c_ = Vector6d::Zero();
+  double last_detection_s_ = -std::numeric_limits<double>::infinity();
+  bool saturated_ = false;
+  IbvsStatus status_ = IbvsStatus::Idle;
+};
+
+}  // namespace sag::vision

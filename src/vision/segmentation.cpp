@@ -1,0 +1,252 @@
+#include "vision/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sag::vision {
+
+namespace {
+
+void checkRange(const char* name, int lo, int hi, int max) {
+  if (lo < 0 || hi < 0 || lo > max || hi > max) {
+    throw std::invalid_argument(std::string("SegmentationParams: ") + name + " bounds must lie in 0.." +
+                                std::to_string(max));
+  }
+}
+
+void fillLut(uint8_t* lut, int lo, int hi, bool wrap) {
+  for (int i = 0; i < 256; ++i) {
+    const bool in = wrap ? (i >= lo || i <= hi) : (i >= lo && i <= hi);
+    lut[i] = in ? 255 : 0;
+  }
+}
+
+// Binary morphology with a k x k square of ones, anchored like OpenCV's default (offsets -k/2 .. k-1-k/2 in
+// each direction), outside the image the neutral value (erosion: 255, dilation: 0; OpenCV's default border
+// morphologyDefaultBorderValue() has the same effect). A square is separable: a pass along the rows into
+// `rows`, then one along the columns into dst (dst may be src). Equal to cv::erode / cv::dilate.
+template <bool kErode>
+void morph(const cv::Mat& src, cv::Mat& rows, cv::Mat& dst, int k) {
+  const int w = src.cols, h = src.rows;
+  const int d0 = -(k / 2), d1 = k - 1 - k / 2;
+  auto op = [](uint8_t a, uint8_t b) -> uint8_t { return kErode ? std::min(a, b) : std::max(a, b); };
+  for (int v = 0; v < h; ++v) {
+    const uint8_t* in = src.ptr<uint8_t>(v);
+    uint8_t* out = rows.ptr<uint8_t>(v);
+    std::memcpy(out, in, static_cast<size_t>(w));
+    for (int d = d0; d <= d1; ++d) {
+      if (d == 0) continue;
+      const int u0 = std::max(0, -d), u1 = std::min(w, w - d);
+      for (int u = u0; u < u1; ++u) out[u] = op(out[u], in[u + d]);
+    }
+  }
+  for (int v = 0; v < h; ++v) {
+    uint8_t* out = dst.ptr<uint8_t>(v);
+    std::memcpy(out, rows.ptr<uint8_t>(v), static_cast<size_t>(w));
+    for (int d = d0; d <= d1; ++d) {
+      if (d == 0 || v + d < 0 || v + d >= h) continue;
+      const uint8_t* in = rows.ptr<uint8_t>(v + d);
+      for (int u = 0; u < w; ++u) out[u] = op(out[u], in[u]);
+    }
+  }
+}
+
+// Exact median of buf[0..n) (n > 0), all values in [lo, hi]; reorders buf. A histogram of `bins` uniform
+// bins over [lo, hi] locates the bins of the middle order statistics; std::nth_element then runs on the
+// values of those bins only: O(n) with a small constant whatever the distribution (nth_element over the
+// ~300k depths of a close-up blob costs milliseconds; this pass costs about 1 ns a sample).
+double median(float* buf, size_t n, float lo, float hi, int* hist, int bins) {
+  if (n <= 64 || !(hi > lo)) {
+    float* mid = buf + n / 2;
+    std::nth_element(buf, mid, buf + n);
+    return n % 2 ? *mid : 0.5 * (static_cast<double>(*mid) + *std::max_element(buf, mid));
+  }
+  const float scale = static_cast<float>(bins) / (hi - lo);
+  auto bin = [&](float d) { return std::min(bins - 1, std::max(0, static_cast<int>((d - lo) * scale))); };
+  std::fill(hist, hist + bins, 0);
+  for (size_t i = 0; i < n; ++i) ++hist[bin(buf[i])];
+  // Order statistics k_lo <= k_hi (equal for odd n); their bins b_lo <= b_hi; `below` values precede b_lo.
+  const size_t k_hi = n / 2, k_lo = (n - 1) / 2;
+  size_t below = 0, cum = 0;
+  int b_lo = -1, b_hi = -1;
+  for (int b = 0; b < bins && b_hi < 0; ++b) {
+    if (b_lo < 0 && cum + hist[b] > k_lo) b_lo = b, below = cum;
+    if (cum + hist[b] > k_hi) b_hi = b;
+    cum += hist[b];
+  }
+  // The values of bins b_lo..b_hi to the front (the bin map is monotonic, so these are exactly the order
+  // statistics below .. below + m - 1), then select within them.
+  size_t m = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const int b = bin(buf[i]);
+    if (b >= b_lo && b <= b_hi) std::swap(buf[m++], buf[i]);
+  }
+  float* lo_it = buf + (k_lo - below);
+  std::nth_element(buf, lo_it, buf + m);
+  if (k_hi == k_lo) return *lo_it;
+  return 0.5 * (static_cast<double>(*lo_it) + *std::min_element(lo_it + 1, buf + m));
+}
+
+}  // namespace
+
+ColorSegmenter::ColorSegmenter(const SegmentationParams& params, int width, int height)
+    : p_(params), w_(width), h_(height) {
+  if (width <= 0 || height <= 0) throw std::invalid_argument("ColorSegmenter: the image size must be positive");
+  checkRange("hue", p_.h_min, p_.h_max, 180);
+  checkRange("saturation", p_.s_min, p_.s_max, 255);
+  checkRange("value", p_.v_min, p_.v_max, 255);
+  if (p_.s_min > p_.s_max || p_.v_min > p_.v_max) {
+    throw std::invalid_argument("SegmentationParams: s_min/v_min must not exceed s_max/v_max");
+  }
+  if (p_.open_px < 0 || p_.close_px < 0) throw std::invalid_argument("SegmentationParams: negative kernel size");
+  if (!(p_.depth_min_m <= p_.depth_max_m)) {
+    throw std::invalid_argument("SegmentationParams: depth_min_m must not exceed depth_max_m");
+  }
+  fillLut(lut_h_, p_.h_min, p_.h_max, p_.h_min > p_.h_max);  // OpenCV 8-bit hue never exceeds 179
+  fillLut(lut_s_, p_.s_min, p_.s_max, false);
+  fillLut(lut_v_, p_.v_min, p_.v_max, false);
+
+  hsv_.create(h_, w_, CV_8UC3);
+  mask_.create(h_, w_, CV_8UC1);
+  tmp_.create(h_, w_, CV_8UC1);
+  labels_.create(h_, w_, CV_32SC1);
+  mask_.setTo(0);
+  // 8-connectivity: at most one component per 2 x 2 block, plus the background.
+  const size_t max_labels = static_cast<size_t>((w_ + 1) / 2) * static_cast<size_t>((h_ + 1) / 2) + 1;
+  for (auto* v : {&area_, &x0_, &x1_, &y0_, &y1_}) v->resize(max_labels);
+  depth_buf_.resize(static_cast<size_t>(w_) * static_cast<size_t>(h_));
+  col_any_.resize(static_cast<size_t>(w_));
+  hist_.resize(4096);  // depth bins of the median: (depth_max - depth_min) / 4096, 2.4 mm by default
+}
+
+bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                            Detection& out) {
+  out = Detection{};
+  out.stamp_s = stamp_s;
+  if (!rgb) return false;
+
+  // 1. Colour: HSV box. The Mat header wraps the caller's buffer (no copy, no allocation). The same pass
+  // finds the rows and columns holding any selected pixel.
+  const cv::Mat rgb_mat(h_, w_, CV_8UC3, const_cast<uint8_t*>(rgb));
+  cv::cvtColor(rgb_mat, hsv_, cv::COLOR_RGB2HSV);
+  std::fill(col_any_.begin(), col_any_.end(), uint8_t{0});
+  int r0 = h_, r1 = -1;
+  for (int v = 0; v < h_; ++v) {
+    const uint8_t* px = hsv_.ptr<uint8_t>(v);
+    uint8_t* m = mask_.ptr<uint8_t>(v);
+    uint8_t* cols = col_any_.data();
+    uint8_t any = 0;
+    for (int u = 0; u < w_; ++u, px += 3) {
+      const uint8_t b = lut_h_[px[0]] & lut_s_[px[1]] & lut_v_[px[2]];
+      m[u] = b;
+      cols[u] |= b;
+      any |= b;
+    }
+    if (any) {
+      r0 = std::min(r0, v);
+      r1 = v;
+    }
+  }
+  if (r1 < 0) return false;  // no pixel of the target colour
+  int c0 = 0, c1 = w_ - 1;
+  while (!col_any_[c0]) ++c0;
+  while (!col_any_[c1]) --c1;
+
+  // 2. Clean-up: opening, then closing, within the selected pixels' box grown by a margin. The result is
+  // the same as on the whole image: the opening never adds pixels; the closing adds pixels only within
+  // close_px/2 of the opened ones; and, inside a margin wider than both reaches, a treatment of the
+  // margin's outer edge as "outside the image" changes nothing (see the bit-exactness test).
+  const int margin = p_.open_px + p_.close_px + 2;
+  const int rx = std::max(0, c0 - margin), ry = std::max(0, r0 - margin);
+  const cv::Rect roi(rx, ry, std::min(w_ - 1, c1 + margin) - rx + 1, std::min(h_ - 1, r1 + margin) - ry + 1);
+  cv::Mat mask_roi = mask_(roi), tmp_roi = tmp_(roi), labels_roi = labels_(roi);  // views, no allocation
+  if (p_.open_px > 1) {
+    morph<true>(mask_roi, tmp_roi, mask_roi, p_.open_px);
+    morph<false>(mask_roi, tmp_roi, mask_roi, p_.open_px);
+  }
+  if (p_.close_px > 1) {
+    morph<false>(mask_roi, tmp_roi, mask_roi, p_.close_px);
+    morph<true>(mask_roi, tmp_roi, mask_roi, p_.close_px);
+  }
+
+  // 3. Blobs: OpenCV labels them (its only allocations in detect(): see the header); area and box of
+  // each label in one pass. Coordinates below are the image's (ROI offset added).
+  const int n = cv::connectedComponents(mask_roi, labels_roi, 8, CV_32S);
+  for (int l = 1; l < n; ++l) {
+    area_[l] = 0;
+    x0_[l] = w_, x1_[l] = -1, y0_[l] = h_, y1_[l] = -1;
+  }
+  for (int v = 0; v < roi.height; ++v) {
+    const int* lab = labels_roi.ptr<int>(v);
+    for (int u = 0; u < roi.width; ++u) {
+      const int l = lab[u];
+      if (!l) continue;
+      ++area_[l];
+      x0_[l] = std::min(x0_[l], rx + u);
+      x1_[l] = std::max(x1_[l], rx + u);
+      y0_[l] = std::min(y0_[l], ry + v);
+      y1_[l] = ry + v;  // rows are visited in order
+    }
+  }
+  int best = -1, best_area = 0;
+  for (int l = 1; l < n; ++l) {  // label 0 is the background; ties keep the first in raster order
+    if (area_[l] > best_area) {
+      best_area = area_[l];
+      best = l;
+    }
+  }
+  if (best < 0 || best_area < p_.min_area_px) return false;
+
+  // 4. Box, centre (pixel-centre convention: see the header), border flag.
+  out.valid = true;
+  out.bbox_x = x0_[best];
+  out.bbox_y = y0_[best];
+  out.bbox_w = x1_[best] - x0_[best] + 1;
+  out.bbox_h = y1_[best] - y0_[best] + 1;
+  out.area_px = best_area;
+  out.center_px = {out.bbox_x + 0.5 * (out.bbox_w - 1), out.bbox_y + 0.5 * (out.bbox_h - 1)};
+  out.at_border = out.bbox_x == 0 || out.bbox_y == 0 || out.bbox_x + out.bbox_w == w_ ||
+                  out.bbox_y + out.bbox_h == h_;
+
+  // 5. Depth: median of the blob's valid depths inside the box (robust to holes, silhouette pixels and
+  // the background seen through gaps the closing filled).
+  if (depth_m) {
+    size_t k = 0;
+    const float lo = static_cast<float>(p_.depth_min_m), hi = static_cast<float>(p_.depth_max_m);
+    for (int v = out.bbox_y; v < out.bbox_y + out.bbox_h; ++v) {
+      const int* lab = labels_roi.ptr<int>(v - ry) - rx;  // indexed by image column
+      const float* z = depth_m + static_cast<size_t>(v) * static_cast<size_t>(w_);
+      for (int u = out.bbox_x; u < out.bbox_x + out.bbox_w; ++u) {
+        const float d = z[u];
+        if (lab[u] == best && std::isfinite(d) && d >= lo && d <= hi) depth_buf_[k++] = d;
+      }
+    }
+    out.depth_samples = static_cast<int>(k);
+    if (k > 0) {
+      const double med = median(depth_buf_.data(), k, lo, hi, hist_.data(), static_cast<int>(hist_.size()));
+      out.depth_m = med;
+      out.p_optical = K.deproject(out.center_px.x(), out.center_px.y(), med);
+    }
+  }
+  return true;
+}
+
+void drawDetection(uint8_t* rgb, int width, int height, const Detection& det) {
+  if (!rgb || !det.valid || width <= 0 || height <= 0) return;
+  cv::Mat img(height, width, CV_8UC3, rgb);  // R G B order: the colours below are (R, G, B)
+  const cv::Scalar colour = det.at_border ? cv::Scalar(255, 128, 0) : cv::Scalar(255, 255, 0);
+  cv::rectangle(img, cv::Rect(det.bbox_x, det.bbox_y, det.bbox_w, det.bbox_h), colour, 1);
+  const int u = static_cast<int>(std::lround(det.center_px.x()));
+  const int v = static_cast<int>(std::lround(det.center_px.y()));
+  const int arm = std::max(3, std::min(det.bbox_w, det.bbox_h) / 4);
+  cv::line(img, cv::Point(u - arm, v), cv::Point(u + arm, v), colour, 1);
+  cv::line(img, cv::Point(u, v - arm), cv::Point(u, v + arm), colour, 1);
+}
+
+}  // namespace sag::vision

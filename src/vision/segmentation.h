@@ -1,0 +1,105 @@
+// Colour segmentation of the target object (the blue bottle) in an RGB-D frame: the robot's object detector
+// (paper, Sec. III-B: "the object is detected by colour segmentation"; its bounding-box centre is the IBVS
+// feature and its depth the feature depth).
+//
+// Pipeline of detect(), into buffers allocated in the constructor:
+//   RGB -> HSV (cv::cvtColor, OpenCV 8-bit HSV: H in 0..180, S and V in 0..255)
+//   -> mask of the HSV box (per-channel look-up tables, bit-identical to cv::inRange; a hue range with
+//      h_min > h_max wraps round 180, e.g. red)
+//   -> opening (removes specks and slivers thinner than open_px) then closing (fills holes and gaps
+//      narrower than close_px, e.g. a specular highlight) with square structuring elements (separable
+//      binary erosion/dilation, bit-identical to cv::erode / cv::dilate with their default border),
+//      computed only in the box of the selected pixels grown by a margin (same result, a fraction of the
+//      cost when the object is small; an image without the colour stops after the threshold)
+//   -> connected components, 8-connectivity (cv::connectedComponents) and per-label area and box
+//   -> the LARGEST component (pixel count); none, or fewer than min_area_px pixels: no detection
+//   -> bounding box, its centre, and the median z-depth of the component's pixels with a valid depth
+//      (exact; std::nth_element on the values of the histogram bins that hold the middle, so that a blob
+//      filling the image costs no more than a pass over its depths).
+//
+// Pixel convention (as vision/camera_model.h, OpenCV): pixel (u, v) covers [u - 0.5, u + 0.5] x
+// [v - 0.5, v + 0.5], its centre at the integer coordinates. A box of bbox_w pixels starting at column
+// bbox_x spans the continuous interval [bbox_x - 0.5, bbox_x + bbox_w - 0.5], whose middle is
+// bbox_x + (bbox_w - 1) / 2: that is center_px.x() (and likewise in v). For a silhouette symmetric about
+// a point, the box centre is that point to within half a pixel of quantisation.
+//
+// Allocations per detect(): exactly those of cv::connectedComponents, which has no way to take its work
+// buffers from the caller: its label-equivalence table (1 allocation when OpenCV runs single-threaded)
+// plus the per-stripe bookkeeping of its parallel version (3 in all with OpenCV's default threading,
+// whatever the number of threads). Everything else is allocation-free. The OpenCV-only pipeline
+// (cv::inRange, cv::erode/dilate, cv::connectedComponentsWithStats) allocated 62 times per frame on this
+// 2-core machine (inRange 1, each erode/dilate 9 for its filter engine, connectedComponentsWithStats
+// 12 per thread + 1, +4 when the number of components changes), which is why the threshold, the
+// morphology and the statistics are done here. tests/test_segmentation.cpp checks both the bound and the
+// bit-exactness against OpenCV.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/camera_model.h"
+#include "vision/detection.h"
+
+namespace sag::vision {
+
+struct SegmentationParams {
+  // HSV box of the target colour, OpenCV 8-bit ranges (H 0..180, S and V 0..255), bounds inclusive.
+  // The bottle's material rgba (0.05, 0.20, 0.85) has H = 114, S = 240 whatever the lighting (hue and
+  // saturation do not change when a colour is scaled); rendered in the arena it measures H 113-115,
+  // S 239-242, V 70-230 (shaded side to lit side). Wood (H ~14), the grey floor/walls (S < 30) and the
+  // robot's grey/black/yellow parts lie far outside. See tests/test_segmentation.cpp (BottleHsv...).
+  int h_min = 100, h_max = 130;
+  int s_min = 120, s_max = 255;
+  int v_min = 40, v_max = 255;
+  // Morphological clean-up: side of the square structuring element [px] (0 or 1 = off). Opening first
+  // (removes specks), then closing (fills small holes and gaps).
+  int open_px = 3;
+  int close_px = 5;
+  double min_area_px = 40;  // smaller components are not a detection [px]
+  // Depth pixels outside [depth_min_m, depth_max_m] (or non-finite) are not used for the depth statistic;
+  // the background reads the far plane, which lies beyond depth_max_m by default.
+  double depth_min_m = 0.1, depth_max_m = 10.0;
+};
+
+class ColorSegmenter {
+ public:
+  // Images passed to detect() must be width x height. Allocates every buffer detect() uses. Throws
+  // std::invalid_argument for a non-positive size or inconsistent parameters.
+  ColorSegmenter(const SegmentationParams& params, int width, int height);
+
+  // rgb: width*height*3 bytes, R G B, rows top-down (sim::RgbdFrame::rgb). depth_m: width*height metric
+  // z-depths aligned to rgb, or nullptr (colour only: depth_m NaN, depth_samples 0, p_optical NaN).
+  // Finds the largest blob of the target colour and fills `out` (see vision/detection.h); out.stamp_s is
+  // set to stamp_s in every case. Returns out.valid. With no blob (or the largest below min_area_px) every
+  // other field of `out` is reset to its default.
+  bool detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+              Detection& out);
+
+  // The cleaned-up binary mask (CV_8UC1, 255 = target colour) of the last detect(), for overlays/debugging.
+  const cv::Mat& mask() const { return mask_; }
+  const SegmentationParams& params() const { return p_; }
+  int width() const { return w_; }
+  int height() const { return h_; }
+
+ private:
+  SegmentationParams p_;
+  int w_, h_;
+  cv::Mat hsv_;     // CV_8UC3
+  cv::Mat mask_;    // CV_8UC1, final mask
+  cv::Mat tmp_;     // CV_8UC1, morphology: result of the row pass
+  cv::Mat labels_;  // CV_32SC1
+  uint8_t lut_h_[256], lut_s_[256], lut_v_[256];  // 255 where the channel value lies in its range
+  // Per-label area and box, sized for the most labels an 8-connected w x h image can have.
+  std::vector<int> area_, x0_, x1_, y0_, y1_;
+  std::vector<float> depth_buf_;  // w*h, the blob's valid depths for the median
+  std::vector<uint8_t> col_any_;  // w, 255 where a column holds a selected pixel
+  std::vector<int> hist_;         // depth histogram for the median
+};
+
+// Draw a detection on an RGB (top-down, 3 bytes/pixel) image in place: the bounding box (yellow, or orange
+// when it touches the border) and a cross at the box centre. Does nothing for an invalid detection.
+void drawDetection(uint8_t* rgb, int width, int height, const Detection& det);
+
+}  // namespace sag::vision

@@ -1,0 +1,59 @@
+// Scenario tests of the vision issue: rendered camera, colour segmentation, IBVS on the wrist (eq. 8-10),
+// the whole robot simulated (trunk controller, compliant Shelbow).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/runner.h"
+#include "app/scenario.h"
+
+using namespace sag;
+
+namespace {
+nlohmann::json run(const std::string& name, std::vector<std::string> sets = {}) {
+  const auto s = app::loadScenario(name, sets);
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_vision_" + name)).string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_TRUE(r.summary["completed"].get<bool>());
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  return r.summary;
+}
+}  // namespace
+
+TEST(ScenarioVision, StandingTheFeatureErrorDecaysAtLambdaAndCentresWithin1p5s) {
+  const auto j = run("visual-servo");
+  const auto& m = j["metrics"];
+  EXPECT_GT(m["feature_err_initial"].get<double>(), 0.3);  // it did start off-centre
+  // |e| ~ exp(-lambda t): the fitted rate within 25% of lambda = 3 (camera rate and latency included).
+  EXPECT_NEAR(m["decay_rate_fit"].get<double>(), 3.0, 0.25 * 3.0);
+  ASSERT_FALSE(m["time_to_center_s"].is_null());
+  EXPECT_LE(m["time_to_center_s"].get<double>(), 1.5);
+  EXPECT_LT(m["feature_err_final"].get<double>(), 0.01);
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+}
+
+TEST(ScenarioVision, TheJointSpaceLawAlsoCentres) {
+  const auto j = run("visual-servo", {"vision.law=joint_space"});
+  ASSERT_FALSE(j["metrics"]["time_to_center_s"].is_null());
+  EXPECT_LE(j["metrics"]["time_to_center_s"].get<double>(), 1.5);
+  EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.01);
+}
+
+TEST(ScenarioVision, TrottingTheBottleStaysInViewWithErrorBelow0p15) {
+  const auto j = run("visual-servo-trot");
+  EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);
+  EXPECT_LT(j["metrics"]["feature_err_max"].get<double>(), 0.15);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(2);
+}
+
+TEST(ScenarioVision, LostFramesAndDepthNoiseDegradeGracefully) {
+  // A third of the frames dropped and 4x the D435i noise floor: still centred, more slowly.
+  const auto j = run("visual-servo", {"camera.drop_probability=0.33", "camera.depth_noise_scale=4",
+                                      "scenario.duration_s=5"});
+  EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.02);
+  EXPECT_GT(j["camera_frames"]["dropped"].get<int>(), 20);
+}
