@@ -4,6 +4,7 @@ foreach(src ${SAG_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sag_app benchmark::benchmark benchmark::benchmark_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/support/ problem generators
 endforeach()
 
 # ALGLIB as the reference next to our QP solver (benchmarks only; never linked into the controllers).

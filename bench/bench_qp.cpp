@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "locomotion/qp_solver.h"
+#include "support/trunk_qp_problems.h"
 
 #ifdef SAG_BENCH_WITH_ALGLIB
 #include "optimization.h"
@@ -32,75 +33,10 @@ using sag::locomotion::QpStatus;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kProblems = 1000;
 
-struct Problem {
-  MatrixXd A, H, C;
-  VectorXd W, qw, g, lb, ub;
-  double r = 0;
-};
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-void assemble(Problem& p) {
-  const int n = static_cast<int>(p.A.cols());
-  p.H = 2.0 * (p.A.transpose() * p.qw.asDiagonal() * p.A + p.r * MatrixXd::Identity(n, n));
-  p.g = -2.0 * p.A.transpose() * (p.qw.asDiagonal() * p.W);
-}
-
-// Same distribution as makeTrunkQp in tests/test_qp.cpp (140 kg robot, about half the problems
-// with an active friction or normal-force bound).
-Problem makeTrunkQp(std::mt19937& rng, int feet) {
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  auto U = [&](double a, double b) { return a + (b - a) * u01(rng); };
-  static const double kSigns[4][2] = {{1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
-  int legs[4] = {0, 1, 2, 3};
-  if (feet == 2) {
-    const bool fl_rr = u01(rng) < 0.5;
-    legs[0] = fl_rr ? 0 : 1;
-    legs[1] = fl_rr ? 3 : 2;
-  }
-  Problem p;
-  const int n = 3 * feet;
-  p.A = MatrixXd::Zero(6, n);
-  for (int k = 0; k < feet; ++k) {
-    const Eigen::Vector3d r(kSigns[legs[k]][0] * U(0.3, 0.6), kSigns[legs[k]][1] * U(0.2, 0.3),
-                            U(-0.55, -0.45));
-    p.A.block<3, 3>(0, 3 * k).setIdentity();
-    p.A.block<3, 3>(3, 3 * k) = skew(r);
-  }
-  const double fz = 140.0 * 9.81 * U(0.5, 1.5);
-  p.W.resize(6);
-  p.W << U(-0.5, 0.5) * fz, U(-0.5, 0.5) * fz, fz, U(-150, 150), U(-200, 200), U(-80, 80);
-  p.qw.resize(6);
-  p.qw << U(1, 10), U(1, 10), U(1, 10), U(10, 100), U(10, 100), U(10, 100);
-  p.r = 1e-4 * U(0.5, 2.0);
-  assemble(p);
-  const double mu = U(0.5, 0.8), fmin = U(0.0, 20.0), fmax = U(1000.0, 2000.0);
-  const int m = 5 * feet;
-  p.C = MatrixXd::Zero(m, n);
-  p.lb.resize(m);
-  p.ub.resize(m);
-  for (int k = 0; k < feet; ++k) {
-    const int r0 = 5 * k, c0 = 3 * k;
-    for (int axis = 0; axis < 2; ++axis) {
-      p.C(r0 + 2 * axis, c0 + axis) = 1.0;
-      p.C(r0 + 2 * axis, c0 + 2) = -mu;
-      p.lb[r0 + 2 * axis] = -kInf;
-      p.ub[r0 + 2 * axis] = 0.0;
-      p.C(r0 + 2 * axis + 1, c0 + axis) = 1.0;
-      p.C(r0 + 2 * axis + 1, c0 + 2) = mu;
-      p.lb[r0 + 2 * axis + 1] = 0.0;
-      p.ub[r0 + 2 * axis + 1] = kInf;
-    }
-    p.C(r0 + 4, c0 + 2) = 1.0;
-    p.lb[r0 + 4] = fmin;
-    p.ub[r0 + 4] = fmax;
-  }
-  return p;
-}
+using Problem = sag::test::TrunkQp;
+using sag::test::assemble;
+using sag::test::makeTrunkQp;
+using sag::skew;
 
 const std::vector<Problem>& randomSet(int feet) {
   static std::vector<Problem> sets[5];

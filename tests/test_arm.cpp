@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <functional>
 
-#include "app/runner.h"
+#include "support/pipeline.h"
 #include "app/scenario.h"
 #include "app/setup.h"
 #include "arm/arm_controller.h"
@@ -19,15 +19,10 @@ namespace {
 
 nlohmann::json runSummary(const std::string& name, std::vector<std::string> sets) {
   sets.push_back("camera.enabled=false");
-  const auto s = app::loadScenario(name, sets);
-  app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_arm_" + name)).string();
-  o.video = false;
-  o.progress = false;
-  const auto r = app::runScenario(s, o);
-  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
-  EXPECT_FALSE(r.summary["fell"].get<bool>());
-  return r.summary;
+  const auto j = test::runSummary(name, sets);
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  return j;
 }
 
 // The standing robot (trunk controller, four feet) with an arm controller driven by `ref_at(t)`.

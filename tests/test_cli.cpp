@@ -143,3 +143,22 @@ TEST(Cli, ShortRunWritesTheRunFolder) {
                            (out / "again").string());
   EXPECT_EQ(again.code, 0) << again.output;
 }
+
+TEST(Cli, TheSameScenarioAndSeedGiveTheSameLog) {
+  // Depth noise and frame drops are random: the seed fixes them, and everything else is deterministic.
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
+  std::string logs[3];
+  const char* seeds[3] = {"3", "3", "4"};
+  for (int i = 0; i < 3; ++i) {
+    const fs::path out = dir / ("det_" + std::to_string(i));
+    fs::remove_all(out);
+    const Result r = sag("run visual-servo --no-video --duration 1.2 --seed " + std::string(seeds[i]) +
+                         " --set camera.drop_probability=0.2 --out " + out.string());
+    ASSERT_NE(r.code, 2) << r.output;
+    std::ifstream in(out / "log.csv");
+    logs[i].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_FALSE(logs[0].empty());
+  EXPECT_EQ(logs[0], logs[1]);
+  EXPECT_NE(logs[0], logs[2]);  // another seed, other noise
+}

@@ -19,6 +19,7 @@
 #include "optimization.h"  // ALGLIB
 
 #include "support/alloc_counter.h"
+#include "support/trunk_qp_problems.h"
 
 namespace {
 
@@ -31,18 +32,9 @@ using sag::locomotion::QpStatus;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---- Problems -------------------------------------------------------------------------------
-struct Qp {
-  MatrixXd H, C;
-  VectorXd g, lb, ub;
-  // Trunk problems keep their least-squares form, so the cost ||A F - W||_Q^2 + r ||F||^2 can be
-  // evaluated without the cancellation of 0.5 x'Hx + g'x against W'QW (~1e7).
-  MatrixXd A;
-  VectorXd W, qw;
-  double r = 0.0;
-  double mu = 0.0, fmin = 0.0, fmax = 0.0;
-  int feet = 0;
-};
+using Qp = sag::test::TrunkQp;
+using sag::test::makeTrunkQp;
+using sag::skew;
 
 double cost(const Qp& p, const VectorXd& x) {
   if (p.feet == 0) return 0.5 * x.dot(p.H * x) + p.g.dot(x);
@@ -50,68 +42,6 @@ double cost(const Qp& p, const VectorXd& x) {
   return e.dot(p.qw.asDiagonal() * e) + p.r * x.squaredNorm();
 }
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
-// Contact-force QP of the trunk controller for a 140 kg robot on `feet` stance feet, with random
-// feet positions, desired wrench, weights, friction and normal force limits. The lateral force and
-// moment spreads are chosen so that about half the problems have an active bound.
-Qp makeTrunkQp(std::mt19937& rng, int feet) {
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  auto U = [&](double a, double b) { return a + (b - a) * u01(rng); };
-  static const double kSigns[4][2] = {{1, 1}, {1, -1}, {-1, 1}, {-1, -1}};  // FL FR RL RR
-  int legs[4] = {0, 1, 2, 3};
-  if (feet == 2) {  // a trot pair
-    const bool fl_rr = u01(rng) < 0.5;
-    legs[0] = fl_rr ? 0 : 1;
-    legs[1] = fl_rr ? 3 : 2;
-  }
-  Qp p;
-  p.feet = feet;
-  const int n = 3 * feet;
-  p.A = MatrixXd::Zero(6, n);
-  for (int k = 0; k < feet; ++k) {
-    const Eigen::Vector3d r(kSigns[legs[k]][0] * U(0.3, 0.6), kSigns[legs[k]][1] * U(0.2, 0.3),
-                            U(-0.55, -0.45));
-    p.A.block<3, 3>(0, 3 * k).setIdentity();
-    p.A.block<3, 3>(3, 3 * k) = skew(r);
-  }
-  const double fz = 140.0 * 9.81 * U(0.5, 1.5);
-  p.W.resize(6);
-  p.W << U(-0.5, 0.5) * fz, U(-0.5, 0.5) * fz, fz, U(-150, 150), U(-200, 200), U(-80, 80);
-  p.qw.resize(6);
-  p.qw << U(1, 10), U(1, 10), U(1, 10), U(10, 100), U(10, 100), U(10, 100);
-  p.r = 1e-4 * U(0.5, 2.0);
-  p.H = 2.0 * (p.A.transpose() * p.qw.asDiagonal() * p.A + p.r * MatrixXd::Identity(n, n));
-  p.g = -2.0 * p.A.transpose() * (p.qw.asDiagonal() * p.W);
-  p.mu = U(0.5, 0.8);
-  p.fmin = U(0.0, 20.0);
-  p.fmax = U(1000.0, 2000.0);
-  const int m = 5 * feet;
-  p.C = MatrixXd::Zero(m, n);
-  p.lb.resize(m);
-  p.ub.resize(m);
-  for (int k = 0; k < feet; ++k) {
-    const int r0 = 5 * k, c0 = 3 * k;
-    for (int axis = 0; axis < 2; ++axis) {  // |f_t| <= mu f_z as two rows each
-      p.C(r0 + 2 * axis, c0 + axis) = 1.0;
-      p.C(r0 + 2 * axis, c0 + 2) = -p.mu;
-      p.lb[r0 + 2 * axis] = -kInf;
-      p.ub[r0 + 2 * axis] = 0.0;
-      p.C(r0 + 2 * axis + 1, c0 + axis) = 1.0;
-      p.C(r0 + 2 * axis + 1, c0 + 2) = p.mu;
-      p.lb[r0 + 2 * axis + 1] = 0.0;
-      p.ub[r0 + 2 * axis + 1] = kInf;
-    }
-    p.C(r0 + 4, c0 + 2) = 1.0;
-    p.lb[r0 + 4] = p.fmin;
-    p.ub[r0 + 4] = p.fmax;
-  }
-  return p;
-}
 
 // ---- Certificates ---------------------------------------------------------------------------
 struct Certificate {

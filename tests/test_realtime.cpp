@@ -6,9 +6,7 @@
 #include <new>
 
 #include "app/scenario.h"
-#include "app/scenario_controller.h"
-#include "app/setup.h"
-#include "sim/world.h"
+#include "support/pipeline.h"
 #include "locomotion/posture_controller.h"
 #include "model/robot_model.h"
 
@@ -42,47 +40,37 @@ TEST(RealTime, RobotModelUpdateAndStandControllerDoNotAllocate) {
 
 TEST(RealTime, FullLocomotionTickDoesNotAllocate) {
   // Model update + base planner + gait + footholds + trunk QP + legs, while trotting.
-  const auto s = app::loadScenario("trot-in-place", {"camera.enabled=false"});
-  sim::World world(s.scene_path);
-  app::setUpWorld(s, world);
-  RobotModel model(robotModelPath());
-  app::ScenarioController controller(s, model);
+  test::Pipeline p("trot-in-place", {"camera.enabled=false"});
   long allocations = 0;
   for (int k = 0; k < 3000; ++k) {  // 3 s: stance, swings, touchdowns, QP warm and cold starts
-    const RobotState st = world.measure().state;
+    const RobotState st = p.world.measure().state;
     ActuatorVector tau;
     {
       AllocationScope scope;
-      model.update(st);
-      tau = controller.tick(model, st, world.timestep());
+      tau = p.control(st);
       if (k > 0) allocations += scope.count();  // the first tick may size the event list
-    }  // the first tick may size the event list
-    world.setCommand(tau);
-    world.step();
+    }
+    p.world.setCommand(tau);
+    p.world.step();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_TRUE(controller.locomotion()->gait().trotting);
-  EXPECT_FALSE(controller.locomotion()->supervisor().tripped());
+  EXPECT_TRUE(p.controller.locomotion()->gait().trotting);
+  EXPECT_FALSE(p.controller.locomotion()->supervisor().tripped());
 }
 
 TEST(RealTime, ArmImpedanceTickDoesNotAllocate) {
-  const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
-  sim::World world(s.scene_path);
-  app::setUpWorld(s, world);
-  RobotModel model(robotModelPath());
-  app::ScenarioController controller(s, model);
+  test::Pipeline p("arm-track", {"camera.enabled=false"});
   long allocations = 0;
   for (int k = 0; k < 1500; ++k) {  // impedance Shelbow + Cartesian wrist while trotting
-    const RobotState st = world.measure().state;
+    const RobotState st = p.world.measure().state;
     ActuatorVector tau;
     {
       AllocationScope scope;
-      model.update(st);
-      tau = controller.tick(model, st, world.timestep());
-      if (k > 0) allocations += scope.count();  // the first tick may size the event list
+      tau = p.control(st);
+      if (k > 0) allocations += scope.count();
     }
-    world.setCommand(tau);
-    world.step();
+    p.world.setCommand(tau);
+    p.world.step();
   }
   EXPECT_EQ(allocations, 0);
 }

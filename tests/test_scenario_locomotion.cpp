@@ -4,10 +4,8 @@
 
 #include <filesystem>
 
-#include "app/runner.h"
-#include "app/scenario.h"
-#include "app/scenario_controller.h"
-#include "app/setup.h"
+#include "common/math.h"
+#include "support/pipeline.h"
 
 using namespace sag;
 
@@ -15,18 +13,14 @@ namespace {
 
 nlohmann::json run(const std::string& name, std::vector<std::string> sets = {}) {
   sets.push_back("camera.enabled=false");
-  const auto s = app::loadScenario(name, sets);
-  app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_scenario_" + name)).string();
-  o.video = false;
-  o.progress = false;
-  const auto r = app::runScenario(s, o);
-  EXPECT_TRUE(r.summary["completed"].get<bool>()) << r.summary.dump(2);
-  EXPECT_FALSE(r.summary["fell"].get<bool>());
-  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
-  EXPECT_EQ(r.summary["metrics"]["supervisor"].get<std::string>(), "none");
-  EXPECT_TRUE(r.success) << r.summary.dump(2);
-  return r.summary;
+  bool success = false;
+  const auto j = test::runSummary(name, sets, &success);
+  EXPECT_TRUE(j["completed"].get<bool>()) << j.dump(2);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_EQ(j["metrics"]["supervisor"].get<std::string>(), "none");
+  EXPECT_TRUE(success) << j.dump(2);
+  return j;
 }
 
 }  // namespace
@@ -63,25 +57,20 @@ TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
   // Stand -> trot -> walk -> trot -> stand. The largest tick-to-tick leg torque change within 0.3 s of the
   // gait starting and stopping must not exceed the largest one of the steady gait in between (touchdown
   // load ramps set that scale).
-  const auto s = app::loadScenario("trot-start-stop", {"camera.enabled=false"});
-  sim::World world(s.scene_path);
-  app::setUpWorld(s, world);
-  RobotModel model(robotModelPath());
-  app::ScenarioController controller(s, model);
+  test::Pipeline p("trot-start-stop", {"camera.enabled=false"});
+  const app::Scenario& s = p.s;
   ActuatorVector prev = ActuatorVector::Zero();
   double t_stop = -1, step_transition = 0, step_steady = 0;
   bool was_trotting = false;
   std::vector<std::pair<double, double>> steps;  // (t, step)
-  for (int k = 0; k < static_cast<int>(s.duration_s / world.timestep()); ++k) {
-    const RobotState st = world.measure().state;
-    model.update(st);
-    world.setCommand(controller.tick(model, st, world.timestep()));
-    if (k > 0) steps.emplace_back(st.time_s, (world.appliedCommand() - prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
-    prev = world.appliedCommand();
-    const bool trotting = controller.locomotion()->gait().trotting;
-    if (was_trotting && !trotting) t_stop = st.time_s;
+  for (int k = 0; k < static_cast<int>(s.duration_s / p.world.timestep()); ++k) {
+    const double t = p.world.time();
+    const ActuatorVector& applied = p.tick();
+    if (k > 0) steps.emplace_back(t, (applied - prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
+    prev = applied;
+    const bool trotting = p.controller.locomotion()->gait().trotting;
+    if (was_trotting && !trotting) t_stop = t;
     was_trotting = trotting;
-    world.step();
   }
   ASSERT_GT(t_stop, s.gait_stop_s);  // the gait did stop, at a four-feet window after the request
   for (const auto& [t, step] : steps) {
@@ -91,35 +80,38 @@ TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
   EXPECT_LE(step_transition, step_steady);
   // And that scale is a ramp, not a jump: well under 15% of the smallest leg torque limit (173 N m) per ms.
   EXPECT_LT(step_steady, 0.15 * 173.0);
-  EXPECT_EQ(world.warnings().total, 0);
+  EXPECT_EQ(p.world.warnings().total, 0);
 }
 
 TEST(ScenarioLocomotion, AnImpossibleCommandIsClampedAndRecorded) {
   // 5 m/s forward is beyond max_vx (0.6 m/s): the planner clamps it, the run records it, the robot walks.
-  const auto s = app::loadScenario("walk", {"camera.enabled=false", "scenario.duration_s=6", "command.vx=5.0",
-                                            "success.checks=[tilt]"});
-  app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_fast").string();
-  o.video = false;
-  o.progress = false;
-  const auto r = app::runScenario(s, o);
-  EXPECT_GT(r.summary["metrics"]["command_clamped_ticks"].get<int>(), 1000);
-  EXPECT_NEAR(r.summary["metrics"]["mean_forward_speed"].get<double>(), 0.6, 0.15 * 0.6);
-  EXPECT_FALSE(r.summary["fell"].get<bool>());
+  const auto j = test::runSummary("walk", {"camera.enabled=false", "scenario.duration_s=6", "command.vx=5.0",
+                                           "success.checks=[tilt]"});
+  EXPECT_GT(j["metrics"]["command_clamped_ticks"].get<int>(), 1000);
+  EXPECT_NEAR(j["metrics"]["mean_forward_speed"].get<double>(), 0.6, 0.15 * 0.6);
+  EXPECT_FALSE(j["fell"].get<bool>());
 }
 
 TEST(ScenarioLocomotion, AFallTripsTheSupervisorIntoDampingAndIsRecorded) {
   // 3000 N for 0.3 s (900 N s, 6.4 m/s on 140 kg) knocks the robot over.
-  const auto s = app::loadScenario(
-      "trot-in-place", {"camera.enabled=false", "scenario.duration_s=6",
-                        "pushes=[{body: trunk, force: [0, 3000, 0], start_s: 2.0, duration_s: 0.3}]"});
-  app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_fall").string();
-  o.video = false;
-  o.progress = false;
-  const auto r = app::runScenario(s, o);
-  EXPECT_FALSE(r.success);
-  EXPECT_TRUE(r.summary["fell"].get<bool>());
-  EXPECT_EQ(r.summary["metrics"]["supervisor"].get<std::string>(), "trunk roll/pitch beyond the fall bound");
-  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  bool success = true;
+  const auto j = test::runSummary("trot-in-place",
+                                  {"camera.enabled=false", "scenario.duration_s=6",
+                                   "pushes=[{body: trunk, force: [0, 3000, 0], start_s: 2.0, duration_s: 0.3}]"},
+                                  &success);
+  EXPECT_FALSE(success);
+  EXPECT_TRUE(j["fell"].get<bool>());
+  EXPECT_EQ(j["metrics"]["supervisor"].get<std::string>(), "trunk roll/pitch beyond the fall bound");
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+}
+
+TEST(ScenarioLocomotion, BaseHeightAndPitchCommandsAreTracked) {
+  // The Grasp phase leans the trunk: theta_b^d = atan(z_so / x_so). Command 8 deg nose down and 0.45 m.
+  test::Pipeline p("stand", {"camera.enabled=false", "command.pitch_deg=8", "command.height_m=0.45"});
+  p.run(4.0);
+  p.model.update(p.world.measure().state);
+  // Rate limits: 0.1 m/s and 0.3 rad/s, so both are reached within 1 s; the PD settles in the rest.
+  EXPECT_NEAR(pitchOf(p.model.baseRotation()) * 180.0 / M_PI, 8.0, 1.0);
+  EXPECT_NEAR(p.model.basePosition().z(), 0.45, 0.01);
+  EXPECT_FALSE(p.controller.locomotion()->supervisor().tripped());
 }

@@ -2,24 +2,16 @@
 // the whole robot simulated (trunk controller, compliant Shelbow).
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
-#include "app/runner.h"
-#include "app/scenario.h"
+#include "support/pipeline.h"
 
 using namespace sag;
 
 namespace {
-nlohmann::json run(const std::string& name, std::vector<std::string> sets = {}) {
-  const auto s = app::loadScenario(name, sets);
-  app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_vision_" + name)).string();
-  o.video = false;
-  o.progress = false;
-  const auto r = app::runScenario(s, o);
-  EXPECT_TRUE(r.summary["completed"].get<bool>());
-  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
-  return r.summary;
+nlohmann::json run(const std::string& name, const std::vector<std::string>& sets = {}) {
+  const auto j = test::runSummary(name, sets);
+  EXPECT_TRUE(j["completed"].get<bool>());
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  return j;
 }
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "app/metrics.h"
@@ -106,6 +107,9 @@ class Progress {
 }  // namespace
 
 RunResult runScenario(const Scenario& s, const RunOptions& o) {
+  // One OpenCV thread: the segmentation then makes one small allocation per frame (cv::connectedComponents'
+  // table) instead of a load-dependent number, and leaves the second core to the simulation.
+  cv::setNumThreads(1);
   // Everything that can fail on bad input happens before the run folder exists.
   sim::World world(s.scene_path);
   setUpWorld(s, world);
@@ -146,7 +150,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   log << ",cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
   for (const auto& n : kLegNames) log << ",stance_" << n;
   log << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
-  log << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m\n";
+  log << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m";
+  log << ",object_base_x_m,object_base_y_m,object_base_z_m\n";
   std::ofstream events(out / "events.jsonl");
   auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
@@ -233,7 +238,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
           << (det.valid ? det.center_px.y() : NAN) << ',' << (det.valid ? det.depth_m : NAN);
       for (int k = 0; k < 3; ++k) log << ',' << (have ? ibvs->error()[k] : NAN);
       const Eigen::Vector3d& ow = controller.objectWorld();
-      log << ',' << ow.x() << ',' << ow.y() << ',' << ow.z() << '\n';
+      const Eigen::Vector3d& ob = controller.objectBase();
+      log << ',' << ow.x() << ',' << ow.y() << ',' << ow.z() << ',' << ob.x() << ',' << ob.y() << ',' << ob.z() << '\n';
     }
 
     // The camera renders only at its own rate; the video at its own.
@@ -334,6 +340,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["plots"] = plots;
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   j["camera_frames"] = {{"captured", camera.captured()}, {"dropped", camera.dropped()}};
+  if (controller.objectWorld().allFinite()) {
+    // Evaluation only (the controllers never see it): the estimate is the visible front surface's centre,
+    // so about one bottle radius (0.033 m) short of the body's axis along the view.
+    const int b = world.bodyId("bottle");
+    const Eigen::Vector3d truth(world.data()->xpos[3 * b], world.data()->xpos[3 * b + 1], world.data()->xpos[3 * b + 2]);
+    j["metrics"]["object_position_error_m"] = (controller.objectWorld() - truth).norm();
+  }
   std::ofstream(out / "summary.json") << j.dump(2) << "\n";
   result.success = success;
   result.summary = j;

@@ -35,7 +35,10 @@ void ScenarioController::onFrame(const uint8_t* rgb, const float* depth, double 
                                  const RobotModel& model) {
   if (!segmenter_) return;
   segmenter_->detect(rgb, depth, K_, stamp, det_);
-  if (det_.valid && det_.hasDepth()) object_world_ = cam_pos + cam_rot * det_.p_optical;
+  if (det_.valid && det_.hasDepth()) {
+    object_world_ = cam_pos + cam_rot * det_.p_optical;
+    object_base_ = model.baseRotation().transpose() * (object_world_ - model.basePosition());
+  }
   if (servoing_) ibvs_->onDetection(det_, K_, model);
 }
 
@@ -104,6 +107,11 @@ ActuatorVector ScenarioController::tick(const RobotModel& model, const RobotStat
   if (servoing_) {
     arm_ref_.wrist_mode = arm::WristMode::Joint;  // eq. 8 with the references of eq. 10
     ibvs_->update(t, dt, arm_ref_);
+    const bool lost = ibvs_->lost(t);  // hold, then report: the behaviour tree reacts to these events
+    if (lost != lost_reported_) {
+      events_.push_back({t, lost ? "object_lost" : "object_seen"});
+      lost_reported_ = lost;
+    }
   }
   if (!loco_->supervisor().tripped()) arm_->update(model, st, arm_ref_, dt, tau);
   if (loco_->supervisor().tripped() && !tripped_reported_) {

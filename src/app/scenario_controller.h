@@ -36,6 +36,7 @@ class ScenarioController {
   bool visualServoing() const { return servoing_; }
   const vision::Detection& detection() const { return det_; }
   const Eigen::Vector3d& objectWorld() const { return object_world_; }  // NaN until seen
+  const Eigen::Vector3d& objectBase() const { return object_base_; }    // trunk frame, NaN until seen
   const vision::Ibvs* ibvs() const { return ibvs_.get(); }
   const arm::ArmReference& armReference() const { return arm_ref_; }
   const locomotion::BaseCommand& command() const { return cmd_; }
@@ -50,7 +51,8 @@ class ScenarioController {
   vision::CameraIntrinsics K_;
   vision::Detection det_;
   Eigen::Vector3d object_world_ = Eigen::Vector3d::Constant(std::nan(""));
-  bool servoing_ = false;
+  Eigen::Vector3d object_base_ = Eigen::Vector3d::Constant(std::nan(""));
+  bool servoing_ = false, lost_reported_ = true;
   arm::ArmReference home_, arm_ref_;
   void armTask(double t);
   locomotion::BaseCommand cmd_;

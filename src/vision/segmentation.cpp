@@ -57,35 +57,42 @@ void morph(const cv::Mat& src, cv::Mat& rows, cv::Mat& dst, int k) {
   }
 }
 
-// Exact median of buf[0..n) (n > 0), all values in [lo, hi]; reorders buf. A histogram of `bins` uniform
-// bins over [lo, hi] locates the bins of the middle order statistics; std::nth_element then runs on the
-// values of those bins only: O(n) with a small constant whatever the distribution (nth_element over the
-// ~300k depths of a close-up blob costs milliseconds; this pass costs about 1 ns a sample).
-double median(float* buf, size_t n, float lo, float hi, int* hist, int bins) {
-  if (n <= 64 || !(hi > lo)) {
+// Uniform bins over [lo, hi] (values outside are clamped to the end bins); monotonic in the value.
+struct DepthBins {
+  float lo = 0, scale = 0;
+  int last = 0;
+  DepthBins(float lo_m, float hi_m, int bins)
+      : lo(lo_m), scale(hi_m > lo_m ? static_cast<float>(bins) / (hi_m - lo_m) : 0.0f), last(bins - 1) {}
+  int operator()(float d) const { return std::min(last, std::max(0, static_cast<int>((d - lo) * scale))); }
+};
+
+// Exact median of buf[0..n) (n > 0), given hist, the histogram of those values over `bins`; reorders buf.
+// The histogram locates the bins of the middle order statistics; std::nth_element then runs on the values
+// of those bins only. O(n) with a small constant whatever the distribution: nth_element over the ~300k
+// depths of a blob filling the image costs ~3 ms, this ~0.3 ms.
+double median(float* buf, size_t n, const int* hist, const DepthBins& bins) {
+  if (n <= 64) {
     float* mid = buf + n / 2;
     std::nth_element(buf, mid, buf + n);
     return n % 2 ? *mid : 0.5 * (static_cast<double>(*mid) + *std::max_element(buf, mid));
   }
-  const float scale = static_cast<float>(bins) / (hi - lo);
-  auto bin = [&](float d) { return std::min(bins - 1, std::max(0, static_cast<int>((d - lo) * scale))); };
-  std::fill(hist, hist + bins, 0);
-  for (size_t i = 0; i < n; ++i) ++hist[bin(buf[i])];
   // Order statistics k_lo <= k_hi (equal for odd n); their bins b_lo <= b_hi; `below` values precede b_lo.
   const size_t k_hi = n / 2, k_lo = (n - 1) / 2;
   size_t below = 0, cum = 0;
   int b_lo = -1, b_hi = -1;
-  for (int b = 0; b < bins && b_hi < 0; ++b) {
+  for (int b = 0; b <= bins.last && b_hi < 0; ++b) {
     if (b_lo < 0 && cum + hist[b] > k_lo) b_lo = b, below = cum;
     if (cum + hist[b] > k_hi) b_hi = b;
     cum += hist[b];
   }
-  // The values of bins b_lo..b_hi to the front (the bin map is monotonic, so these are exactly the order
-  // statistics below .. below + m - 1), then select within them.
+  // The values of bins b_lo..b_hi to the front: the bin map is monotonic, so these are exactly the order
+  // statistics below .. below + m - 1. One unsigned comparison tests b_lo <= b <= b_hi: a single,
+  // well-predicted branch (two signed ones mispredict on every other sample of a wide depth spread).
+  const unsigned span = static_cast<unsigned>(b_hi - b_lo);
   size_t m = 0;
   for (size_t i = 0; i < n; ++i) {
-    const int b = bin(buf[i]);
-    if (b >= b_lo && b <= b_hi) std::swap(buf[m++], buf[i]);
+    const float x = buf[i];
+    if (static_cast<unsigned>(bins(x) - b_lo) <= span) buf[m++] = x;  // m <= i: compaction in place
   }
   float* lo_it = buf + (k_lo - below);
   std::nth_element(buf, lo_it, buf + m);
@@ -184,12 +191,17 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
   }
   for (int v = 0; v < roi.height; ++v) {
     const int* lab = labels_roi.ptr<int>(v);
-    for (int u = 0; u < roi.width; ++u) {
+    for (int u = 0; u < roi.width;) {
       const int l = lab[u];
-      if (!l) continue;
-      ++area_[l];
-      x0_[l] = std::min(x0_[l], rx + u);
-      x1_[l] = std::max(x1_[l], rx + u);
+      if (!l) {
+        ++u;
+        continue;
+      }
+      const int start = u;  // a run of one label along the row: one update
+      while (u < roi.width && lab[u] == l) ++u;
+      area_[l] += u - start;
+      x0_[l] = std::min(x0_[l], rx + start);
+      x1_[l] = std::max(x1_[l], rx + u - 1);
       y0_[l] = std::min(y0_[l], ry + v);
       y1_[l] = ry + v;  // rows are visited in order
     }
@@ -219,17 +231,23 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
   if (depth_m) {
     size_t k = 0;
     const float lo = static_cast<float>(p_.depth_min_m), hi = static_cast<float>(p_.depth_max_m);
+    const DepthBins bins(lo, hi, static_cast<int>(hist_.size()));
+    std::fill(hist_.begin(), hist_.end(), 0);
     for (int v = out.bbox_y; v < out.bbox_y + out.bbox_h; ++v) {
       const int* lab = labels_roi.ptr<int>(v - ry) - rx;  // indexed by image column
       const float* z = depth_m + static_cast<size_t>(v) * static_cast<size_t>(w_);
       for (int u = out.bbox_x; u < out.bbox_x + out.bbox_w; ++u) {
         const float d = z[u];
-        if (lab[u] == best && std::isfinite(d) && d >= lo && d <= hi) depth_buf_[k++] = d;
+        // One branch: NaN fails both comparisons; +-inf fails one unless the range is unbounded.
+        if ((lab[u] == best) & (d >= lo) & (d <= hi) & (std::abs(d) < std::numeric_limits<float>::infinity())) {
+          depth_buf_[k++] = d;
+          ++hist_[bins(d)];
+        }
       }
     }
     out.depth_samples = static_cast<int>(k);
     if (k > 0) {
-      const double med = median(depth_buf_.data(), k, lo, hi, hist_.data(), static_cast<int>(hist_.size()));
+      const double med = median(depth_buf_.data(), k, hist_.data(), bins);
       out.depth_m = med;
       out.p_optical = K.deproject(out.center_px.x(), out.center_px.y(), med);
     }

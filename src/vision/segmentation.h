@@ -17,21 +17,27 @@
 //      (exact; std::nth_element on the values of the histogram bins that hold the middle, so that a blob
 //      filling the image costs no more than a pass over its depths).
 //
+// Border: the morphology treats outside the image as neutral (as OpenCV's default border does), so the
+// closing joins a blob that comes within close_px/2 pixels of an edge to that edge; at_border is then set.
+// That errs on the safe side: the box of a blob that close to the edge may be cut already.
+//
 // Pixel convention (as vision/camera_model.h, OpenCV): pixel (u, v) covers [u - 0.5, u + 0.5] x
 // [v - 0.5, v + 0.5], its centre at the integer coordinates. A box of bbox_w pixels starting at column
 // bbox_x spans the continuous interval [bbox_x - 0.5, bbox_x + bbox_w - 0.5], whose middle is
 // bbox_x + (bbox_w - 1) / 2: that is center_px.x() (and likewise in v). For a silhouette symmetric about
 // a point, the box centre is that point to within half a pixel of quantisation.
 //
-// Allocations per detect(): exactly those of cv::connectedComponents, which has no way to take its work
-// buffers from the caller: its label-equivalence table (1 allocation when OpenCV runs single-threaded)
-// plus the per-stripe bookkeeping of its parallel version (3 in all with OpenCV's default threading,
-// whatever the number of threads). Everything else is allocation-free. The OpenCV-only pipeline
-// (cv::inRange, cv::erode/dilate, cv::connectedComponentsWithStats) allocated 62 times per frame on this
-// 2-core machine (inRange 1, each erode/dilate 9 for its filter engine, connectedComponentsWithStats
-// 12 per thread + 1, +4 when the number of components changes), which is why the threshold, the
-// morphology and the statistics are done here. tests/test_segmentation.cpp checks both the bound and the
-// bit-exactness against OpenCV.
+// Allocations per detect() (measured with tests/support/alloc_counter.h): only cv::connectedComponents'
+// own work buffers, which it cannot take from the caller: 3 per call with OpenCV's default (TBB) threading
+// whatever the thread count (2..16 tried: the label-equivalence table plus its parallel version's
+// per-stripe bookkeeping), 1 when OpenCV runs single-threaded, 0 for an image without the target colour
+// (no labelling). Everything else is allocation-free. The all-OpenCV pipeline (cv::inRange,
+// cv::erode/dilate, cv::connectedComponentsWithStats) allocated 62 times per frame on this 2-core
+// machine and grew with the thread count: inRange 1 (an AutoBuffer), each erode/dilate 9 (its filter
+// engine), connectedComponentsWithStats 12 per thread + 1 (2 single-threaded), plus 4 whenever the number
+// of components changes (its outputs are resized). That is why the threshold, the morphology and the
+// per-label statistics are done here; tests/test_segmentation.cpp checks them bit for bit against
+// cv::inRange, cv::morphologyEx and cv::connectedComponentsWithStats.
 #pragma once
 
 #include <cstdint>
@@ -46,10 +52,14 @@ namespace sag::vision {
 
 struct SegmentationParams {
   // HSV box of the target colour, OpenCV 8-bit ranges (H 0..180, S and V 0..255), bounds inclusive.
-  // The bottle's material rgba (0.05, 0.20, 0.85) has H = 114, S = 240 whatever the lighting (hue and
-  // saturation do not change when a colour is scaled); rendered in the arena it measures H 113-115,
-  // S 239-242, V 70-230 (shaded side to lit side). Wood (H ~14), the grey floor/walls (S < 30) and the
-  // robot's grey/black/yellow parts lie far outside. See tests/test_segmentation.cpp (BottleHsv...).
+  // The bottle's material rgba (0.05, 0.20, 0.85) has H = 228.75 deg -> 114, S = 0.94 -> 240; scaling a
+  // colour by the lighting changes neither. Rendered in the arena (home pose, 0.6-3 m, the robot facing
+  // four ways, so lit and shaded sides) every bottle-body pixel measures H 114-115, S 227-242, V 76-229,
+  // and every other pixel S <= 26 (floor, walls, the robot's greys) or, for the stool's wood, H ~ 14
+  // (tests/test_segmentation.cpp, DefaultHsvBoxSelectsExactlyTheBottleBody). Hence: hue 114 +- 15 (room
+  // for a real camera's white balance, away from cyan 90 and violet 140); S >= 120, half the bottle's
+  // and far above any grey or blue-grey; V >= 40, below the darkest shaded bottle pixel but above the
+  // near-black where hue is noise.
   int h_min = 100, h_max = 130;
   int s_min = 120, s_max = 255;
   int v_min = 40, v_max = 255;
