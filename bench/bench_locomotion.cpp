@@ -114,17 +114,29 @@ static void BM_ArmTick(benchmark::State& state) {
 }
 BENCHMARK(BM_ArmTick);
 
-// The trunk QP of the recorded trot (2 and 4 stance feet, as they come), warm-started as in the controller.
+// The recorded trot's trunk QPs with `feet` stance feet (in their 1 kHz order).
+const std::vector<const RecordedQp*>& recordedQps(int feet) {
+  static std::vector<const RecordedQp*> by_feet[5];
+  if (by_feet[feet].empty()) {
+    for (const auto& q : recording().qps) {
+      if (q.H.rows() == 3 * feet) by_feet[feet].push_back(&q);
+    }
+  }
+  return by_feet[feet];
+}
+
+// The trunk QP of the recorded trot, 2 and 4 stance feet, cold or warm-started as in the controller.
 static void BM_TrunkQpRecordedTrot(benchmark::State& state) {
-  const bool warm = state.range(0) != 0;
-  const Recording& rec = recording();
+  const int feet = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  const auto& qps = recordedQps(feet);
   locomotion::QpSolver qp(12, 20);
   Eigen::VectorXd x(12);
   std::vector<double> us;
   us.reserve(1 << 20);
   size_t i = 0;
   for (auto _ : state) {
-    const RecordedQp& p = rec.qps[i++ % rec.qps.size()];
+    const RecordedQp& p = *qps[i++ % qps.size()];
     const int n = static_cast<int>(p.H.rows());
     const auto t0 = Clock::now();
     benchmark::DoNotOptimize(qp.solve(p.H, p.g, p.C, p.lb, p.ub, x.head(n), warm));
@@ -132,19 +144,19 @@ static void BM_TrunkQpRecordedTrot(benchmark::State& state) {
   }
   report(state, us);
 }
-BENCHMARK(BM_TrunkQpRecordedTrot)->Arg(0)->Arg(1)->ArgNames({"warm"});
+BENCHMARK(BM_TrunkQpRecordedTrot)->ArgsProduct({{2, 4}, {0, 1}})->ArgNames({"feet", "warm"});
 
 #ifdef SAG_BENCH_WITH_ALGLIB
 // The same problems with ALGLIB minqp (DENSE-AUL, the accurate one of tests/test_qp.cpp).
 static void BM_TrunkQpRecordedTrotAlglib(benchmark::State& state) {
-  const Recording& rec = recording();
+  const auto& qps = recordedQps(static_cast<int>(state.range(0)));
   std::vector<double> us;
   size_t i = 0;
   alglib::minqpstate st;
   alglib::minqpreport rep;
   alglib::real_1d_array xs;
   for (auto _ : state) {
-    const RecordedQp& p = rec.qps[i++ % rec.qps.size()];
+    const RecordedQp& p = *qps[i++ % qps.size()];
     const int n = static_cast<int>(p.H.rows()), m = static_cast<int>(p.C.rows());
     alglib::real_2d_array a, c;
     alglib::real_1d_array b, lo, hi;
@@ -175,5 +187,5 @@ static void BM_TrunkQpRecordedTrotAlglib(benchmark::State& state) {
   }
   report(state, us);
 }
-BENCHMARK(BM_TrunkQpRecordedTrotAlglib);
+BENCHMARK(BM_TrunkQpRecordedTrotAlglib)->Arg(2)->Arg(4)->ArgNames({"feet"});
 #endif

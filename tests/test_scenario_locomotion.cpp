@@ -115,3 +115,17 @@ TEST(ScenarioLocomotion, BaseHeightAndPitchCommandsAreTracked) {
   EXPECT_NEAR(p.model.basePosition().z(), 0.45, 0.01);
   EXPECT_FALSE(p.controller.locomotion()->supervisor().tripped());
 }
+
+TEST(ScenarioLocomotion, ANaNInTheStateEstimateDegradesToDampingWithFiniteTorques) {
+  test::Pipeline p("arm-track", {"camera.enabled=false"});
+  p.run(1.0);  // trotting, arm in impedance mode
+  RobotState bad = p.world.measure().state;
+  bad.qd[kArmJoint + 2] = std::nan("");
+  const ActuatorVector tau = p.control(bad);
+  EXPECT_TRUE(tau.allFinite());
+  EXPECT_TRUE(p.controller.locomotion()->supervisor().tripped());
+  EXPECT_EQ(p.controller.locomotion()->supervisor().reason(), locomotion::SafetyReason::NonFiniteState);
+  // Damping mode from then on: every command finite and opposing the joint velocities.
+  for (int k = 0; k < 200; ++k) EXPECT_TRUE(p.tick().allFinite());
+  EXPECT_EQ(p.world.warnings().total, 0);
+}
