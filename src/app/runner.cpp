@@ -20,6 +20,7 @@
 #include "common/math.h"
 #include "model/robot_model.h"
 #include "app/plots.h"
+#include "app/run_log.h"
 #include "sim/camera_sensor.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
@@ -140,18 +141,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     if (!video_open) std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
   }
 
-  std::ofstream log(out / "log.csv");
-  log << "t_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,base_vx_mps,base_vy_mps,base_vz_mps";
-  for (const auto& n : kJointNames) log << ",q_" << n;
-  for (const auto& n : kActuatorNames) log << ",tau_" << n;
-  for (const auto& n : kLegNames) log << ",fz_" << n << "_N";
-  log << ",wrist_hf_x_m,wrist_hf_y_m,wrist_hf_z_m,ee_hf_x_m,ee_hf_y_m,ee_hf_z_m";
-  log << ",wrist_ref_hf_x_m,wrist_ref_hf_y_m,wrist_ref_hf_z_m,ee_ref_hf_x_m,ee_ref_hf_y_m,ee_ref_hf_z_m";
-  log << ",cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
-  for (const auto& n : kLegNames) log << ",stance_" << n;
-  log << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
-  log << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m";
-  log << ",object_base_x_m,object_base_y_m,object_base_z_m\n";
+  RunLog log((out / "log.csv").string());
   std::ofstream events(out / "events.jsonl");
   auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
@@ -195,9 +185,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     metrics.onTick(st, model, controller, world.appliedCommand());
     for (const auto& e : controller.events()) event(e.t_s, e.what);
     controller.events().clear();
-    const locomotion::LocomotionController* loco = controller.locomotion();
 
-    const Eigen::Matrix3d& R = model.baseRotation();
     const double tilt = metrics.tilt();
     if (st.base_pos.z() < s.fall_min_height_m || tilt > s.fall_max_tilt_deg || !st.base_pos.allFinite()) {
       fell = true;
@@ -207,40 +195,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       break;
     }
 
-    if (tick % log_every == 0) {
-      log << t << ',' << st.base_pos.x() << ',' << st.base_pos.y() << ',' << st.base_pos.z() << ','
-          << rollOf(R) << ',' << pitchOf(R) << ',' << headingOf(R) << ',' << st.base_linvel_world.x() << ','
-          << st.base_linvel_world.y() << ',' << st.base_linvel_world.z();
-      for (int j = 0; j < kNumJoints; ++j) log << ',' << st.q[j];
-      for (int a = 0; a < kNumActuators; ++a) log << ',' << world.appliedCommand()[a];
-      for (int l = 0; l < kNumLegs; ++l) log << ',' << meas.foot_force[l].z();
-      const Eigen::Vector3d pw = model.toHorizontal(model.wristPosition());
-      const Eigen::Vector3d pe = model.toHorizontal(model.eePosition());
-      log << ',' << pw.x() << ',' << pw.y() << ',' << pw.z() << ',' << pe.x() << ',' << pe.y() << ',' << pe.z();
-      const arm::ArmReference& aref = controller.armReference();
-      log << ',' << aref.wrist_pos_hf.x() << ',' << aref.wrist_pos_hf.y() << ',' << aref.wrist_pos_hf.z() << ','
-          << aref.ee_pos_hf.x() << ',' << aref.ee_pos_hf.y() << ',' << aref.ee_pos_hf.z();
-      const auto& cmd = controller.command();
-      log << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
-          << (loco ? loco->telemetry().ref.pos.z() : st.base_pos.z());
-      for (int l = 0; l < kNumLegs; ++l) log << ',' << (loco ? int(loco->gait().isStance(l)) : 1);
-      log << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none");
-      // Wrist point velocity relative to the horizontal frame (paper Fig. 3).
-      Jacobian3 J_hf;
-      model.horizontalJacobian(model.wristPosition(), model.wristJacobian(), J_hf);
-      const Eigen::Vector3d vw = J_hf * model.u();
-      log << ',' << vw.x() << ',' << vw.y() << ',' << vw.z();
-      for (int k = 0; k < kNumWristJoints; ++k) log << ',' << aref.q_wr[k];
-      const vision::Detection& det = controller.detection();
-      const vision::Ibvs* ibvs = controller.ibvs();
-      const bool have = controller.visualServoing() && det.valid;
-      log << ',' << int(det.valid) << ',' << (det.valid ? det.center_px.x() : NAN) << ','
-          << (det.valid ? det.center_px.y() : NAN) << ',' << (det.valid ? det.depth_m : NAN);
-      for (int k = 0; k < 3; ++k) log << ',' << (have ? ibvs->error()[k] : NAN);
-      const Eigen::Vector3d& ow = controller.objectWorld();
-      const Eigen::Vector3d& ob = controller.objectBase();
-      log << ',' << ow.x() << ',' << ow.y() << ',' << ow.z() << ',' << ob.x() << ',' << ob.y() << ',' << ob.z() << '\n';
-    }
+    if (tick % log_every == 0) log.row(meas, model, controller, world.appliedCommand());
 
     // The camera renders only at its own rate; the video at its own.
     // The camera renders only at its own rate; frames reach the vision pipeline after the latency.
