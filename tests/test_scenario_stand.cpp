@@ -53,3 +53,19 @@ TEST(ScenarioStand, FoundationPostureControllerHoldsTheBaseWithin2cm) {
   EXPECT_LT(r.summary["metrics"]["base_height_max_error_m"].get<double>(), 0.02);
   EXPECT_TRUE(r.success) << r.summary.dump(2);
 }
+
+TEST(ScenarioStand, ARunWhereMuJoCoResetTheStateIsAFailedRun) {
+  // 1e12 N on the bottle for 10 ms: NaN/huge accelerations, MuJoCo resets the state and warns.
+  auto s = app::loadScenario("stand", {"camera.enabled=false", "scenario.duration_s=2",
+                                       "pushes=[{body: bottle, force: [1e12, 0, 0], start_s: 0.5, duration_s: 0.01}]"});
+  app::RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_mujoco_reset").string();
+  o.video = false;
+  o.progress = false;
+  const auto r = app::runScenario(s, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.summary["completed"].get<bool>());
+  EXPECT_GE(r.summary["mujoco_warnings"].get<int>(), 1);
+  EXPECT_NE(r.summary["fall_reason"].get<std::string>().find("MuJoCo reset the state"), std::string::npos);
+  EXPECT_NEAR(r.summary["sim_time_s"].get<double>(), 0.5, 0.01);  // stopped at the reset, not run on
+}

@@ -171,6 +171,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   const auto wall_start = Clock::now();
 
   long tick = 0;
+  double t_end = 0;  // simulated time reached (a MuJoCo reset would rewind world.time())
+  bool mujoco_reset = false;
   for (; tick < n_ticks; ++tick) {
     const sim::Measurements meas = world.measure();
     const RobotState& st = meas.state;
@@ -230,7 +232,16 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     const auto p0 = Clock::now();
     world.step();
     t_physics.push_back(elapsedUs(p0, Clock::now()));
-    progress.update(world.time());
+    if (world.stateWasReset()) {  // MuJoCo found NaN/Inf/huge values and reset the state: the run is void
+      mujoco_reset = true;
+      fall_reason = "MuJoCo reset the state (" + world.warnings().text + ")";
+      event(t, "mujoco_reset", {{"warnings", world.warnings().text}});
+      t_end = t;
+      ++tick;
+      break;
+    }
+    t_end = world.time();
+    progress.update(t_end);
   }
   progress.done();
   const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
@@ -244,13 +255,13 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
   const sim::WarningReport warn = world.warnings();
   const Eigen::Vector3d p_end = world.measure().state.base_pos;
-  const bool completed = !fell && tick == n_ticks;
+  const bool completed = !fell && !mujoco_reset && tick == n_ticks;
   const locomotion::LocomotionController* loco = controller.locomotion();
   const bool damping = loco && loco->supervisor().tripped();
   if (damping && fall_reason.empty()) fall_reason = std::string(locomotion::toString(loco->supervisor().reason()));
 
   nlohmann::json m, checks = nlohmann::json::object();
-  metrics.finish(p_end, world.time(), fell, m, checks);
+  metrics.finish(p_end, t_end, fell, m, checks);
   m["torque_saturations"] = saturated;
   if (loco) {
     m["command_clamped_ticks"] = loco->supervisor().clampedCommands();
@@ -259,20 +270,21 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   bool all_checks = true;
   for (const auto& [k, v] : checks.items()) all_checks &= v.get<bool>();
   const bool success = completed && !damping && warn.total == 0 && all_checks;
-  event(world.time(), "end", {{"success", success}});
+  event(t_end, "end", {{"success", success}});
 
   nlohmann::json j;
   j["scenario"] = s.name;
   j["scenario_file"] = s.file;
   j["description"] = s.description;
   j["seed"] = s.seed;
-  j["sim_time_s"] = world.time();
+  j["sim_time_s"] = t_end;
   j["wall_time_s"] = wall;
-  j["real_time_factor"] = wall > 0 ? world.time() / wall : 0.0;
+  j["real_time_factor"] = wall > 0 ? t_end / wall : 0.0;
   j["completed"] = completed;
   j["success"] = success;
   j["fell"] = fell;
   j["fall_reason"] = fall_reason;
+  j["mujoco_reset"] = mujoco_reset;
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
   j["metrics"] = m;

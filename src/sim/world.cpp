@@ -154,7 +154,11 @@ void World::step() {
     mjtNum pt[3] = {point[0], point[1], point[2]};
     mj_applyFT(m_, d_, force, torque, pt, p.body_id, d_->qfrc_applied);
   }
+  const int bad_before = d_->warning[mjWARN_BADQPOS].number + d_->warning[mjWARN_BADQVEL].number +
+                         d_->warning[mjWARN_BADQACC].number;
   mj_step(m_, d_);
+  reset_in_last_step_ = d_->warning[mjWARN_BADQPOS].number + d_->warning[mjWARN_BADQVEL].number +
+                            d_->warning[mjWARN_BADQACC].number > bad_before;
 }
 
 Measurements World::measure() const {

@@ -70,6 +70,8 @@ class World {
   void step();  // one physics step (1 ms)
   Measurements measure() const;
   WarningReport warnings() const;
+  // True when the last step() made MuJoCo reset the state (bad qpos, qvel or qacc).
+  bool stateWasReset() const { return reset_in_last_step_; }
   // Contact force on a body (sum over its geoms), world frame, e.g. to check a grasp.
   Eigen::Vector3d bodyContactForce(int body) const;
 
@@ -88,6 +90,7 @@ class World {
   int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
   std::vector<Push> pushes_;
   ActuatorVector applied_ = ActuatorVector::Zero();
+  bool reset_in_last_step_ = false;
 };
 
 }  // namespace sag::sim
