@@ -17,6 +17,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(tinyxml2 REQUIRED)  # behaviour-tree XML
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PkgConfig REQUIRED)
@@ -33,7 +34,7 @@ add_library(sag_core STATIC ${SAG_CORE_SOURCES})
 target_include_directories(sag_core PUBLIC src)
 target_compile_definitions(sag_core PUBLIC SAG_SOURCE_DIR="${SAG_SOURCE_DIR}")
 target_link_libraries(sag_core PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
-  nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${OpenCV_LIBS})
 
 # Simulation: the MuJoCo world, sensors, renderer, scripted actors.
 file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)

@@ -7,7 +7,7 @@ if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 PKGS=(
   build-essential cmake pkg-config
   libmujoco-dev libqhull-dev         # physics + rigid-body dynamics (2.2.2); its CMake config needs qhull headers
-  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev
   libopencv-dev                      # colour segmentation, image I/O
   libegl-dev libegl-mesa0 libgl-dev libosmesa6-dev libgl1-mesa-dri  # headless rendering
   libgtest-dev libgmock-dev libbenchmark-dev
