@@ -18,7 +18,7 @@ RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
   yaw_prev_ = yaw_unwrapped_ = s.base_yaw_rad;
   for (const auto& p : s.pushes) {
     push_end_ = std::max(push_end_, p.start_s + p.duration_s);
-    if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s, p.start_s + p.duration_s});
+    if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s + p.duration_s});
   }
 }
 
@@ -62,9 +62,9 @@ void RunMetrics::onTick(const RobotState& st, const RobotModel& model, const Sce
   const Eigen::Vector3d wrist_hf = model.toHorizontal(model.wristPosition());
   for (auto& w : wrist_pushes_) {
     if (t >= w.end - kSteadyS && t < w.end) {
-      w.before += controller.armReference().wrist_pos_hf;
-      w.during += wrist_hf;
-      ++w.n_during;
+      w.ref_sum += controller.armReference().wrist_pos_hf;
+      w.pos_sum += wrist_hf;
+      ++w.n;
     }
   }
   if (t >= kArmSettleS) {
@@ -118,8 +118,8 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
   double k_sum[3] = {0, 0, 0};
   int k_n[3] = {0, 0, 0};
   for (const auto& w : wrist_pushes_) {
-    if (w.n_during == 0) continue;
-    const Eigen::Vector3d dx = (w.during - w.before) / w.n_during;
+    if (w.n == 0) continue;
+    const Eigen::Vector3d dx = (w.pos_sum - w.ref_sum) / w.n;
     Eigen::Index axis;
     w.force.cwiseAbs().maxCoeff(&axis);
     // A displacement below 0.1 um (a stiff arm) is reported as 0.1 um: K <= |F| 1e7.

@@ -31,12 +31,12 @@ class RunMetrics {
   void onFrame(const ScenarioController& controller);
 
  private:
-  struct PushWindow {
+  struct PushWindow {  // a push at the wrist site, for the rendered stiffness
     Eigen::Vector3d force;
-    double start, end;
-    Eigen::Vector3d before = Eigen::Vector3d::Zero();  // sum of the wrist reference (HF)
-    Eigen::Vector3d during = Eigen::Vector3d::Zero();  // sum of the wrist position (HF)
-    int n_during = 0;
+    double end;
+    Eigen::Vector3d ref_sum = Eigen::Vector3d::Zero();  // wrist reference (HF), summed over the steady part
+    Eigen::Vector3d pos_sum = Eigen::Vector3d::Zero();  // wrist position (HF), same ticks
+    int n = 0;
   };
   const Scenario& s_;
   double tilt_ = 0;
