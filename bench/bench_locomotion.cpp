@@ -147,9 +147,11 @@ static void BM_TrunkQpRecordedTrot(benchmark::State& state) {
 BENCHMARK(BM_TrunkQpRecordedTrot)->ArgsProduct({{2, 4}, {0, 1}})->ArgNames({"feet", "warm"});
 
 #ifdef SAG_BENCH_WITH_ALGLIB
-// The same problems with ALGLIB minqp (DENSE-AUL, the accurate one of tests/test_qp.cpp).
+// The same problems with ALGLIB minqp: BLEIC (the reference) and DENSE-AUL (the accurate one of
+// tests/test_qp.cpp).
 static void BM_TrunkQpRecordedTrotAlglib(benchmark::State& state) {
   const auto& qps = recordedQps(static_cast<int>(state.range(0)));
+  const bool bleic = state.range(1) == 0;
   std::vector<double> us;
   size_t i = 0;
   alglib::minqpstate st;
@@ -180,12 +182,16 @@ static void BM_TrunkQpRecordedTrotAlglib(benchmark::State& state) {
     alglib::minqpsetlinearterm(st, b);
     alglib::minqpsetlc2dense(st, c, lo, hi);
     alglib::minqpsetscaleautodiag(st);
-    alglib::minqpsetalgodenseaul(st, 1e-9, 1e4, 10);
+    if (bleic) {
+      alglib::minqpsetalgobleic(st, 0.0, 0.0, 1e-9, 0);
+    } else {
+      alglib::minqpsetalgodenseaul(st, 1e-9, 1e4, 10);
+    }
     alglib::minqpoptimize(st);
     alglib::minqpresults(st, xs, rep);
     us.push_back(since(t0));
   }
   report(state, us);
 }
-BENCHMARK(BM_TrunkQpRecordedTrotAlglib)->Arg(2)->Arg(4)->ArgNames({"feet"});
+BENCHMARK(BM_TrunkQpRecordedTrotAlglib)->ArgsProduct({{2, 4}, {0, 1}})->ArgNames({"feet", "aul"});
 #endif
