@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 namespace fs = std::filesystem;
 
@@ -79,8 +80,15 @@ std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision
     written.clear();
     return written;
   }
+  // Keep gnuplot's log only if it says more than warnings (a still robot's track has an "extreme aspect ratio").
+  std::ifstream log(dir / "plots.log");
+  bool only_warnings = true;
+  for (std::string line; std::getline(log, line);) {
+    if (!line.empty() && line.find("warning:") == std::string::npos) only_warnings = false;
+  }
+  log.close();
   std::error_code ec;
-  if (fs::file_size(dir / "plots.log", ec) == 0) fs::remove(dir / "plots.log", ec);
+  if (only_warnings) fs::remove(dir / "plots.log", ec);
   return written;
 }
 
