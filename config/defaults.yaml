@@ -57,6 +57,7 @@ locomotion:
 
 arm:                              # the arm controller (paper, Sec. II-D), horizontal-frame (HF) references
   mode: hold                      # hold: joint PD + gravity compensation (posture.arm_* gains)
+  hold_posture: initial           # what hold mode holds: initial (robot.arm_joints), home or retract (facts 2.7)
                                   # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)

@@ -8,6 +8,7 @@
 #include "app/scenario.h"
 #include "app/setup.h"
 #include "arm/arm_controller.h"
+#include "arm/postures.h"
 #include "common/pinv.h"
 #include "locomotion/locomotion_controller.h"
 #include "model/robot_model.h"
@@ -187,4 +188,16 @@ TEST(DampedPinv, ExactAwayFromSingularitiesBoundedAtThem) {
   // Tall matrices take the other branch.
   const Eigen::Matrix<double, 4, 3> At = A.transpose();
   EXPECT_LT((dampedPinv<4, 3>(At, DampingParams{}) - exact.transpose()).norm(), 1e-9);
+}
+
+TEST(Arm, HoldModeBringsTheArmToTheRetractPosture) {
+  // The default posture after a grasp: joint PD + full-model gravity compensation, from home to retract.
+  test::Pipeline p("stand", {"camera.enabled=false", "arm.hold_posture=retract"});
+  p.run(3.0);
+  const RobotState st = p.world.measure().state;
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    // Gravity is compensated, so only the PD's transient remains: within 0.02 rad after 3 s.
+    EXPECT_NEAR(st.q[kArmJoint + j], arm::kRetractPosture[j], 0.02) << "J" << j + 1;
+  }
+  EXPECT_EQ(p.world.warnings().total, 0);
 }

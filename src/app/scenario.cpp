@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "arm/postures.h"
 #include "model/robot_model.h"
 
 namespace fs = std::filesystem;
@@ -122,6 +123,10 @@ void loadArm(const Config& c, Scenario& s) {
   p.gripper.grip_force_n = c.getPositive("arm.grip_force_n");
   s.gripper_close = oneOf(c, "arm.gripper", {"open", "close"}) == "close";
   p.hold_q = s.posture.q_des;
+  const std::string hold = oneOf(c, "arm.hold_posture", {"initial", "home", "retract"});
+  if (const auto named = arm::namedPosture(hold)) {
+    for (int j = 0; j < kNumArmJoints; ++j) p.hold_q[kArmJoint + j] = (*named)[j];
+  }
   p.hold_kp = s.posture.kp;
   p.hold_kd = s.posture.kd;
   s.arm_task = oneOf(c, "arm.task", {"hold", "circle"});
