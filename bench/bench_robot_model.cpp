@@ -24,8 +24,9 @@ static void BM_RobotModelUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_RobotModelUpdate)->Unit(benchmark::kMicrosecond);
 
-static void BM_StandControlTick(benchmark::State& state) {
-  const auto s = app::loadScenario("stand", {});
+// The foundation's posture controller (the `stand-posture` scenario): model update + PD + gravity compensation.
+static void BM_PostureControlTick(benchmark::State& state) {
+  const auto s = app::loadScenario("stand-posture", {});
   RobotModel model(robotModelPath());
   locomotion::PostureController controller(s.posture);
   RobotState st;
@@ -36,7 +37,7 @@ static void BM_StandControlTick(benchmark::State& state) {
     benchmark::DoNotOptimize(controller.compute(model, st));
   }
 }
-BENCHMARK(BM_StandControlTick)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PostureControlTick)->Unit(benchmark::kMicrosecond);
 
 static void BM_PhysicsStepStanding(benchmark::State& state) {
   const auto s = app::loadScenario("stand", {});

@@ -37,7 +37,6 @@ class Config {
   const YAML::Node& getNode(const std::string& key) const;
   std::string origin(const std::string& key) const;
 
-  bool has(const std::string& key) const { return leaves_.count(key) != 0; }
   // The exact configuration used, as nested YAML (for the run folder).
   std::string dump() const;
   const std::string& path() const { return path_; }

@@ -44,7 +44,6 @@ class GaitScheduler {
   explicit GaitScheduler(const GaitParams& p);
   void start();        // begin trotting at the next tick (from a four-feet window)
   void requestStop();  // stop at the next four-feet window
-  bool stopping() const { return stop_requested_; }
   // Advances by dt with the measured foot contacts. Allocation-free.
   const GaitState& update(double dt, const std::array<bool, kNumLegs>& contact);
   const GaitState& state() const { return s_; }

@@ -423,6 +423,19 @@ void Renderer::renderView(const mjData* d, const FreeView& v, int width, int hei
   copyRgbTopDown(width, height, rgb_top_down.data());
 }
 
+namespace {
+// cv::imwrite with its failures (false or an exception) as one error naming the writer and the path.
+void imwriteOrThrow(const char* writer, const std::string& path, const cv::Mat& image) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(std::string(writer) + "(" + path + "): " + e.what());
+  }
+  if (!ok) throw std::runtime_error(std::string(writer) + ": cannot write " + path);
+}
+}  // namespace
+
 void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, int h) {
   if (w <= 0 || h <= 0 || rgb.size() != 3 * static_cast<size_t>(w) * h)
     throw std::runtime_error("writePng(" + path + "): buffer size does not match " + std::to_string(w) + "x" +
@@ -430,13 +443,7 @@ void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, i
   const cv::Mat view(h, w, CV_8UC3, const_cast<uint8_t*>(rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);  // OpenCV writes BGR
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, bgr);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("writePng(" + path + "): " + e.what());
-  }
-  if (!ok) throw std::runtime_error("writePng: cannot write " + path);
+  imwriteOrThrow("writePng", path, bgr);
 }
 
 void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m, int w, int h, double far_m) {
@@ -454,13 +461,7 @@ void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m,
       dst[c] = (std::isfinite(z) && z > 0.0 && z < limit) ? static_cast<uint16_t>(std::lround(z * 1000.0)) : 0;
     }
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, mm);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("writeDepthPng16(" + path + "): " + e.what());
-  }
-  if (!ok) throw std::runtime_error("writeDepthPng16: cannot write " + path);
+  imwriteOrThrow("writeDepthPng16", path, mm);
 }
 
 }  // namespace sag::sim

@@ -207,23 +207,6 @@ Measurements World::measure() const {
   return out;
 }
 
-Eigen::Vector3d World::bodyContactForce(int body) const {
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  for (int c = 0; c < d_->ncon; ++c) {
-    const mjContact& con = d_->contact[c];
-    const bool first = m_->geom_bodyid[con.geom1] == body;
-    const bool second = m_->geom_bodyid[con.geom2] == body;
-    if (first == second) continue;
-    mjtNum f6[6];
-    mj_contactForce(m_, d_, c, f6);
-    Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) f[k] += f6[r] * con.frame[3 * r + k];
-    total += first ? Eigen::Vector3d(-f) : f;
-  }
-  return total;
-}
-
 WarningReport World::warnings() const {
   static const char* kNames[mjNWARNING] = {"inertia", "contact buffer", "constraint buffer", "vis geoms",
                                            "bad qpos", "bad qvel", "bad qacc", "bad ctrl"};

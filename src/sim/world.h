@@ -72,8 +72,6 @@ class World {
   WarningReport warnings() const;
   // True when the last step() made MuJoCo reset the state (bad qpos, qvel or qacc).
   bool stateWasReset() const { return reset_in_last_step_; }
-  // Contact force on a body (sum over its geoms), world frame, e.g. to check a grasp.
-  Eigen::Vector3d bodyContactForce(int body) const;
 
   int bodyId(const std::string& name) const;  // throws InputError if missing
 
