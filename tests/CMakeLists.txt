@@ -6,6 +6,11 @@ pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
 find_library(ALGLIB_LIBRARY alglib)
 find_path(ALGLIB_INCLUDE_DIR ap.h PATH_SUFFIXES libalglib)
 find_package(VISP QUIET)
+# VISPConfig.cmake sets CMAKE_CXX_STANDARD 17 (and appends -std=c++17 to CMAKE_CXX_FLAGS): back to the
+# project's C++20, so tests see the headers exactly as the libraries do; only test_ibvs, which includes ViSP 3.5's
+# headers (not valid C++20), stays at 17.
+set(CMAKE_CXX_STANDARD 20)
+string(REPLACE "-std=c++17" "" CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
 
 # One executable per tests/test_*.cpp; "scenario" tests (long physical runs) get their own label.
 file(GLOB SAG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -13,7 +18,7 @@ foreach(src ${SAG_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sag_app GTest::gtest GTest::gtest_main GTest::gmock)
-  target_compile_definitions(${name} PRIVATE SAG_BINARY="$<TARGET_FILE:sag>")
+  target_compile_definitions(${name} PRIVATE SAG_BINARY="$<TARGET_FILE:sag>" SAG_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} sag)
   if(name MATCHES "^test_scenario")
     gtest_discover_tests(${name} PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
@@ -27,6 +32,7 @@ if(TARGET test_qp)
   target_link_libraries(test_qp PRIVATE ${ALGLIB_LIBRARY} PkgConfig::IPOPT)
 endif()
 if(TARGET test_ibvs AND VISP_FOUND)
+  set_target_properties(test_ibvs PROPERTIES CXX_STANDARD 17)
   target_include_directories(test_ibvs PRIVATE ${VISP_INCLUDE_DIRS})
   target_link_libraries(test_ibvs PRIVATE ${VISP_LIBRARIES})
   target_compile_definitions(test_ibvs PRIVATE SAG_HAVE_VISP=1)
