@@ -28,7 +28,7 @@ set(SAG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Controller side: a library a real robot could link without sim/.
 file(GLOB SAG_CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/model/*.cpp src/locomotion/*.cpp src/arm/*.cpp
+  src/common/*.cpp src/control/*.cpp src/model/*.cpp src/locomotion/*.cpp src/arm/*.cpp
   src/vision/*.cpp src/behavior/*.cpp)
 add_library(sag_core STATIC ${SAG_CORE_SOURCES})
 target_include_directories(sag_core PUBLIC src)

@@ -21,7 +21,7 @@ struct Setup {
   Setup() {
     RobotState st;
     st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-    st.q = s.q_init;
+    st.q = s.sim.q_init;
     st.q[kArmJoint + 6] += 0.2;  // some camera roll
     st.qd.setConstant(0.1);
     model.update(st);

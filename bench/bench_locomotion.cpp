@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "app/scenario.h"
-#include "app/scenario_controller.h"
+#include "app/stages.h"
 #include "app/setup.h"
 #include "arm/arm_controller.h"
 #include "locomotion/qp_solver.h"
@@ -38,18 +38,18 @@ const Recording& recording() {
   static const Recording rec = [] {
     Recording r;
     const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
-    sim::World world(s.scene_path);
+    sim::World world(s.sim.scene_path);
     app::setUpWorld(s, world);
     RobotModel model(robotModelPath());
-    app::ScenarioController c(s, model);
+    app::RobotStages c(s, model);
     for (int k = 0; k < 4000; ++k) {
       const RobotState st = world.measure().state;
       model.update(st);
-      world.setCommand(c.tick(model, st, world.timestep()));
+      world.setCommand(c.tick(model, st, nullptr, world.timestep()));
       world.step();
       if (st.time_s < 1.0) continue;  // trotting from 0.5 s
       r.states.push_back(st);
-      const auto& t = c.locomotion()->trunk();
+      const auto& t = c.wbc().locomotion()->trunk();
       r.qps.push_back({t.lastH(), t.lastC(), t.lastG(), t.lastLb(), t.lastUb()});
     }
     return r;
@@ -75,7 +75,7 @@ static void BM_ControlTickRecordedTrot(benchmark::State& state) {
   const Recording& rec = recording();
   const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
   RobotModel model(robotModelPath());
-  app::ScenarioController c(s, model);
+  app::RobotStages c(s, model);
   std::vector<double> us;
   us.reserve(1 << 20);
   size_t i = 0;
@@ -83,7 +83,7 @@ static void BM_ControlTickRecordedTrot(benchmark::State& state) {
     const RobotState& st = rec.states[i++ % rec.states.size()];
     const auto t0 = Clock::now();
     model.update(st);
-    benchmark::DoNotOptimize(c.tick(model, st, 0.001));
+    benchmark::DoNotOptimize(c.tick(model, st, nullptr, 0.001));
     us.push_back(since(t0));
   }
   report(state, us);
@@ -95,8 +95,8 @@ static void BM_ArmTick(benchmark::State& state) {
   const Recording& rec = recording();
   const auto s = app::loadScenario("arm-track", {});
   RobotModel model(robotModelPath());
-  arm::ArmController arm(s.arm);
-  arm::ArmReference ref = arm::homeReference(model, s.q_init);
+  arm::ArmController arm(s.control.wbc.arm);
+  arm::ArmReference ref = arm::homeReference(model, s.sim.q_init);
   ref.wrist_mode = arm::WristMode::Cartesian;
   ActuatorVector tau = ActuatorVector::Zero();
   std::vector<double> us;

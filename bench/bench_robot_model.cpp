@@ -14,7 +14,7 @@ static void BM_RobotModelUpdate(benchmark::State& state) {
   RobotModel model(robotModelPath());
   RobotState st;
   st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-  st.q = s.q_init;
+  st.q = s.sim.q_init;
   st.qd.setConstant(0.1);
   for (auto _ : state) {
     st.q[0] += 1e-9;
@@ -28,10 +28,10 @@ BENCHMARK(BM_RobotModelUpdate)->Unit(benchmark::kMicrosecond);
 static void BM_PostureControlTick(benchmark::State& state) {
   const auto s = app::loadScenario("stand-posture", {});
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.posture);
+  locomotion::PostureController controller(s.control.wbc.posture);
   RobotState st;
   st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-  st.q = s.q_init;
+  st.q = s.sim.q_init;
   for (auto _ : state) {
     model.update(st);
     benchmark::DoNotOptimize(controller.compute(model, st));
@@ -41,10 +41,10 @@ BENCHMARK(BM_PostureControlTick)->Unit(benchmark::kMicrosecond);
 
 static void BM_PhysicsStepStanding(benchmark::State& state) {
   const auto s = app::loadScenario("stand", {});
-  sim::World world(s.scene_path);
+  sim::World world(s.sim.scene_path);
   app::setUpWorld(s, world);
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.posture);
+  locomotion::PostureController controller(s.control.wbc.posture);
   for (int k = 0; k < 500; ++k) {  // settle on the feet first
     const RobotState st = world.measure().state;
     model.update(st);

@@ -62,6 +62,8 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
   shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
+  shelbow_stiff_kp: [600.0, 600.0, 600.0]  # ArmGains::Stiff: open-loop motions (Search paths, Grasp) [N/m]
+  shelbow_stiff_kd: [40.0, 40.0, 40.0]     # [N s/m]
   nullspace_kp: 5.0               # elbow self-motion posture term [N m/rad]
   nullspace_kd: 1.0               # [N m s/rad]
   wrist_kpj: [100.0, 100.0, 100.0]  # K_pj^wr [N m/rad] (paper: 100)
@@ -107,6 +109,8 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   hsv_min: [100, 120, 40]         # colour segmentation thresholds, OpenCV HSV (H 0-180, S, V 0-255)
   hsv_max: [130, 255, 255]
   metrics_start_s: 0.5            # feature error statistics from here [s]
+  object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
+                                  #   0: the visible surface's centre is the position [m]
 
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true

@@ -29,7 +29,7 @@ nlohmann::json runSummary(const std::string& name, std::vector<std::string> sets
 // The standing robot (trunk controller, four feet) with an arm controller driven by `ref_at(t)`.
 struct StandingArm {
   app::Scenario s = app::loadScenario("stand", {"camera.enabled=false"});
-  sim::World world{s.scene_path};
+  sim::World world{s.sim.scene_path};
   RobotModel model{robotModelPath()};
   std::unique_ptr<locomotion::LocomotionController> loco;
   std::unique_ptr<arm::ArmController> arm;
@@ -38,11 +38,11 @@ struct StandingArm {
 
   explicit StandingArm(const arm::ArmParams& p) {
     app::setUpWorld(s, world);
-    auto lp = s.locomotion;
-    lp.nominal_feet_hf = locomotion::nominalFeet(model, s.q_init);
+    auto lp = s.control.wbc.locomotion;
+    lp.nominal_feet_hf = locomotion::nominalFeet(model, s.sim.q_init);
     loco = std::make_unique<locomotion::LocomotionController>(lp);
     arm = std::make_unique<arm::ArmController>(p);
-    home = arm::homeReference(model, s.q_init);
+    home = arm::homeReference(model, s.sim.q_init);
   }
   void run(double seconds, const std::function<arm::ArmReference(double)>& ref_at,
            const std::function<void(const RobotState&)>& each = nullptr) {
@@ -51,7 +51,7 @@ struct StandingArm {
       const RobotState st = world.measure().state;
       model.update(st);
       locomotion::BaseCommand cmd;
-      cmd.height = s.command.height;
+      cmd.height = s.behaviour.script.command.height;
       ActuatorVector tau = loco->update(model, st, cmd, world.timestep());
       arm->update(model, st, ref_at(st.time_s), world.timestep(), tau);
       for (int j = kArmJoint; j < kArmJoint + kNumArmJoints; ++j) {
@@ -69,7 +69,7 @@ struct StandingArm {
 };
 
 arm::ArmParams impedanceParams(const app::Scenario& s) {
-  arm::ArmParams p = s.arm;
+  arm::ArmParams p = s.control.wbc.arm;
   p.mode = arm::ArmMode::Impedance;
   p.shelbow.kp = Eigen::Vector3d(300, 200, 200);
   p.shelbow.kd = Eigen::Vector3d(30, 25, 25);

@@ -5,12 +5,13 @@
 
 #include "locomotion/base_planner.h"
 #include "locomotion/gait.h"
-#include "locomotion/supervisor.h"
+#include "control/supervisor.h"
 #include "locomotion/swing.h"
 #include "model/robot_model.h"
 
 using namespace sag;
 using namespace sag::locomotion;
+using namespace sag::control;
 
 namespace {
 constexpr double kDt = 0.001;

@@ -17,14 +17,14 @@ namespace {
 double bottleSlipAfter(double gripper_force_n, double seconds, arm::Gripper* gripper = nullptr,
                        bool with_bottle = true) {
   auto s = app::loadScenario("stand", {});
-  sim::World world(s.scene_path);
+  sim::World world(s.sim.scene_path);
   app::setUpWorld(s, world);
   RobotModel model(robotModelPath());
   model.update(world.measure().state);
   const Eigen::Vector3d tcp = model.eePosition();
   world.setFreeBodyPosition("bottle", with_bottle ? tcp : Eigen::Vector3d(3.0, 3.0, 0.2));
   world.forward();
-  locomotion::PostureParams p = s.posture;
+  locomotion::PostureParams p = s.control.wbc.posture;
   p.gripper_force_n = gripper_force_n;
   locomotion::PostureController controller(p);
   const int bottle = world.bodyId("bottle");

@@ -247,7 +247,7 @@ struct KinematicLoop {
   // Home pose; the target placed at `p_optical` in the home camera frame, then the wrist moved by `dq_wrist`.
   KinematicLoop(const Eigen::Vector3d& p_optical, const Eigen::Vector3d& dq_wrist) {
     st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-    st.q = s.q_init;
+    st.q = s.sim.q_init;
     model.update(st);
     target_w = model.cameraPosition() + model.cameraRotation() * p_optical;
     st.q.segment<3>(kWristJoint) += dq_wrist;
@@ -439,7 +439,7 @@ struct OneShot {
   CameraIntrinsics K = d435();
   OneShot() {
     st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-    st.q = s.q_init;
+    st.q = s.sim.q_init;
     model.update(st);
   }
   Eigen::Vector3d qWrist() const { return st.q.segment<3>(kWristJoint); }

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <string>
 
 #include "app/scenario.h"
 #include "support/pipeline.h"
@@ -17,10 +18,10 @@ using namespace sag;
 TEST(RealTime, RobotModelUpdateAndStandControllerDoNotAllocate) {
   const auto s = app::loadScenario("stand", {});
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.posture);
+  locomotion::PostureController controller(s.control.wbc.posture);
   RobotState st;
   st.base_pos = Eigen::Vector3d(0, 0, 0.49);
-  st.q = s.q_init;
+  st.q = s.sim.q_init;
   st.qd.setConstant(0.1);
   model.update(st);  // warm-up outside the count
   ActuatorVector tau = ActuatorVector::Zero();
@@ -54,8 +55,8 @@ TEST(RealTime, FullLocomotionTickDoesNotAllocate) {
     p.world.step();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_TRUE(p.controller.locomotion()->gait().trotting);
-  EXPECT_FALSE(p.controller.locomotion()->supervisor().tripped());
+  EXPECT_TRUE(p.out().trotting);
+  EXPECT_FALSE(p.robot.wbc().supervisor().tripped());
 }
 
 TEST(RealTime, ArmImpedanceTickDoesNotAllocate) {
@@ -72,5 +73,46 @@ TEST(RealTime, ArmImpedanceTickDoesNotAllocate) {
     p.world.setCommand(tau);
     p.world.step();
   }
+  EXPECT_EQ(allocations, 0);
+}
+
+TEST(RealTime, GaitStopAndSupervisorTripDoNotAllocate) {
+  // The events of a gait stop and of a supervisor trip are fixed-size records: emitting them allocates nothing.
+  test::Pipeline p("trot-in-place", {"camera.enabled=false", "locomotion.gait.start_s=0.2",
+                                     "locomotion.gait.stop_s=1.5"});
+  long allocations = 0;
+  bool stop_seen = false, trip_seen = false;
+  auto scan = [&] {
+    EventQueue& q = p.robot.events();
+    for (int i = 0; i < q.size(); ++i) {
+      stop_seen |= std::string(q[i].what) == "gait_stop_requested";
+      trip_seen |= std::string(q[i].what) == "supervisor_damping";
+    }
+    q.clear();
+  };
+  for (int k = 0; k < 2500; ++k) {
+    const RobotState st = p.world.measure().state;
+    ActuatorVector tau;
+    {
+      AllocationScope scope;
+      tau = p.control(st);
+      if (k > 0) allocations += scope.count();
+    }
+    scan();
+    p.world.setCommand(tau);
+    p.world.step();
+  }
+  EXPECT_TRUE(stop_seen);
+  EXPECT_FALSE(p.out().trotting);  // stopped at a four-feet window after the request
+  RobotState bad = p.world.measure().state;
+  bad.base_linvel_world.x() = std::nan("");
+  {
+    AllocationScope scope;
+    const ActuatorVector& tau = p.control(bad);
+    allocations += scope.count();
+    EXPECT_TRUE(tau.allFinite());
+  }
+  scan();
+  EXPECT_TRUE(trip_seen);
   EXPECT_EQ(allocations, 0);
 }

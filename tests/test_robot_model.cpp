@@ -197,10 +197,10 @@ TEST(RobotModel, DynamicsMatchMuJoCoOnAFreeFallingRobot) {
 
 TEST(RobotModel, DynamicsMatchMuJoCoOnAStandingRobot) {
   const auto scenario = app::loadScenario("stand", {});
-  sim::World world(scenario.scene_path);
+  sim::World world(scenario.sim.scene_path);
   app::setUpWorld(scenario, world);
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(scenario.posture);
+  locomotion::PostureController controller(scenario.control.wbc.posture);
   for (int k = 0; k < 600; ++k) {
     const RobotState s = world.measure().state;
     model.update(s);

@@ -63,18 +63,18 @@ TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
   double t_stop = -1, step_transition = 0, step_steady = 0;
   bool was_trotting = false;
   std::vector<std::pair<double, double>> steps;  // (t, step)
-  for (int k = 0; k < static_cast<int>(s.duration_s / p.world.timestep()); ++k) {
+  for (int k = 0; k < static_cast<int>(s.sim.duration_s / p.world.timestep()); ++k) {
     const double t = p.world.time();
     const ActuatorVector& applied = p.tick();
     if (k > 0) steps.emplace_back(t, (applied - prev).head<kNumLegJoints>().cwiseAbs().maxCoeff());
     prev = applied;
-    const bool trotting = p.controller.locomotion()->gait().trotting;
+    const bool trotting = p.out().trotting;
     if (was_trotting && !trotting) t_stop = t;
     was_trotting = trotting;
   }
-  ASSERT_GT(t_stop, s.gait_stop_s);  // the gait did stop, at a four-feet window after the request
+  ASSERT_GT(t_stop, s.behaviour.script.gait_stop_s);  // the gait did stop, at a four-feet window after the request
   for (const auto& [t, step] : steps) {
-    const bool near = std::fabs(t - s.gait_start_s) < 0.3 || std::fabs(t - t_stop) < 0.3;
+    const bool near = std::fabs(t - s.behaviour.script.gait_start_s) < 0.3 || std::fabs(t - t_stop) < 0.3;
     (near ? step_transition : step_steady) = std::max(near ? step_transition : step_steady, step);
   }
   EXPECT_LE(step_transition, step_steady);
@@ -113,7 +113,7 @@ TEST(ScenarioLocomotion, BaseHeightAndPitchCommandsAreTracked) {
   // Rate limits: 0.1 m/s and 0.3 rad/s, so both are reached within 1 s; the PD settles in the rest.
   EXPECT_NEAR(pitchOf(p.model.baseRotation()) * 180.0 / M_PI, 8.0, 1.0);
   EXPECT_NEAR(p.model.basePosition().z(), 0.45, 0.01);
-  EXPECT_FALSE(p.controller.locomotion()->supervisor().tripped());
+  EXPECT_FALSE(p.robot.wbc().supervisor().tripped());
 }
 
 TEST(ScenarioLocomotion, ANaNInTheStateEstimateDegradesToDampingWithFiniteTorques) {
@@ -123,8 +123,8 @@ TEST(ScenarioLocomotion, ANaNInTheStateEstimateDegradesToDampingWithFiniteTorque
   bad.qd[kArmJoint + 2] = std::nan("");
   const ActuatorVector tau = p.control(bad);
   EXPECT_TRUE(tau.allFinite());
-  EXPECT_TRUE(p.controller.locomotion()->supervisor().tripped());
-  EXPECT_EQ(p.controller.locomotion()->supervisor().reason(), locomotion::SafetyReason::NonFiniteState);
+  EXPECT_TRUE(p.robot.wbc().supervisor().tripped());
+  EXPECT_EQ(p.robot.wbc().supervisor().reason(), control::SafetyReason::NonFiniteState);
   // Damping mode from then on: every command finite and opposing the joint velocities.
   for (int k = 0; k < 200; ++k) EXPECT_TRUE(p.tick().allFinite());
   EXPECT_EQ(p.world.warnings().total, 0);

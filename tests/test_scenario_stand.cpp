@@ -10,7 +10,7 @@ using namespace sag;
 
 TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   const auto s = app::loadScenario("stand", {});
-  ASSERT_DOUBLE_EQ(s.duration_s, 5.0);
+  ASSERT_DOUBLE_EQ(s.sim.duration_s, 5.0);
   app::RunOptions o;
   o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand").string();
   o.video = false;
@@ -35,7 +35,7 @@ TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {
   o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand_push").string();
   o.video = false;
   o.progress = false;
-  s.camera_enabled = false;
+  s.sim.camera_enabled = false;
   const auto r = app::runScenario(s, o);
   EXPECT_FALSE(r.summary["fell"].get<bool>());
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);

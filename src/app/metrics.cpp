@@ -15,78 +15,78 @@ constexpr double kSteadyS = 1.0;
 }  // namespace
 
 RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
-  yaw_prev_ = yaw_unwrapped_ = s.base_yaw_rad;
-  for (const auto& p : s.pushes) {
+  yaw_prev_ = yaw_unwrapped_ = s.sim.base_yaw_rad;
+  for (const auto& p : s.sim.pushes) {
     push_end_ = std::max(push_end_, p.start_s + p.duration_s);
     if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s + p.duration_s});
   }
 }
 
-void RunMetrics::onTick(const RobotState& st, const RobotModel& model, const ScenarioController& controller,
-                        const ActuatorVector& applied) {
+void RunMetrics::onTick(const TickRecord& r) {
+  const RobotState& st = r.state;
+  const ActuatorVector& applied = r.applied;
   const double t = st.time_s;
-  const auto* loco = controller.locomotion();
-  const Eigen::Matrix3d& R = model.baseRotation();
-  tilt_ = tiltOf(R) * 180.0 / M_PI;
+  const Eigen::Matrix3d& R = r.R_base;
+  tilt_ = r.tilt_deg;
   if (!first_) {
     max_torque_step_ = std::max(max_torque_step_, (applied - prev_).head<kNumLegJoints>().cwiseAbs().maxCoeff());
   }
   first_ = false;
   prev_ = applied;
-  if (t >= s_.settle_s) {
+  if (t >= s_.success.settle_s) {
     if (!z_ref_set_) {
       z_ref_ = st.base_pos.z();
       z_ref_set_ = true;
     }
     max_height_err_ = std::max(max_height_err_, std::fabs(st.base_pos.z() - z_ref_));
     max_tilt_ = std::max(max_tilt_, tilt_);
-    const double z_cmd = loco ? loco->telemetry().ref.pos.z() : z_ref_;
+    const double z_cmd = r.wbc.has_qp ? r.wbc.base_ref.pos.z() : z_ref_;
     height_sq_ += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
     ++height_n_;
   }
   yaw_unwrapped_ += wrapAngle(headingOf(R) - yaw_prev_);
   yaw_prev_ = headingOf(R);
-  if (t_speed0_ < 0 && t >= s_.command_start_s + 1.0) {  // after the command's ramp
+  if (t_speed0_ < 0 && t >= s_.behaviour.script.command_start_s + 1.0) {  // after the command's ramp
     t_speed0_ = t;
     p_speed0_ = st.base_pos;
   }
-  if (!s_.pushes.empty() && t >= push_end_ + 2.0) {
+  if (!s_.sim.pushes.empty() && t >= push_end_ + 2.0) {
     tilt_after_push_ = std::max(tilt_after_push_, tilt_);
     speed_after_push_ = std::max(speed_after_push_, st.base_linvel_world.head<2>().norm());
   }
 
   // Arm.
-  const auto* arm = controller.arm();
-  if (!arm) return;
-  arm_saturated_ = arm->telemetry().saturated;
-  const Eigen::Vector3d wrist_hf = model.toHorizontal(model.wristPosition());
+  if (s_.control.wbc.kind == control::WholeBodyParams::Kind::Posture) return;  // no arm controller
+  arm_saturated_ = r.wbc.arm_saturated;
+  const Eigen::Vector3d& wrist_hf = r.wrist_hf;
+  const arm::ArmReference& aref = r.wbc.arm_ref;
   for (auto& w : wrist_pushes_) {
     if (t >= w.end - kSteadyS && t < w.end) {
-      w.ref_sum += controller.armReference().wrist_pos_hf;
+      w.ref_sum += aref.wrist_pos_hf;
       w.pos_sum += wrist_hf;
       ++w.n;
     }
   }
   if (t >= kArmSettleS) {
-    const double e_w = (controller.armReference().wrist_pos_hf - wrist_hf).norm();
+    const double e_w = (aref.wrist_pos_hf - wrist_hf).norm();
     wrist_sq_ += e_w * e_w;
     wrist_max_ = std::max(wrist_max_, e_w);
-    const double e_e = (controller.armReference().ee_pos_hf - model.toHorizontal(model.eePosition())).norm();
+    const double e_e = (aref.ee_pos_hf - r.ee_hf).norm();
     ee_sq_ += e_e * e_e;
     ++arm_n_;
   }
 }
 
-void RunMetrics::onFrame(const ScenarioController& c) {
-  if (!c.visualServoing()) return;
-  const vision::Detection& d = c.detection();
-  const bool window = d.stamp_s >= s_.vision_metrics_start_s;
+void RunMetrics::onFrame(const TickRecord& r) {
+  if (!r.wbc.servoing) return;
+  const vision::Detection& d = r.perception.det;
+  const bool window = d.stamp_s >= s_.success.vision_metrics_start_s;
   if (window) {
     ++frames_;
     frames_seen_ += d.valid;
   }
-  if (!d.valid || !c.ibvs()) return;
-  const double e = c.ibvs()->error().head<2>().norm();
+  if (!d.valid) return;
+  const double e = r.wbc.feature_error.head<2>().norm();
   feature_.emplace_back(d.stamp_s, e);
   feat_last_ = e;
   if (window) {
@@ -101,18 +101,18 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
   m["base_height_max_error_m"] = max_height_err_;
   m["base_height_rms_m"] = height_n_ ? std::sqrt(height_sq_ / height_n_) : 0.0;
   m["max_tilt_deg"] = max_tilt_;
-  m["drift_m"] = (p_end - s_.base_position).head<2>().norm();
+  m["drift_m"] = (p_end - s_.sim.base_position).head<2>().norm();
   m["final_base_height_m"] = p_end.z();
   m["max_leg_torque_step_nm"] = max_torque_step_;
-  m["heading_change_deg"] = (yaw_unwrapped_ - s_.base_yaw_rad) * 180.0 / M_PI;
+  m["heading_change_deg"] = (yaw_unwrapped_ - s_.sim.base_yaw_rad) * 180.0 / M_PI;
   double mean_speed = 0;
   if (t_speed0_ >= 0 && t_end > t_speed0_ + 0.5) {
-    mean_speed = (rotZ(s_.base_yaw_rad).transpose() * (p_end - p_speed0_)).x() / (t_end - t_speed0_);
+    mean_speed = (rotZ(s_.sim.base_yaw_rad).transpose() * (p_end - p_speed0_)).x() / (t_end - t_speed0_);
   }
   m["mean_forward_speed"] = mean_speed;
-  const bool recovered = !fell && !s_.pushes.empty() && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
+  const bool recovered = !fell && !s_.sim.pushes.empty() && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
                          speed_after_push_ < 0.3;
-  if (!s_.pushes.empty()) m["recovered"] = recovered;
+  if (!s_.sim.pushes.empty()) m["recovered"] = recovered;
 
   // Arm: stiffness K = |F| / (displacement along F), per axis of the pushes at the wrist.
   double k_sum[3] = {0, 0, 0};
@@ -134,7 +134,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (k_n[a] == 0) continue;
     const double k = k_sum[a] / k_n[a];
     m[std::string("stiffness_measured_") + names[a]] = k;
-    err = std::max(err, std::fabs(k / s_.arm.shelbow.kp[a] - 1.0));
+    err = std::max(err, std::fabs(k / s_.control.wbc.arm.shelbow.kp[a] - 1.0));
     any = true;
   }
   if (any) m["stiffness_error_rel"] = err;
@@ -151,7 +151,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     double t_center = NAN;
     for (const auto& [t, e] : feature_) {
       if (e < kCentered) {
-        t_center = t - s_.vision_start_s;
+        t_center = t - s_.behaviour.script.visual_servo_start_s;
         break;
       }
     }
@@ -180,22 +180,22 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
   }
   if (frames_ > 0) m["in_view_fraction"] = static_cast<double>(frames_seen_) / frames_;
 
-  for (const auto& c : s_.checks) {
+  for (const auto& c : s_.success.checks) {
     bool ok = false;
-    if (c == "height") ok = max_height_err_ <= s_.max_base_height_error_m;
-    if (c == "tilt") ok = max_tilt_ <= s_.max_tilt_deg;
-    if (c == "drift") ok = m["drift_m"].get<double>() <= s_.max_drift_m;
-    if (c == "speed") ok = s_.command.vx != 0 && std::fabs(mean_speed / s_.command.vx - 1.0) <= s_.speed_tolerance_rel;
+    if (c == "height") ok = max_height_err_ <= s_.success.max_base_height_error_m;
+    if (c == "tilt") ok = max_tilt_ <= s_.success.max_tilt_deg;
+    if (c == "drift") ok = m["drift_m"].get<double>() <= s_.success.max_drift_m;
+    if (c == "speed") ok = s_.behaviour.script.command.vx != 0 && std::fabs(mean_speed / s_.behaviour.script.command.vx - 1.0) <= s_.success.speed_tolerance_rel;
     if (c == "heading") {
-      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.yaw_delta_rad * 180.0 / M_PI) <=
-           s_.heading_tolerance_deg;
+      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.behaviour.script.yaw_delta_rad * 180.0 / M_PI) <=
+           s_.success.heading_tolerance_deg;
     }
     if (c == "recovered") ok = recovered;
-    if (c == "stiffness") ok = any && err <= s_.stiffness_tolerance_rel;
-    if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.max_wrist_error_mm;
+    if (c == "stiffness") ok = any && err <= s_.success.stiffness_tolerance_rel;
+    if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.success.max_wrist_error_mm;
     if (c == "centred") ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
-                             m["time_to_center_s"].get<double>() <= s_.max_time_to_center_s;
-    if (c == "in_view") ok = frames_ > 0 && frames_seen_ == frames_ && feat_max_ <= s_.max_feature_err;
+                             m["time_to_center_s"].get<double>() <= s_.success.max_time_to_center_s;
+    if (c == "in_view") ok = frames_ > 0 && frames_seen_ == frames_ && feat_max_ <= s_.success.max_feature_err;
     checks[c] = ok;
   }
 }

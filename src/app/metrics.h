@@ -12,23 +12,21 @@
 #include <nlohmann/json.hpp>
 
 #include "app/scenario.h"
-#include "app/scenario_controller.h"
-#include "model/robot_model.h"
+#include "app/tick_record.h"
 
 namespace sag::app {
 
 class RunMetrics {
  public:
   explicit RunMetrics(const Scenario& s);
-  // After the controller's tick (tau = the command the world applied).
-  void onTick(const RobotState& st, const RobotModel& model, const ScenarioController& controller,
-              const ActuatorVector& applied);
+  // Every tick, after the command was applied.
+  void onTick(const TickRecord& r);
   // Metrics and checks; `ran_to_end` is false after a fall.
   void finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& metrics,
               nlohmann::json& checks) const;
   double tilt() const { return tilt_; }  // of the last tick [deg]
-  // After the vision pipeline processed a delivered frame.
-  void onFrame(const ScenarioController& controller);
+  // At a tick where perception processed a delivered frame (r.perception.new_frame).
+  void onFrame(const TickRecord& r);
 
  private:
   struct PushWindow {  // a push at the wrist site, for the rendered stiffness

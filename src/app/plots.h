@@ -1,5 +1,6 @@
 // Plots of a run as PNG files (gnuplot, from log.csv), like the paper's figures: base track and height,
-// leg torques, wrist position in the horizontal frame, and, when vision ran, the visual features.
+// leg torques, wrist position in the horizontal frame, and, when the visual servo ran, the visual features,
+// wrist velocities and joints.
 #pragma once
 
 #include <string>

@@ -22,45 +22,50 @@ RunLog::RunLog(const std::string& path) : out_(path) {
   for (const auto& n : kLegNames) o << ",stance_" << n;
   o << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
   o << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m";
-  o << ",object_base_x_m,object_base_y_m,object_base_z_m\n";
+  o << ",object_base_x_m,object_base_y_m,object_base_z_m,phase\n";
 }
 
-void RunLog::row(const sim::Measurements& meas, const RobotModel& model, const ScenarioController& controller,
-                 const ActuatorVector& applied) {
+void RunLog::row(const TickRecord& r) {
   std::ofstream& o = out_;
-  const RobotState& st = meas.state;
-  const Eigen::Matrix3d& R = model.baseRotation();
-  const auto* loco = controller.locomotion();
+  const RobotState& st = r.state;
+  const Eigen::Matrix3d& R = r.R_base;
   o << st.time_s;
   put(o, st.base_pos);
   o << ',' << rollOf(R) << ',' << pitchOf(R) << ',' << headingOf(R);
   put(o, st.base_linvel_world);
   for (int j = 0; j < kNumJoints; ++j) o << ',' << st.q[j];
-  for (int a = 0; a < kNumActuators; ++a) o << ',' << applied[a];
-  for (int l = 0; l < kNumLegs; ++l) o << ',' << meas.foot_force[l].z();
-  put(o, model.toHorizontal(model.wristPosition()));
-  put(o, model.toHorizontal(model.eePosition()));
-  const arm::ArmReference& aref = controller.armReference();
+  for (int a = 0; a < kNumActuators; ++a) o << ',' << r.applied[a];
+  for (int l = 0; l < kNumLegs; ++l) o << ',' << r.foot_force[l].z();
+  put(o, r.wrist_hf);
+  put(o, r.ee_hf);
+  const arm::ArmReference& aref = r.wbc.arm_ref;
   put(o, aref.wrist_pos_hf);
   put(o, aref.ee_pos_hf);
-  const auto& cmd = controller.command();
+  const auto& cmd = r.references.base;
   o << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
-    << (loco ? loco->telemetry().ref.pos.z() : st.base_pos.z());
-  for (int l = 0; l < kNumLegs; ++l) o << ',' << (loco ? int(loco->gait().isStance(l)) : 1);
-  o << ',' << (loco ? locomotion::toString(loco->telemetry().forces.status) : "none");
-  // Wrist point velocity relative to the horizontal frame (paper Fig. 3).
-  Jacobian3 J_hf;
-  model.horizontalJacobian(model.wristPosition(), model.wristJacobian(), J_hf);
-  put(o, J_hf * model.u());
+    << (r.wbc.has_qp ? r.wbc.base_ref.pos.z() : st.base_pos.z());
+  for (int l = 0; l < kNumLegs; ++l) o << ',' << (r.wbc.has_qp ? int(r.wbc.stance[l]) : 1);
+  o << ',' << (r.wbc.has_qp ? locomotion::toString(r.wbc.qp_status) : "none");
+  put(o, r.wrist_vel_hf);  // relative to the horizontal frame (paper Fig. 3)
   put(o, aref.q_wr);
-  const vision::Detection& det = controller.detection();
-  const bool servo = controller.visualServoing() && det.valid;
+  const vision::Detection& det = r.perception.det;
+  const bool servo = r.wbc.servoing && det.valid;
   o << ',' << int(det.valid) << ',' << (det.valid ? det.center_px.x() : NAN) << ','
     << (det.valid ? det.center_px.y() : NAN) << ',' << (det.valid ? det.depth_m : NAN);
-  for (int k = 0; k < 3; ++k) o << ',' << (servo ? controller.ibvs()->error()[k] : NAN);
-  put(o, controller.objectWorld());
-  put(o, controller.objectBase());
-  o << '\n';
+  for (int k = 0; k < 3; ++k) o << ',' << (servo ? r.wbc.feature_error[k] : NAN);
+  put(o, r.perception.object_world);
+  put(o, r.perception.object_base);
+  o << ',' << r.phase << '\n';
+}
+
+void deriveFromModel(const RobotModel& model, TickRecord& r) {
+  r.R_base = model.baseRotation();
+  r.tilt_deg = tiltOf(r.R_base) * 180.0 / M_PI;
+  r.wrist_hf = model.toHorizontal(model.wristPosition());
+  r.ee_hf = model.toHorizontal(model.eePosition());
+  Jacobian3 J_hf;
+  model.horizontalJacobian(model.wristPosition(), model.wristJacobian(), J_hf);
+  r.wrist_vel_hf = J_hf * model.u();
 }
 
 }  // namespace sag::app

@@ -5,17 +5,14 @@
 #include <fstream>
 #include <string>
 
-#include "app/scenario_controller.h"
-#include "model/robot_model.h"
-#include "sim/world.h"
+#include "app/tick_record.h"
 
 namespace sag::app {
 
 class RunLog {
  public:
   explicit RunLog(const std::string& path);  // writes the header
-  void row(const sim::Measurements& meas, const RobotModel& model, const ScenarioController& controller,
-           const ActuatorVector& applied);
+  void row(const TickRecord& r);
   void close() { out_.close(); }
 
  private:

@@ -15,7 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/metrics.h"
-#include "app/scenario_controller.h"
+#include "app/stages.h"
 #include "app/setup.h"
 #include "common/math.h"
 #include "model/robot_model.h"
@@ -74,9 +74,9 @@ void composeInset(std::vector<uint8_t>& frame, int fw, int fh, const sim::RgbdFr
 sim::FreeView viewOf(const Scenario& s, const Eigen::Vector3d& target) {
   sim::FreeView v{};
   for (int i = 0; i < 3; ++i) v.lookat[i] = target[i];
-  v.distance = s.view_distance_m;
-  v.azimuth_deg = s.view_azimuth_deg;
-  v.elevation_deg = s.view_elevation_deg;
+  v.distance = s.outputs.view_distance_m;
+  v.azimuth_deg = s.outputs.view_azimuth_deg;
+  v.elevation_deg = s.outputs.view_elevation_deg;
   return v;
 }
 
@@ -111,11 +111,16 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   // One OpenCV thread: the segmentation then makes one small allocation per frame (cv::connectedComponents'
   // table) instead of a load-dependent number, and leaves the second core to the simulation.
   cv::setNumThreads(1);
+  const SimSetup& sim = s.sim;
+  const OutputSetup& outs = s.outputs;
   // Everything that can fail on bad input happens before the run folder exists.
-  sim::World world(s.scene_path);
+  sim::World world(sim.scene_path);
   setUpWorld(s, world);
   RobotModel model(robotModelPath());
-  ScenarioController controller(s, model);
+  const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
+  RobotStages robot(s, model);  // perception, behaviour, whole-body controller
+  const int bottle = world.bodyId("bottle");
+  EventQueue& events = robot.events();
 
   RunResult result;
   result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
@@ -126,49 +131,50 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     cfg << "# exact configuration of this run (scenario " << s.file << ")\n" << s.config.dump();
   }
 
-  const bool want_video = o.video && s.video_enabled;
+  const bool want_video = o.video && outs.video_enabled;
   std::unique_ptr<sim::Renderer> renderer;
-  if (s.camera_enabled || want_video) {
-    renderer = std::make_unique<sim::Renderer>(world.model(), std::max(s.camera_width, s.video_width),
-                                               std::max(s.camera_height, s.video_height));
+  if (sim.camera_enabled || want_video) {
+    renderer = std::make_unique<sim::Renderer>(world.model(), std::max(sim.camera_width, outs.video_width),
+                                               std::max(sim.camera_height, outs.video_height));
   }
-  const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
   sim::VideoWriter video;
   std::string video_error;
   bool video_open = false;
   if (want_video) {
-    video_open = video.open((out / "video.mp4").string(), s.video_width, s.video_height, s.video_fps, &video_error);
+    video_open = video.open((out / "video.mp4").string(), outs.video_width, outs.video_height, outs.video_fps,
+                            &video_error);
     if (!video_open) std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
   }
 
   RunLog log((out / "log.csv").string());
-  std::ofstream events(out / "events.jsonl");
+  std::ofstream events_file(out / "events.jsonl");
   auto event = [&](double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
     if (!extra.is_null()) e.update(extra);
-    events << e.dump() << "\n";
+    events_file << e.dump() << "\n";
   };
   event(0.0, "start", {{"scenario", s.name}});
 
   const double dt = world.timestep();
-  const long n_ticks = std::lround(s.duration_s / dt);
+  const long n_ticks = std::lround(sim.duration_s / dt);
   std::vector<double> t_control, t_physics, t_render, t_detect;
   t_control.reserve(n_ticks);
   t_physics.reserve(n_ticks);
-  const long log_every = std::max(1L, std::lround(1.0 / (s.log_rate_hz * dt)));
-  const double video_period = 1.0 / s.video_fps;
+  const long log_every = std::max(1L, std::lround(1.0 / (outs.log_rate_hz * dt)));
+  const double video_period = 1.0 / outs.video_fps;
   double next_video = 0;
   sim::RgbdFrame cam_frame;
   std::vector<uint8_t> inset_rgb;
-  sim::CameraSensor camera(s.camera_sensor);
+  sim::CameraSensor camera(sim.camera_sensor);
   std::vector<uint8_t> view_rgb;
 
   RunMetrics metrics(s);
   bool fell = false;
   std::string fall_reason;
   long saturated = 0;
-  Progress progress(s.name, s.duration_s, o.progress);
+  Progress progress(s.name, sim.duration_s, o.progress);
   const auto wall_start = Clock::now();
+  TickRecord rec;
 
   long tick = 0;
   double t_end = 0;  // simulated time reached (a MuJoCo reset would rewind world.time())
@@ -178,52 +184,64 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     const RobotState& st = meas.state;
     const double t = st.time_s;
 
+    // The robot's computer: state => perception (frames arrive after the camera's latency) => behaviour =>
+    // whole-body controller.
+    const sim::CameraFrame* frame = renderer && sim.camera_enabled ? camera.deliver(t) : nullptr;
     const auto c0 = Clock::now();
     model.update(st);
-    const ActuatorVector tau = controller.tick(model, st, dt);
+    const ActuatorVector& tau = robot.tick(model, st, frame, dt);
     const auto c1 = Clock::now();
-    t_control.push_back(elapsedUs(c0, c1));
+    (frame ? t_detect : t_control).push_back(elapsedUs(c0, c1) * (frame ? 1e-3 : 1.0));
     saturated += world.setCommand(tau);
-    metrics.onTick(st, model, controller, world.appliedCommand());
-    for (const auto& e : controller.events()) event(e.t_s, e.what);
-    controller.events().clear();
+
+    // The record of the tick, for the metrics and the log.
+    rec.t_s = t;
+    rec.dt_s = dt;
+    rec.state = st;
+    rec.foot_force = meas.foot_force;
+    rec.applied = world.appliedCommand();
+    deriveFromModel(model, rec);
+    for (int i = 0; i < 3; ++i) rec.object_truth_world[i] = world.data()->xpos[3 * bottle + i];
+    robot.record(rec);
+    metrics.onTick(rec);
+    if (rec.perception.new_frame) metrics.onFrame(rec);
+    for (int i = 0; i < events.size(); ++i) {
+      const Event& e = events[i];
+      if (e.node[0]) event(e.t_s, e.what, {{"node", e.node}, {"from", e.from}, {"to", e.to}});
+      else if (e.detail[0]) event(e.t_s, e.what, {{"detail", e.detail}});
+      else event(e.t_s, e.what);
+    }
+    events.clear();
 
     const double tilt = metrics.tilt();
-    if (st.base_pos.z() < s.fall_min_height_m || tilt > s.fall_max_tilt_deg || !st.base_pos.allFinite()) {
+    if (st.base_pos.z() < sim.fall_min_height_m || tilt > sim.fall_max_tilt_deg || !st.base_pos.allFinite()) {
       fell = true;
-      fall_reason = st.base_pos.z() < s.fall_min_height_m ? "trunk below fall.min_base_height_m"
-                                                          : "trunk tilt beyond fall.max_tilt_deg";
+      fall_reason = st.base_pos.z() < sim.fall_min_height_m ? "trunk below fall.min_base_height_m"
+                                                            : "trunk tilt beyond fall.max_tilt_deg";
       event(t, "fall", {{"reason", fall_reason}});
       break;
     }
 
-    if (tick % log_every == 0) log.row(meas, model, controller, world.appliedCommand());
+    if (tick % log_every == 0) log.row(rec);
 
-    // The camera renders only at its own rate; the video at its own.
-    // The camera renders only at its own rate; frames reach the vision pipeline after the latency.
-    if (renderer && s.camera_enabled) {
-      if (const sim::CameraFrame* f = camera.deliver(t)) {
-        const auto d0 = Clock::now();
-        controller.onFrame(f->image.rgb.data(), f->image.depth_m.data(), f->stamp_s, f->cam_pos, f->cam_rot, model);
-        t_detect.push_back(elapsedUs(d0, Clock::now()) * 1e-3);
-        metrics.onFrame(controller);
-      }
-      if (camera.due(t)) {
-        const auto r0 = Clock::now();
-        renderer->renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, cam_frame);
-        t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
-        camera.capture(cam_frame, t, model.cameraPosition(), model.cameraRotation());
-      }
+    // The camera renders only at its own rate (the frame reaches perception after the latency); the video
+    // at its own.
+    if (renderer && sim.camera_enabled && camera.due(t)) {
+      const auto r0 = Clock::now();
+      renderer->renderCamera(world.data(), cam_id, sim.camera_width, sim.camera_height, cam_frame);
+      t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
+      camera.capture(cam_frame, t, model.cameraPosition(), model.cameraRotation(), model.basePosition(),
+                     model.baseRotation());
     }
     if (video_open && t + 1e-9 >= next_video) {
-      renderer->renderView(world.data(), viewOf(s, st.base_pos), s.video_width, s.video_height, view_rgb);
+      renderer->renderView(world.data(), viewOf(s, st.base_pos), outs.video_width, outs.video_height, view_rgb);
       inset_rgb = cam_frame.rgb;
-      if (controller.hasVision() && controller.detection().valid) {
-        vision::drawDetection(inset_rgb.data(), cam_frame.width, cam_frame.height, controller.detection());
+      if (rec.perception.everSeen() && rec.perception.det.valid) {
+        vision::drawDetection(inset_rgb.data(), cam_frame.width, cam_frame.height, rec.perception.det);
       }
       sim::RgbdFrame inset = cam_frame;
       inset.rgb.swap(inset_rgb);
-      composeInset(view_rgb, s.video_width, s.video_height, inset);
+      composeInset(view_rgb, outs.video_width, outs.video_height, inset);
       inset_rgb.swap(inset.rgb);
       video.write(view_rgb);
       next_video += video_period;
@@ -242,6 +260,10 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     }
     t_end = world.time();
     progress.update(t_end);
+    if (robot.behaviour().finished()) {  // a behaviour tree that ended ends the run
+      ++tick;
+      break;
+    }
   }
   progress.done();
   const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
@@ -255,28 +277,29 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
   const sim::WarningReport warn = world.warnings();
   const Eigen::Vector3d p_end = world.measure().state.base_pos;
-  const bool completed = !fell && !mujoco_reset && tick == n_ticks;
-  const locomotion::LocomotionController* loco = controller.locomotion();
-  const bool damping = loco && loco->supervisor().tripped();
-  if (damping && fall_reason.empty()) fall_reason = std::string(locomotion::toString(loco->supervisor().reason()));
+  const bool finished = robot.behaviour().finished();
+  const bool completed = !fell && !mujoco_reset && (tick == n_ticks || finished);
+  const control::Supervisor& sup = robot.wbc().supervisor();
+  const bool damping = sup.tripped();
+  if (damping && fall_reason.empty()) fall_reason = std::string(control::toString(sup.reason()));
 
   nlohmann::json m, checks = nlohmann::json::object();
   metrics.finish(p_end, t_end, fell, m, checks);
   m["torque_saturations"] = saturated;
-  if (loco) {
-    m["command_clamped_ticks"] = loco->supervisor().clampedCommands();
-    m["supervisor"] = std::string(locomotion::toString(loco->supervisor().reason()));
-  }
+  if (rec.wbc.has_qp) m["command_clamped_ticks"] = rec.wbc.clamped_commands;
+  m["supervisor"] = std::string(control::toString(sup.reason()));
+  if (events.overflowed() > 0) m["events_dropped"] = events.overflowed();
   bool all_checks = true;
   for (const auto& [k, v] : checks.items()) all_checks &= v.get<bool>();
   const bool success = completed && !damping && warn.total == 0 && all_checks;
   event(t_end, "end", {{"success", success}});
 
+  const Criteria& crit = s.success;
   nlohmann::json j;
   j["scenario"] = s.name;
   j["scenario_file"] = s.file;
   j["description"] = s.description;
-  j["seed"] = s.seed;
+  j["seed"] = sim.seed;
   j["sim_time_s"] = t_end;
   j["wall_time_s"] = wall;
   j["real_time_factor"] = wall > 0 ? t_end / wall : 0.0;
@@ -289,11 +312,11 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["mujoco_warnings_detail"] = warn.text;
   j["metrics"] = m;
   j["checks"] = checks;
-  j["criteria"] = {{"max_base_height_error_m", s.max_base_height_error_m}, {"max_tilt_deg", s.max_tilt_deg},
-                   {"max_drift_m", s.max_drift_m}, {"speed_tolerance_rel", s.speed_tolerance_rel},
-                   {"heading_tolerance_deg", s.heading_tolerance_deg},
-                   {"stiffness_tolerance_rel", s.stiffness_tolerance_rel},
-                   {"max_wrist_error_mm", s.max_wrist_error_mm}, {"no_mujoco_warnings", true},
+  j["criteria"] = {{"max_base_height_error_m", crit.max_base_height_error_m}, {"max_tilt_deg", crit.max_tilt_deg},
+                   {"max_drift_m", crit.max_drift_m}, {"speed_tolerance_rel", crit.speed_tolerance_rel},
+                   {"heading_tolerance_deg", crit.heading_tolerance_deg},
+                   {"stiffness_tolerance_rel", crit.stiffness_tolerance_rel},
+                   {"max_wrist_error_mm", crit.max_wrist_error_mm}, {"no_mujoco_warnings", true},
                    {"no_fall", true}};
   j["timing"] = {{"control_tick_us", stats(t_control, "us")},
                  {"physics_step_us", stats(t_physics, "us")},
@@ -303,16 +326,16 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
   log.close();
   std::string plot_error;
-  const auto plots = writePlots(out.string(), controller.visualServoing(), &plot_error);
+  const auto plots = writePlots(out.string(), m.contains("feature_err_initial"), &plot_error);
   j["plots"] = plots;
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   j["camera_frames"] = {{"captured", camera.captured()}, {"dropped", camera.dropped()}};
-  if (controller.objectWorld().allFinite()) {
+  if (rec.perception.everSeen()) {
     // Evaluation only (the controllers never see it): the estimate is the visible front surface's centre,
     // so about one bottle radius (0.033 m) short of the body's axis along the view.
     const int b = world.bodyId("bottle");
     const Eigen::Vector3d truth(world.data()->xpos[3 * b], world.data()->xpos[3 * b + 1], world.data()->xpos[3 * b + 2]);
-    j["metrics"]["object_position_error_m"] = (controller.objectWorld() - truth).norm();
+    j["metrics"]["object_position_error_m"] = (rec.perception.object_world - truth).norm();
   }
   std::ofstream(out / "summary.json") << j.dump(2) << "\n";
   result.success = success;
@@ -322,16 +345,19 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
 void renderScenario(const Scenario& s, const std::string& out_dir) {
   fs::create_directories(out_dir);
-  sim::World world(s.scene_path);
+  const SimSetup& sim = s.sim;
+  const OutputSetup& outs = s.outputs;
+  sim::World world(sim.scene_path);
   setUpWorld(s, world);
-  sim::Renderer renderer(world.model(), std::max(s.camera_width, s.video_width),
-                         std::max(s.camera_height, s.video_height));
+  sim::Renderer renderer(world.model(), std::max(sim.camera_width, outs.video_width),
+                         std::max(sim.camera_height, outs.video_height));
   const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
   std::vector<uint8_t> rgb;
-  renderer.renderView(world.data(), viewOf(s, world.measure().state.base_pos), s.video_width, s.video_height, rgb);
-  sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, s.video_width, s.video_height);
+  renderer.renderView(world.data(), viewOf(s, world.measure().state.base_pos), outs.video_width, outs.video_height,
+                      rgb);
+  sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, outs.video_width, outs.video_height);
   sim::RgbdFrame frame;
-  renderer.renderCamera(world.data(), cam_id, s.camera_width, s.camera_height, frame);
+  renderer.renderCamera(world.data(), cam_id, sim.camera_width, sim.camera_height, frame);
   sim::writePng((fs::path(out_dir) / "camera_rgb.png").string(), frame.rgb, frame.width, frame.height);
   sim::writeDepthPng16((fs::path(out_dir) / "camera_depth.png").string(), frame.depth_m, frame.width, frame.height);
 }

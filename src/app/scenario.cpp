@@ -51,7 +51,8 @@ int positiveInt(const Config& c, const std::string& key, int max) {
 Eigen::Vector3d vec3(const Config& c, const std::string& key) { return vec(c, key, 3); }
 
 void loadLocomotion(const Config& c, Scenario& s) {
-  locomotion::LocomotionParams& p = s.locomotion;
+  locomotion::LocomotionParams& p = s.control.wbc.locomotion;
+  behavior::ScriptParams& script = s.behaviour.script;
   p.gait.step_frequency_hz = c.getPositive("locomotion.gait.step_frequency_hz");
   p.gait.duty_factor = c.getPositive("locomotion.gait.duty_factor");
   if (p.gait.duty_factor <= 0.5 || p.gait.duty_factor >= 1.0) {
@@ -59,8 +60,8 @@ void loadLocomotion(const Config& c, Scenario& s) {
                      ": key 'locomotion.gait.duty_factor': expected a number in (0.5, 1) for a walking trot");
   }
   p.swing.height_m = c.getPositive("locomotion.gait.swing_height_m");
-  s.gait_start_s = c.getDouble("locomotion.gait.start_s");
-  s.gait_stop_s = c.getDouble("locomotion.gait.stop_s");
+  script.gait_start_s = c.getDouble("locomotion.gait.start_s");
+  script.gait_stop_s = c.getDouble("locomotion.gait.stop_s");
   p.trunk.kp_lin = vec3(c, "locomotion.trunk.kp_lin");
   p.trunk.kd_lin = vec3(c, "locomotion.trunk.kd_lin");
   p.trunk.kp_ang = vec3(c, "locomotion.trunk.kp_ang");
@@ -78,17 +79,19 @@ void loadLocomotion(const Config& c, Scenario& s) {
   p.legs.stance_kd = c.getNonNegative("locomotion.legs.stance_kd");
   p.foothold.capture_gain = c.getNonNegative("locomotion.foothold.capture_gain");
   p.foothold.max_step_m = c.getPositive("locomotion.foothold.max_step_m");
-  p.supervisor.max_tilt_rad = c.getPositive("locomotion.supervisor.max_tilt_deg") * M_PI / 180.0;
-  p.supervisor.min_height_m = c.getNonNegative("locomotion.supervisor.min_height_m");
+  control::SupervisorParams& sup = s.control.wbc.supervisor;
+  sup.max_tilt_rad = c.getPositive("locomotion.supervisor.max_tilt_deg") * M_PI / 180.0;
+  sup.min_height_m = c.getNonNegative("locomotion.supervisor.min_height_m");
 
-  s.command_start_s = c.getNonNegative("command.start_s");
-  s.command.vx = c.getDouble("command.vx");
-  s.command.vy = c.getDouble("command.vy");
-  s.command.yaw_rate = c.getDouble("command.yaw_rate");
-  s.yaw_delta_rad = c.getDouble("command.yaw_delta_deg") * M_PI / 180.0;
-  s.command.height = c.getPositive("command.height_m");
-  s.command.pitch = c.getDouble("command.pitch_deg") * M_PI / 180.0;
-  p.initial_height_m = s.command.height;
+  script.command_start_s = c.getNonNegative("command.start_s");
+  script.command.vx = c.getDouble("command.vx");
+  script.command.vy = c.getDouble("command.vy");
+  script.command.yaw_rate = c.getDouble("command.yaw_rate");
+  script.yaw_delta_rad = c.getDouble("command.yaw_delta_deg") * M_PI / 180.0;
+  script.command.height = c.getPositive("command.height_m");
+  script.command.pitch = c.getDouble("command.pitch_deg") * M_PI / 180.0;
+  script.max_yaw_rate = p.limits.max_yaw_rate;
+  p.initial_height_m = script.command.height;
 }
 
 std::string oneOf(const Config& c, const std::string& key, const std::vector<std::string>& options) {
@@ -102,16 +105,21 @@ std::string oneOf(const Config& c, const std::string& key, const std::vector<std
 }
 
 void loadArm(const Config& c, Scenario& s) {
-  arm::ArmParams& p = s.arm;
+  arm::ArmParams& p = s.control.wbc.arm;
+  behavior::ScriptParams& script = s.behaviour.script;
+  const locomotion::PostureParams& posture = s.control.wbc.posture;
   const std::string mode = oneOf(c, "arm.mode", {"hold", "impedance", "velocity"});
   p.mode = mode == "hold" ? arm::ArmMode::Hold : mode == "impedance" ? arm::ArmMode::Impedance : arm::ArmMode::Velocity;
-  s.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
+  script.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
                                                                                : arm::WristMode::Cartesian;
   p.shelbow.kp = vec3(c, "arm.shelbow_kp");
   p.shelbow.kd = vec3(c, "arm.shelbow_kd");
   p.shelbow.null_kp = c.getNonNegative("arm.nullspace_kp");
   p.shelbow.null_kd = c.getNonNegative("arm.nullspace_kd");
-  p.shelbow.q_null = s.q_init.segment<kNumShelbowJoints>(kArmJoint);
+  p.shelbow.q_null = s.sim.q_init.segment<kNumShelbowJoints>(kArmJoint);
+  p.shelbow_stiff = p.shelbow;
+  p.shelbow_stiff.kp = vec3(c, "arm.shelbow_stiff_kp");
+  p.shelbow_stiff.kd = vec3(c, "arm.shelbow_stiff_kd");
   p.wrist_joint.kpj = vec3(c, "arm.wrist_kpj");
   p.wrist_joint.kdj = vec3(c, "arm.wrist_kdj");
   p.wrist_cartesian.kpc = vec3(c, "arm.wrist_kpc");
@@ -119,32 +127,36 @@ void loadArm(const Config& c, Scenario& s) {
   p.wrist_cartesian.k_roll = c.getNonNegative("arm.wrist_k_roll");
   p.wrist_cartesian.d_roll = c.getNonNegative("arm.wrist_d_roll");
   p.velocity.k_pos = p.velocity.k_rot = c.getPositive("arm.velocity_task_gain");
-  p.gripper.open_force_n = s.posture.gripper_force_n;
+  p.gripper.open_force_n = posture.gripper_force_n;
   p.gripper.grip_force_n = c.getPositive("arm.grip_force_n");
-  s.gripper_close = oneOf(c, "arm.gripper", {"open", "close"}) == "close";
-  p.hold_q = s.posture.q_des;
+  script.gripper_close = oneOf(c, "arm.gripper", {"open", "close"}) == "close";
+  p.hold_q = posture.q_des;
   const std::string hold = oneOf(c, "arm.hold_posture", {"initial", "home", "retract"});
   if (const auto named = arm::namedPosture(hold)) {
     for (int j = 0; j < kNumArmJoints; ++j) p.hold_q[kArmJoint + j] = (*named)[j];
   }
-  p.hold_kp = s.posture.kp;
-  p.hold_kd = s.posture.kd;
-  s.arm_task = oneOf(c, "arm.task", {"hold", "circle"});
-  s.circle_radius_m = c.getPositive("arm.circle_radius_m");
-  s.circle_period_s = c.getPositive("arm.circle_period_s");
-  s.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf");
+  p.hold_kp = posture.kp;
+  p.hold_kd = posture.kd;
+  script.arm_task = oneOf(c, "arm.task", {"hold", "circle"}) == "circle" ? behavior::ArmTask::Circle
+                                                                         : behavior::ArmTask::Hold;
+  script.circle_radius_m = c.getPositive("arm.circle_radius_m");
+  script.circle_period_s = c.getPositive("arm.circle_period_s");
+  s.behaviour.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf");
 }
 
 void loadVision(const Config& c, Scenario& s) {
-  s.vision_enabled = c.getBool("vision.enabled");
-  s.vision_start_s = c.getNonNegative("vision.start_s");
-  s.vision_metrics_start_s = c.getNonNegative("vision.metrics_start_s");
-  s.ibvs.law = oneOf(c, "vision.law", {"paper", "joint_space"}) == "paper" ? vision::IbvsParams::Law::Paper
+  vision::IbvsParams& ibvs = s.control.wbc.ibvs;
+  vision::SegmentationParams& seg = s.control.segmentation;
+  s.behaviour.script.visual_servo = c.getBool("vision.enabled");
+  s.behaviour.script.visual_servo_start_s = c.getNonNegative("vision.start_s");
+  s.success.vision_metrics_start_s = c.getNonNegative("vision.metrics_start_s");
+  ibvs.law = oneOf(c, "vision.law", {"paper", "joint_space"}) == "paper" ? vision::IbvsParams::Law::Paper
                                                                           : vision::IbvsParams::Law::JointSpace;
-  s.ibvs.lambda = c.getPositive("vision.lambda");
-  s.ibvs.max_qd = c.getPositive("vision.max_qd");
-  s.ibvs.lost_timeout_s = c.getPositive("vision.lost_timeout_s");
-  s.ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
+  ibvs.lambda = c.getPositive("vision.lambda");
+  ibvs.max_qd = c.getPositive("vision.max_qd");
+  ibvs.lost_timeout_s = c.getPositive("vision.lost_timeout_s");
+  ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
+  s.control.object_radius_m = c.getNonNegative("vision.object_radius_m");
   const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3), hi = vec(c, "vision.hsv_max", 3);
   const double top[3] = {180, 255, 255};
   for (int i = 0; i < 3; ++i) {
@@ -153,16 +165,17 @@ void loadVision(const Config& c, Scenario& s) {
                        ": keys 'vision.hsv_min'/'vision.hsv_max': expected 0 <= min <= max <= (180, 255, 255)");
     }
   }
-  s.segmentation.h_min = static_cast<int>(lo[0]);
-  s.segmentation.s_min = static_cast<int>(lo[1]);
-  s.segmentation.v_min = static_cast<int>(lo[2]);
-  s.segmentation.h_max = static_cast<int>(hi[0]);
-  s.segmentation.s_max = static_cast<int>(hi[1]);
-  s.segmentation.v_max = static_cast<int>(hi[2]);
-  if (s.vision_enabled && !c.getBool("camera.enabled")) {
+  seg.h_min = static_cast<int>(lo[0]);
+  seg.s_min = static_cast<int>(lo[1]);
+  seg.v_min = static_cast<int>(lo[2]);
+  seg.h_max = static_cast<int>(hi[0]);
+  seg.s_max = static_cast<int>(hi[1]);
+  seg.v_max = static_cast<int>(hi[2]);
+  const bool vision = s.behaviour.script.visual_servo;
+  if (vision && !c.getBool("camera.enabled")) {
     throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs camera.enabled: true");
   }
-  if (s.vision_enabled && c.getString("arm.mode") != "impedance") {
+  if (vision && c.getString("arm.mode") != "impedance") {
     throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs arm.mode: impedance (eq. 8)");
   }
 }
@@ -211,68 +224,71 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   const Config& c = s.config;
 
   s.description = c.getString("scenario.description");
-  s.scene_path = c.getString("scenario.scene");
-  if (fs::path(s.scene_path).is_relative()) s.scene_path = sagRoot() + "/" + s.scene_path;
-  if (!fs::is_regular_file(s.scene_path)) {
-    throw InputError(c.origin("scenario.scene") + ": key 'scenario.scene': no such file " + s.scene_path);
+  SimSetup& sim = s.sim;
+  control::WholeBodyParams& wbc = s.control.wbc;
+  sim.scene_path = c.getString("scenario.scene");
+  if (fs::path(sim.scene_path).is_relative()) sim.scene_path = sagRoot() + "/" + sim.scene_path;
+  if (!fs::is_regular_file(sim.scene_path)) {
+    throw InputError(c.origin("scenario.scene") + ": key 'scenario.scene': no such file " + sim.scene_path);
   }
-  s.duration_s = c.getPositive("scenario.duration_s");
+  sim.duration_s = c.getPositive("scenario.duration_s");
   const int seed = c.getInt("scenario.seed");
   if (seed < 0) throw InputError(c.origin("scenario.seed") + ": key 'scenario.seed': expected an integer >= 0");
-  s.seed = static_cast<unsigned>(seed);
-  s.controller = c.getString("scenario.controller");
-  if (s.controller != "posture" && s.controller != "locomotion") {
-    throw InputError(c.origin("scenario.controller") +
-                     ": key 'scenario.controller': expected one of: posture, locomotion, got '" + s.controller + "'");
-  }
+  sim.seed = static_cast<unsigned>(seed);
+  wbc.kind = oneOf(c, "scenario.controller", {"posture", "locomotion"}) == "posture"
+                 ? control::WholeBodyParams::Kind::Posture
+                 : control::WholeBodyParams::Kind::Locomotion;
 
-  s.base_position = vec(c, "robot.base_position", 3);
-  s.base_yaw_rad = c.getDouble("robot.base_yaw_deg") * M_PI / 180.0;
+  sim.base_position = vec(c, "robot.base_position", 3);
+  sim.base_yaw_rad = c.getDouble("robot.base_yaw_deg") * M_PI / 180.0;
   const Eigen::VectorXd leg = vec(c, "robot.leg_joints", 3);
   const Eigen::VectorXd arm = vec(c, "robot.arm_joints", kNumArmJoints);
   const double open = c.getNonNegative("robot.gripper_opening_m");
-  for (int l = 0; l < kNumLegs; ++l) s.q_init.segment<3>(kLegJoint + 3 * l) = leg;
-  s.q_init.segment<kNumArmJoints>(kArmJoint) = arm;
-  s.q_init.segment<2>(kGripperJoint).setConstant(std::min(open, 0.0425));
-  s.stool_xy = vec(c, "objects.stool_position", 2);
-  s.bottle_position = vec(c, "objects.bottle_position", 3);
+  for (int l = 0; l < kNumLegs; ++l) sim.q_init.segment<3>(kLegJoint + 3 * l) = leg;
+  sim.q_init.segment<kNumArmJoints>(kArmJoint) = arm;
+  sim.q_init.segment<2>(kGripperJoint).setConstant(std::min(open, 0.0425));
+  wbc.q_home = sim.q_init;
+  sim.stool_xy = vec(c, "objects.stool_position", 2);
+  sim.bottle_position = vec(c, "objects.bottle_position", 3);
 
   const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3), lkd = vec(c, "posture.leg_kd", 3);
   const Eigen::VectorXd akp = vec(c, "posture.arm_kp", kNumArmJoints), akd = vec(c, "posture.arm_kd", kNumArmJoints);
-  s.posture.q_des = s.q_init;
+  locomotion::PostureParams& posture = wbc.posture;
+  posture.q_des = sim.q_init;
   for (int l = 0; l < kNumLegs; ++l) {
-    s.posture.kp.segment<3>(3 * l) = lkp;
-    s.posture.kd.segment<3>(3 * l) = lkd;
+    posture.kp.segment<3>(3 * l) = lkp;
+    posture.kd.segment<3>(3 * l) = lkd;
   }
-  s.posture.kp.segment<kNumArmJoints>(kArmJoint) = akp;
-  s.posture.kd.segment<kNumArmJoints>(kArmJoint) = akd;
-  s.posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
+  posture.kp.segment<kNumArmJoints>(kArmJoint) = akp;
+  posture.kd.segment<kNumArmJoints>(kArmJoint) = akd;
+  posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
 
   loadLocomotion(c, s);
   loadArm(c, s);
 
-  s.camera_enabled = c.getBool("camera.enabled");
-  s.camera_width = positiveInt(c, "camera.width", 1280);
-  s.camera_height = positiveInt(c, "camera.height", 720);
-  s.camera_rate_hz = c.getPositive("camera.rate_hz");
-  s.camera_sensor.rate_hz = s.camera_rate_hz;
-  s.camera_sensor.latency_s = c.getNonNegative("camera.latency_s");
-  s.camera_sensor.noise_scale = c.getNonNegative("camera.depth_noise_scale");
-  s.camera_sensor.drop_probability = c.getNonNegative("camera.drop_probability");
-  if (s.camera_sensor.drop_probability > 1.0) {
+  sim.camera_enabled = c.getBool("camera.enabled");
+  sim.camera_width = positiveInt(c, "camera.width", 1280);
+  sim.camera_height = positiveInt(c, "camera.height", 720);
+  sim.camera_sensor.rate_hz = c.getPositive("camera.rate_hz");
+  sim.camera_sensor.latency_s = c.getNonNegative("camera.latency_s");
+  sim.camera_sensor.noise_scale = c.getNonNegative("camera.depth_noise_scale");
+  sim.camera_sensor.drop_probability = c.getNonNegative("camera.drop_probability");
+  if (sim.camera_sensor.drop_probability > 1.0) {
     throw InputError(c.origin("camera.drop_probability") + ": key 'camera.drop_probability': expected 0..1");
   }
-  s.camera_sensor.seed = s.seed;
+  sim.camera_sensor.seed = sim.seed;
   loadVision(c, s);
-  s.video_enabled = c.getBool("video.enabled");
-  s.video_fps = c.getPositive("video.fps");
-  s.video_width = positiveInt(c, "video.width", 1280) / 2 * 2;  // H.264 wants even sizes
-  s.video_height = positiveInt(c, "video.height", 720) / 2 * 2;
-  s.view_distance_m = c.getPositive("video.distance_m");
-  s.view_azimuth_deg = c.getDouble("video.azimuth_deg");
-  s.view_elevation_deg = c.getDouble("video.elevation_deg");
-  s.log_rate_hz = c.getPositive("log.rate_hz");
-  s.checks.clear();
+  OutputSetup& out = s.outputs;
+  out.video_enabled = c.getBool("video.enabled");
+  out.video_fps = c.getPositive("video.fps");
+  out.video_width = positiveInt(c, "video.width", 1280) / 2 * 2;  // H.264 wants even sizes
+  out.video_height = positiveInt(c, "video.height", 720) / 2 * 2;
+  out.view_distance_m = c.getPositive("video.distance_m");
+  out.view_azimuth_deg = c.getDouble("video.azimuth_deg");
+  out.view_elevation_deg = c.getDouble("video.elevation_deg");
+  out.log_rate_hz = c.getPositive("log.rate_hz");
+  Criteria& crit = s.success;
+  crit.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
   static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
                                                    "stiffness", "wrist", "centred", "in_view"};
@@ -283,21 +299,21 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
                        "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view");
     }
-    s.checks.push_back(name);
+    crit.checks.push_back(name);
   }
-  s.max_drift_m = c.getPositive("success.max_drift_m");
-  s.speed_tolerance_rel = c.getPositive("success.speed_tolerance_rel");
-  s.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
-  s.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
-  s.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
-  s.max_time_to_center_s = c.getPositive("success.max_time_to_center_s");
-  s.max_feature_err = c.getPositive("success.max_feature_err");
-  s.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
-  s.max_tilt_deg = c.getPositive("success.max_tilt_deg");
-  s.settle_s = c.getNonNegative("success.settle_s");
-  s.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
-  s.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
-  s.pushes = parsePushes(c);
+  crit.max_drift_m = c.getPositive("success.max_drift_m");
+  crit.speed_tolerance_rel = c.getPositive("success.speed_tolerance_rel");
+  crit.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
+  crit.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
+  crit.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
+  crit.max_time_to_center_s = c.getPositive("success.max_time_to_center_s");
+  crit.max_feature_err = c.getPositive("success.max_feature_err");
+  crit.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
+  crit.max_tilt_deg = c.getPositive("success.max_tilt_deg");
+  crit.settle_s = c.getNonNegative("success.settle_s");
+  sim.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
+  sim.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
+  sim.pushes = parsePushes(c);
   return s;
 }
 

@@ -7,11 +7,12 @@
 namespace sag::app {
 
 inline void setUpWorld(const Scenario& s, sim::World& world) {
-  world.setStaticBodyPosition("stool", Eigen::Vector3d(s.stool_xy.x(), s.stool_xy.y(), 0.0));
-  world.setFreeBodyPosition("bottle", s.bottle_position);
-  world.setBasePose(s.base_position, s.base_yaw_rad);
-  world.setJointPositions(s.q_init);
-  for (const auto& p : s.pushes) world.addPush(p);
+  const SimSetup& sim = s.sim;
+  world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
+  world.setFreeBodyPosition("bottle", sim.bottle_position);
+  world.setBasePose(sim.base_position, sim.base_yaw_rad);
+  world.setJointPositions(sim.q_init);
+  for (const auto& p : sim.pushes) world.addPush(p);
   world.forward();
 }
 

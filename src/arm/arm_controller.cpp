@@ -7,7 +7,8 @@
 
 namespace sag::arm {
 
-ArmReference homeReference(RobotModel& model, const JointVector& q) {
+ArmReference homeReference(const RobotModel& live, const JointVector& q) {
+  RobotModel model(live.path());  // scratch data: the live model keeps the estimated state
   RobotState s;
   s.q = q;
   model.update(s);
@@ -27,7 +28,8 @@ void ArmController::update(const RobotModel& model, const RobotState& s, const A
       holdArmJoints(model, s, p_.hold_q, p_.hold_kp, p_.hold_kd, tau);
       break;
     case ArmMode::Impedance:
-      shelbowImpedance(model, s, p_.shelbow, ref, tau, &tel_.shelbow);
+      shelbowImpedance(model, s, ref.gains == ArmGains::Stiff ? p_.shelbow_stiff : p_.shelbow, ref, tau,
+                       &tel_.shelbow);
       if (ref.wrist_mode == WristMode::Cartesian) {
         wristCartesianImpedance(model, p_.wrist_cartesian, ref, tau, &tel_.ee_err_hf);
       } else {

@@ -30,7 +30,8 @@ struct VelocityBaselineParams {
 
 struct ArmParams {
   ArmMode mode = ArmMode::Hold;
-  ShelbowParams shelbow;
+  ShelbowParams shelbow;        // nominal gains (ArmGains::Nominal)
+  ShelbowParams shelbow_stiff;  // ArmGains::Stiff: the same with stiffer springs and dampers
   WristCartesianParams wrist_cartesian;
   WristJointParams wrist_joint;
   VelocityBaselineParams velocity;
@@ -48,7 +49,8 @@ struct ArmTelemetry {
 class ArmController {
  public:
   explicit ArmController(const ArmParams& p) : p_(p), gripper_(p.gripper) {}
-  // Writes the seven arm torques and the gripper force into tau. Allocation-free.
+  // (model, state, arm reference) => (seven arm torques, eq. 6-8, and the gripper force, into tau).
+  // Allocation-free.
   void update(const RobotModel& model, const RobotState& s, const ArmReference& ref, double dt,
               ActuatorVector& tau);
   const ArmTelemetry& telemetry() const { return tel_; }
@@ -67,6 +69,6 @@ class ArmController {
 
 // The wrist point, end-effector position/rotation and wrist joints of posture q in the horizontal frame
 // (the trunk frame at zero roll/pitch): the arm's home reference.
-ArmReference homeReference(RobotModel& model, const JointVector& q);
+ArmReference homeReference(const RobotModel& model, const JointVector& q);
 
 }  // namespace sag::arm

@@ -16,6 +16,10 @@ enum class WristMode {
 
 enum class GripperCommand { Open, Close };
 
+// Which Shelbow gains render the impedance of eq. 6: the nominal ones (arm.shelbow_kp/kd, the paper's
+// Approach gains) or the stiff ones (arm.shelbow_stiff_kp/kd) of the open-loop motions (Search paths, Grasp).
+enum class ArmGains { Nominal, Stiff };
+
 struct ArmReference {
   // Shelbow, eq. 6: the wrist point WR.
   Eigen::Vector3d wrist_pos_hf = Eigen::Vector3d::Zero();  // [m]
@@ -29,6 +33,7 @@ struct ArmReference {
   Eigen::Vector3d q_wr = Eigen::Vector3d::Zero();   // J5..J7 [rad]
   Eigen::Vector3d qd_wr = Eigen::Vector3d::Zero();  // [rad/s]
   GripperCommand gripper = GripperCommand::Open;
+  ArmGains gains = ArmGains::Nominal;
 };
 
 }  // namespace sag::arm

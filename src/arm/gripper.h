@@ -20,7 +20,7 @@ const char* toString(GripperState s);
 class Gripper {
  public:
   explicit Gripper(const GripperParams& p) : p_(p) {}
-  // Returns the tendon force (positive opens), within +-max_force_n.
+  // (open/close, pad contacts) => (tendon force, positive opens, within +-max_force_n).
   double update(GripperCommand cmd, const RobotState& s);
   GripperState state() const { return state_; }
   bool holding() const { return state_ == GripperState::Holding; }

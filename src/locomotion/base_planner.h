@@ -31,7 +31,7 @@ class BasePlanner {
   explicit BasePlanner(const BaseLimits& l) : l_(l) {}
   // Starts the reference at the current base pose (heading kept, roll/pitch 0) and the given height.
   void reset(const RobotModel& model, double height);
-  // Allocation-free.
+  // (dt, base command, model) => (rate-limited desired base motion). Allocation-free.
   const BaseReference& update(double dt, const BaseCommand& cmd, const RobotModel& model);
   const BaseCommand& filtered() const { return f_; }
   bool lastCommandClamped() const { return clamped_; }

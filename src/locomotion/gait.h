@@ -44,7 +44,7 @@ class GaitScheduler {
   explicit GaitScheduler(const GaitParams& p);
   void start();        // begin trotting at the next tick (from a four-feet window)
   void requestStop();  // stop at the next four-feet window
-  // Advances by dt with the measured foot contacts. Allocation-free.
+  // (dt, foot contacts) => (leg modes, phases, load ramps). Allocation-free.
   const GaitState& update(double dt, const std::array<bool, kNumLegs>& contact);
   const GaitState& state() const { return s_; }
   const GaitParams& params() const { return p_; }

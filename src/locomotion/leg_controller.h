@@ -30,7 +30,8 @@ class LegController {
   explicit LegController(const LegParams& p) : p_(p) {
     for (auto& t : swing_tau_) t.setZero();
   }
-  // Writes the 12 leg torques into tau (kActuatorNames order). Allocation-free.
+  // (model, gait, ground forces, swing targets, base reference) => (12 leg torques into tau, eq. 5).
+  // Allocation-free.
   void update(const RobotModel& model, const GaitState& gait, const GroundForces& forces,
               const SwingTargets& swing, const BaseReference& ref, ActuatorVector& tau);
   const LegParams& params() const { return p_; }

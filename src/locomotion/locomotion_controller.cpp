@@ -2,17 +2,18 @@
 
 namespace sag::locomotion {
 
-std::array<Eigen::Vector2d, kNumLegs> nominalFeet(RobotModel& model, const JointVector& q_home) {
+std::array<Eigen::Vector2d, kNumLegs> nominalFeet(const RobotModel& model, const JointVector& q_home) {
+  RobotModel scratch(model.path());  // its own data: the live model keeps the estimated state
   RobotState s;
   s.q = q_home;
-  model.update(s);
+  scratch.update(s);
   std::array<Eigen::Vector2d, kNumLegs> out;
-  for (int l = 0; l < kNumLegs; ++l) out[l] = model.footPosition(l).head<2>();
+  for (int l = 0; l < kNumLegs; ++l) out[l] = scratch.footPosition(l).head<2>();
   return out;
 }
 
 LocomotionController::LocomotionController(const LocomotionParams& p)
-    : p_(p), planner_(p.limits), gait_(p.gait), trunk_(p.trunk), legs_(p.legs), supervisor_(p.supervisor) {
+    : p_(p), planner_(p.limits), gait_(p.gait), trunk_(p.trunk), legs_(p.legs) {
   for (auto& f : liftoff_) f.setZero();
   for (auto& f : tel_.foothold) f.setZero();
 }
@@ -24,13 +25,8 @@ ActuatorVector LocomotionController::update(const RobotModel& model, const Robot
     planner_.reset(model, p_.initial_height_m);
     initialised_ = true;
   }
-  if (supervisor_.check(s, model, planner_.groundHeight())) {
-    supervisor_.damping(s, tau);
-    return tau;
-  }
-
   tel_.ref = planner_.update(dt, cmd, model);
-  if (planner_.lastCommandClamped()) supervisor_.countClampedCommand();
+  if (planner_.lastCommandClamped()) ++clamped_commands_;
   const GaitState& g = gait_.update(dt, s.foot_contact);
 
   // Footholds and swing trajectories, for the swing feet.
@@ -56,7 +52,6 @@ ActuatorVector LocomotionController::update(const RobotModel& model, const Robot
 
   tel_.forces = trunk_.update(model, tel_.ref, g);
   legs_.update(model, g, tel_.forces, tel_.swing, tel_.ref, tau);
-  if (supervisor_.checkCommand(tau)) supervisor_.damping(s, tau);
   return tau;
 }
 

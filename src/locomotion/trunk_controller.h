@@ -50,7 +50,7 @@ struct GroundForces {
 class TrunkController {
  public:
   explicit TrunkController(const TrunkParams& p);
-  // Allocation-free.
+  // (model, base reference, gait) => (ground reaction forces of the stance feet, eq. 2-4). Allocation-free.
   const GroundForces& update(const RobotModel& model, const BaseReference& ref, const GaitState& gait);
   const TrunkParams& params() const { return p_; }
   const QpSolver& solver() const { return qp_; }

@@ -24,7 +24,7 @@ int requireId(const mjModel* m, mjtObj type, const char* name, const std::string
 }
 }  // namespace
 
-RobotModel::RobotModel(const std::string& robot_xml) {
+RobotModel::RobotModel(const std::string& robot_xml) : path_(robot_xml) {
   char error[1000] = "";
   m_ = mj_loadXML(robot_xml.c_str(), nullptr, error, sizeof(error));
   if (!m_) throw InputError(robot_xml + ": the robot model failed to load: " + error);

@@ -33,7 +33,7 @@ class RobotModel {
   RobotModel(const RobotModel&) = delete;
   RobotModel& operator=(const RobotModel&) = delete;
 
-  // Recomputes every quantity below from the estimated state. Allocation-free.
+  // (estimated state) => (M, h, Jacobians, frames below). Call it first in every tick. Allocation-free.
   void update(const RobotState& state);
 
   // Dynamics, eq. 1: M u_dot + h = J_st^T F_g + J_e^T F_e + tau.
@@ -85,10 +85,12 @@ class RobotModel {
   const Eigen::Vector3d& comPosition() const { return p_com_; }
 
   const mjModel* mjmodel() const { return m_; }
+  const std::string& path() const { return path_; }  // the MJCF it was loaded from (for scratch copies)
 
  private:
   void siteJacobian(int site, Eigen::Vector3d& p, Jacobian3* Jp, Jacobian6* J6, Eigen::Matrix3d* R) const;
 
+  std::string path_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::array<int, kNumJoints> qpos_adr_{};

@@ -11,7 +11,8 @@ CameraSensor::CameraSensor(const CameraSensorParams& p) : p_(p), rng_(p.seed) {
 }
 
 bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos,
-                           const Eigen::Matrix3d& cam_rot) {
+                           const Eigen::Matrix3d& cam_rot, const Eigen::Vector3d& base_pos,
+                           const Eigen::Matrix3d& base_rot) {
   next_capture_ += 1.0 / p_.rate_hz;
   ++captured_;
   if (p_.drop_probability > 0 && uni_(rng_) < p_.drop_probability) {
@@ -27,6 +28,8 @@ bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vec
   f.stamp_s = t;
   f.cam_pos = cam_pos;
   f.cam_rot = cam_rot;
+  f.base_pos = base_pos;
+  f.base_rot = base_rot;
   f.image.width = rendered.width;
   f.image.height = rendered.height;
   f.image.rgb.assign(rendered.rgb.begin(), rendered.rgb.end());  // no reallocation at a fixed size

@@ -31,12 +31,15 @@ struct CameraSensorParams {
   unsigned seed = 0;
 };
 
-// A delivered frame with the estimated camera pose at its capture time (as a robot's tf would give it).
+// A delivered frame with the estimated camera and base poses at its capture time (as a robot's tf would give
+// them).
 struct CameraFrame {
   double stamp_s = 0;
   RgbdFrame image;
   Eigen::Vector3d cam_pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cam_rot = Eigen::Matrix3d::Identity();  // world <- optical
+  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d base_rot = Eigen::Matrix3d::Identity();  // world <- trunk
 };
 
 class CameraSensor {
@@ -45,7 +48,9 @@ class CameraSensor {
   // True when a frame is due at time t (the caller then renders and calls capture()).
   bool due(double t) const { return t + 1e-9 >= next_capture_; }
   // Takes the rendered frame: applies the depth noise, or drops it. Returns false if dropped.
-  bool capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot);
+  bool capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
+               const Eigen::Vector3d& base_pos = Eigen::Vector3d::Zero(),
+               const Eigen::Matrix3d& base_rot = Eigen::Matrix3d::Identity());
   // The oldest frame whose delivery time has come, or nullptr. Valid until the next capture().
   const CameraFrame* deliver(double t);
   long captured() const { return captured_; }

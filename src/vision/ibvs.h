@@ -70,7 +70,7 @@ class Ibvs {
   // commanded motion still brings the target in (only its magnitude is underestimated).
   void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model);
 
-  // Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to [q_min, q_max] (a velocity component pushing
+  // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to [q_min, q_max] (a velocity component pushing
   // into a limit is zeroed); qd_wr^d = 0 once lost(t). Writes ref.q_wr and ref.qd_wr.
   void update(double t, double dt, arm::ArmReference& ref);
 

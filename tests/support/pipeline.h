@@ -1,16 +1,18 @@
 // The real pipeline for tests and benchmarks, without the runner's files: the MuJoCo world, the controller's
-// RobotModel and the scenario's controller ticking at 1 kHz; and a run of a scenario through the runner.
+// RobotModel and the robot's three stages (perception, behaviour, whole-body controller) ticking at 1 kHz,
+// without the camera; and a run of a scenario through the runner.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "app/runner.h"
 #include "app/scenario.h"
-#include "app/scenario_controller.h"
+#include "app/stages.h"
 #include "app/setup.h"
 #include "model/robot_model.h"
 #include "sim/world.h"
@@ -18,20 +20,21 @@
 namespace sag::test {
 
 struct Pipeline {
-  app::Scenario s;  // first: the controller keeps a reference to it
+  app::Scenario s;
   sim::World world;
   RobotModel model;
-  app::ScenarioController controller;
+  app::RobotStages robot;
 
   explicit Pipeline(const std::string& scenario, const std::vector<std::string>& sets = {})
-      : s(app::loadScenario(scenario, sets)), world(s.scene_path), model(robotModelPath()), controller(s, model) {
+      : s(app::loadScenario(scenario, sets)), world(s.sim.scene_path), model(robotModelPath()), robot(s, model) {
     app::setUpWorld(s, world);
   }
-  // The controller's part of a tick (what runs on the robot): estimated state in, torques out.
-  ActuatorVector control(const RobotState& st) {
+  // The robot's part of a tick (what runs on the robot): estimated state in, torques out.
+  const ActuatorVector& control(const RobotState& st) {
     model.update(st);
-    return controller.tick(model, st, world.timestep());
+    return robot.tick(model, st, nullptr, world.timestep());
   }
+  const control::WholeBodyOutput& out() const { return robot.wbc().output(); }
   // One full tick; returns the torques the world applied (after clamping).
   const ActuatorVector& tick() {
     world.setCommand(control(world.measure().state));
@@ -48,12 +51,17 @@ inline nlohmann::json runSummary(const std::string& scenario, const std::vector<
                                  bool* success = nullptr) {
   const auto s = app::loadScenario(scenario, sets);
   app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_test_" + scenario)).string();
+  // One folder per test (ctest runs tests in parallel).
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string tag = info ? std::string(info->test_suite_name()) + "." + info->name() : scenario;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_test_" + tag)).string();
   o.video = false;
   o.progress = false;
   const auto r = app::runScenario(s, o);
   if (success) *success = r.success;
-  return r.summary;
+  nlohmann::json j = r.summary;
+  j["out_dir"] = r.out_dir;
+  return j;
 }
 
 }  // namespace sag::test

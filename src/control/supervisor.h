@@ -1,4 +1,4 @@
-// Supervisor: detects a fall (trunk roll/pitch beyond a bound, trunk too low), a non-finite state or command,
+// Supervisor (robot level: legs, arm and gripper): detects a fall (trunk roll/pitch beyond a bound, trunk too low), a non-finite state or command,
 // and an impossible base command; on a fall it stops the gait for good and puts every joint in a damping
 // mode (tau = -D qd), and it records why.
 #pragma once
@@ -7,7 +7,7 @@
 
 #include "model/robot_model.h"
 
-namespace sag::locomotion {
+namespace sag::control {
 
 struct SupervisorParams {
   double max_tilt_rad = 0.7;        // |roll| or |pitch| beyond this is a fall [rad]
@@ -29,14 +29,11 @@ class Supervisor {
   bool tripped() const { return reason_ != SafetyReason::None; }
   SafetyReason reason() const { return reason_; }
   double tripTime() const { return trip_time_; }
-  int clampedCommands() const { return clamped_commands_; }
-  void countClampedCommand() { ++clamped_commands_; }
 
  private:
   SupervisorParams p_;
   SafetyReason reason_ = SafetyReason::None;
   double trip_time_ = -1;
-  int clamped_commands_ = 0;
 };
 
-}  // namespace sag::locomotion
+}  // namespace sag::control

@@ -1,10 +1,10 @@
-#include "locomotion/supervisor.h"
+#include "control/supervisor.h"
 
 #include <cmath>
 
 #include "common/math.h"
 
-namespace sag::locomotion {
+namespace sag::control {
 
 std::string_view toString(SafetyReason r) {
   switch (r) {
@@ -48,4 +48,4 @@ void Supervisor::damping(const RobotState& s, ActuatorVector& tau) const {
   }
 }
 
-}  // namespace sag::locomotion
+}  // namespace sag::control

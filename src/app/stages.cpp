@@ -1,0 +1,54 @@
+#include "app/stages.h"
+
+#include "arm/arm_controller.h"
+#include "behavior/script_behaviour.h"
+#include "model/robot_layout.h"
+
+namespace sag::app {
+
+namespace {
+
+std::unique_ptr<behavior::Behaviour> makeBehaviour(const Scenario& s, const RobotModel& model, EventQueue& events) {
+  arm::ArmReference home = arm::homeReference(model, s.sim.q_init);
+  home.wrist_pos_hf += s.behaviour.wrist_offset_hf;
+  home.ee_pos_hf += s.behaviour.wrist_offset_hf;
+  return std::make_unique<behavior::ScriptBehaviour>(s.behaviour.script, home, events);
+}
+
+}  // namespace
+
+RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
+  vision::PerceptionParams pp;
+  pp.segmentation = s.control.segmentation;
+  pp.width = s.sim.camera_width;
+  pp.height = s.sim.camera_height;
+  pp.object_radius_m = s.control.object_radius_m;
+  pp.K = vision::cameraIntrinsics(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
+                                  pp.width, pp.height);
+  perception_ = std::make_unique<vision::Perception>(pp);
+  behaviour_ = makeBehaviour(s, model, events_);
+  control::WholeBodyParams wp = s.control.wbc;
+  wp.K = pp.K;
+  wbc_ = std::make_unique<control::WholeBodyController>(wp, model, events_);
+}
+
+const ActuatorVector& RobotStages::tick(const RobotModel& model, const RobotState& st, const sim::CameraFrame* f,
+                                        double dt) {
+  perception_->beginTick();
+  if (f) {
+    const vision::CameraImage img{f->stamp_s, f->image.rgb.data(), f->image.depth_m.data(), f->cam_pos,
+                                  f->cam_rot,  f->base_pos,         f->base_rot};
+    wbc_->onPerception(perception_->onFrame(img), model);
+  }
+  refs_ = &behaviour_->tick(model, st, perception_->out(), st.time_s);
+  return wbc_->update(model, st, *refs_, dt);
+}
+
+void RobotStages::record(TickRecord& r) const {
+  r.perception = perception_->out();
+  if (refs_) r.references = *refs_;
+  r.phase = behaviour_->phase();
+  r.wbc = wbc_->output();
+}
+
+}  // namespace sag::app

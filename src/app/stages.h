@@ -1,0 +1,41 @@
+// RobotStages: the robot's computer, wired: one tick reads top to bottom,
+//   perception (a delivered frame) => behaviour => whole-body controller (with its supervisor).
+// The runner, the tests and the benchmarks all tick the robot through this.
+#pragma once
+
+#include <memory>
+
+#include "app/scenario.h"
+#include "app/tick_record.h"
+#include "behavior/behaviour.h"
+#include "common/events.h"
+#include "control/whole_body_controller.h"
+#include "sim/camera_sensor.h"
+#include "vision/perception.h"
+
+namespace sag::app {
+
+class RobotStages {
+ public:
+  // Throws InputError for a bad behaviour (e.g. a tree file). `model` is the controller's model.
+  RobotStages(const Scenario& s, const RobotModel& model);
+  // (model updated with st, state, the frame delivered at this tick or nullptr) => actuator commands.
+  const ActuatorVector& tick(const RobotModel& model, const RobotState& st, const sim::CameraFrame* frame,
+                             double dt);
+  // The stages' part of the tick's record: perception, references, phase, controller output.
+  void record(TickRecord& r) const;
+
+  EventQueue& events() { return events_; }
+  const vision::Perception& perception() const { return *perception_; }
+  const behavior::Behaviour& behaviour() const { return *behaviour_; }
+  const control::WholeBodyController& wbc() const { return *wbc_; }
+
+ private:
+  EventQueue events_;
+  std::unique_ptr<vision::Perception> perception_;
+  std::unique_ptr<behavior::Behaviour> behaviour_;
+  std::unique_ptr<control::WholeBodyController> wbc_;
+  const behavior::References* refs_ = nullptr;
+};
+
+}  // namespace sag::app

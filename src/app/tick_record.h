@@ -1,0 +1,38 @@
+// TickRecord: one tick of a run as a value (state, what each stage produced, the applied command). The
+// metrics and the log read this and nothing else: they never reach into the controllers.
+#pragma once
+
+#include <array>
+
+#include <Eigen/Dense>
+
+#include "behavior/references.h"
+#include "control/whole_body_controller.h"
+#include "model/robot_model.h"
+#include "vision/perception.h"
+
+namespace sag::app {
+
+struct TickRecord {
+  double t_s = 0, dt_s = 1e-3;  // time of the tick and control period [s]
+  RobotState state;
+  std::array<Eigen::Vector3d, kNumLegs> foot_force{};  // contact force on each foot, world [N]
+  ActuatorVector applied = ActuatorVector::Zero();     // the command the world applied (after clamping)
+  // Derived once from the controller's model.
+  Eigen::Matrix3d R_base = Eigen::Matrix3d::Identity();  // world <- trunk
+  double tilt_deg = 0;
+  Eigen::Vector3d wrist_hf = Eigen::Vector3d::Zero(), ee_hf = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wrist_vel_hf = Eigen::Vector3d::Zero();  // wrist point velocity relative to the HF
+  // The stages.
+  vision::PerceptionOut perception;  // new_frame: a frame was processed at this tick
+  behavior::References references;
+  const char* phase = "";            // the behaviour's current phase or node
+  control::WholeBodyOutput wbc;
+  // Evaluation only, from the simulator (never seen by the controllers): the target object's true position.
+  Eigen::Vector3d object_truth_world = Eigen::Vector3d::Zero();
+};
+
+// Fills the model-derived fields (model updated with the state of the tick).
+void deriveFromModel(const RobotModel& model, TickRecord& r);
+
+}  // namespace sag::app

@@ -1,0 +1,82 @@
+#include "control/whole_body_controller.h"
+
+namespace sag::control {
+
+WholeBodyController::WholeBodyController(const WholeBodyParams& p, const RobotModel& model, EventQueue& events)
+    : p_(p), events_(events), ibvs_(p.ibvs), supervisor_(p.supervisor) {
+  if (p_.kind == WholeBodyParams::Kind::Posture) {
+    posture_ = std::make_unique<locomotion::PostureController>(p_.posture);
+    return;
+  }
+  p_.locomotion.nominal_feet_hf = locomotion::nominalFeet(model, p_.q_home);
+  loco_ = std::make_unique<locomotion::LocomotionController>(p_.locomotion);
+  arm_ = std::make_unique<arm::ArmController>(p_.arm);
+}
+
+void WholeBodyController::onPerception(const vision::PerceptionOut& p, const RobotModel& model) {
+  if (servoing_ && p.new_frame) ibvs_.onDetection(p.det, p_.K, model);
+}
+
+const ActuatorVector& WholeBodyController::update(const RobotModel& model, const RobotState& st,
+                                                  const behavior::References& ref, double dt) {
+  const double t = st.time_s;
+  const double ground_z = loco_ ? loco_->planner().groundHeight() : 0.0;
+  if (supervisor_.check(st, model, ground_z)) {
+    supervisor_.damping(st, tau_);
+  } else if (posture_) {
+    tau_ = posture_->compute(model, st);
+  } else {
+    if (ref.trot != trot_) {  // the gait follows the behaviour's trot flag
+      trot_ = ref.trot;
+      if (trot_) loco_->startGait();
+      else loco_->stopGait();
+    }
+    tau_ = loco_->update(model, st, ref.base, dt);
+    out_.arm_ref = ref.arm;
+    if (ref.visual_servo && !servoing_) {
+      ibvs_.reset(st.q.segment<kNumWristJoints>(kArmJoint + kNumShelbowJoints));  // q_wr^d(0) of eq. 10
+      servoing_ = true;
+      lost_reported_ = true;
+      events_.push(t, "visual_servo", "on");
+    } else if (!ref.visual_servo && servoing_) {
+      servoing_ = false;
+      events_.push(t, "visual_servo", "off");
+    }
+    if (servoing_) {
+      out_.arm_ref.wrist_mode = arm::WristMode::Joint;  // eq. 8 with the references of eq. 10
+      ibvs_.update(t, dt, out_.arm_ref);
+      const bool lost = ibvs_.lost(t);
+      if (lost != lost_reported_) {
+        events_.push(t, lost ? "object_lost" : "object_seen");
+        lost_reported_ = lost;
+      }
+    }
+    arm_->update(model, st, out_.arm_ref, dt, tau_);
+  }
+  if (supervisor_.checkCommand(tau_)) supervisor_.damping(st, tau_);
+  if (supervisor_.tripped() && !trip_reported_) {
+    trip_reported_ = true;
+    events_.push(t, "supervisor_damping", toString(supervisor_.reason()).data());
+  }
+  record();
+  return tau_;
+}
+
+void WholeBodyController::record() {
+  out_.safety = supervisor_.reason();
+  out_.servoing = servoing_;
+  out_.ibvs_status = ibvs_.status();
+  out_.feature_error = ibvs_.error();
+  if (!loco_) return;
+  const auto& tel = loco_->telemetry();
+  out_.has_qp = true;
+  out_.base_ref = tel.ref;
+  out_.base_cmd = loco_->planner().filtered();
+  out_.qp_status = tel.forces.status;
+  out_.trotting = loco_->gait().trotting;
+  for (int l = 0; l < kNumLegs; ++l) out_.stance[l] = loco_->gait().isStance(l);
+  out_.clamped_commands = loco_->clampedCommands();
+  out_.arm_saturated = arm_->telemetry().saturated;
+}
+
+}  // namespace sag::control
