@@ -19,6 +19,9 @@ robot:
 objects:
   stool_position: [1.6, 0.3]        # stool centre on the floor, world [m]
   bottle_position: [1.6, 0.3, 0.60] # bottle centre, world [m] (0.50 m seat + 0.10 m half height)
+  stool2_position: [5.0, -5.0]      # a second stool, world [m] (parked in a corner unless a scenario uses it)
+  moves: []                         # the bottle carried by an invisible mocap hand welded to it (physics, not
+                                    # teleporting): [{start_s: 12, duration_s: 3, to: [x, y, z], lift_m: 0.15}]
 
 posture:                          # stand controller gains (per joint group)
   leg_kp: [400.0, 400.0, 400.0]   # HAA, HFE, KFE [N m/rad]
@@ -62,7 +65,7 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
   shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
-  shelbow_stiff_kp: [600.0, 600.0, 600.0]  # ArmGains::Stiff: open-loop motions (Search paths, Grasp) [N/m]
+  shelbow_stiff_kp: [600.0, 600.0, 600.0]  # the SAG tree's open-loop motions (Search paths, Grasp) [N/m]
   shelbow_stiff_kd: [40.0, 40.0, 40.0]     # [N s/m]
   nullspace_kp: 5.0               # elbow self-motion posture term [N m/rad]
   nullspace_kd: 1.0               # [N m s/rad]
@@ -79,6 +82,53 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   circle_radius_m: 0.05           # [m]
   circle_period_s: 4.0            # [s]
   wrist_offset_hf: [0.0, 0.0, 0.0]  # added to the home wrist position [m]
+
+behaviour:                        # what decides the references (the Behaviour stage)
+  kind: script                    # script: the time script of the locomotion.gait, command, arm.task and
+                                  #   vision keys; tree: the behaviour tree of behaviour.tree (SAG)
+  tree: config/trees/sag.xml      # BT.CPP v4 (or v3) XML, relative to the repository root or absolute
+  main_tree: ""                   # the <BehaviorTree ID> to run ("": the file's main_tree_to_execute), e.g.
+                                  #   Search, FindAndApproach or Grasp to run one phase of sag.xml
+  tick_rate_hz: 100.0             # tree ticks per simulated second [Hz]
+
+sag:                              # the SAG nodes' tuning (paper, Sec. III); the tree XML holds the order
+  confirm_frames: 3               # a detection is confirmed after this many frames in a row
+  attempts: 8                     # Search-Approach-Grasp attempts (a loss or a missed grasp uses one)
+  lost_after_s: 1.0               # not seen for this long during Approach/Grasp: lost [s]
+  stop_depth_m: 0.7               # Approach ends at this camera depth (paper: 0.7 m) [m]
+  arm_move_s: 2.5                 # duration of a point-to-point arm motion (min-jerk) [s]
+  turn_rate_radps: 0.5            # base yaw rate bound while turning [rad/s]
+  heading_gain: 1.5               # yaw rate per rad of heading error [1/s]
+  aligned_deg: 7.0                # Approach: the base faces the object below this heading error [deg]
+  approach_speed_mps: 0.3         # Approach: forward speed bound [m/s]
+  wrist_speed_mps: 0.04           # the Shelbow reference's speed while the wrist servoes [m/s]
+  approach_gain: 0.6              # forward speed per metre still to go [1/s]
+  walk_stop_m: 1.5                # Grasp: the servoed walk ends with the object this far ahead (HF) [m]
+  grasp_distance_m: 0.90          # Grasp: the base then places the object this far ahead, centred [m]
+  grasp_speed_mps: 0.15           # Grasp: walking speed bound [m/s]
+  wrist_pull_back_m: 0.15         # Grasp: the wrist's longitudinal distance reduced by this [m]
+  wrist_above_object_m: 0.15      # Grasp: the wrist this far above the object's height (paper: 0; at 0 the
+                                  #   forearm points down so steeply that J6 runs into its limit) [m]
+  estimate_s: 1.0                 # Grasp: the object's 3-D position averaged over this [s]
+  place_timeout_s: 20.0           # Grasp: the base placement fails after this [s]
+  settle_s: 1.5                   # Grasp: after the trot stops, before the open-loop motion [s]
+  lean_s: 1.0                     # Grasp: time for the pitch of eq. 11 [s]
+  descend_s: 1.5                  # Grasp: pre-grasp to grasp [s]
+  close_s: 1.0                    # Grasp: gripper closing time [s]
+  pad_contact_n: 1.0              # a pad touches the object above this normal force [N]
+  search:                         # Sec. III-A, horizontal frame
+    wrist_radius_m: 0.40          # wrist circle about the arm base (J1 axis) [m]
+    wrist_height_m: 0.40          # its height [m]
+    limit_deg: 120.0              # A and B: this far left and right of forward [deg]
+    wrist_rate_radps: 0.4         # angular speed of the wrist on the circle [rad/s]
+    ee_pitch_deg: 11.5            # tool axis below the horizontal during the search [deg]
+    ee_scan_end_deg: 180.0        # the backward scan turns the tool up to this yaw [deg]
+    ee_scan_rate_radps: 0.5       # its yaw rate [rad/s]
+  grasp:                          # Sec. III-C
+    approach_pitch_deg: 90.0      # tool axis below the horizontal at the grasp (90: from above) [deg]
+    grasp_height_m: 0.07          # TCP above the object centre at the grasp [m]
+    pregrasp_back_m: 0.10         # pre-grasp: backed off along the tool axis [m]
+    lift_m: 0.15                  # lift height [m]
 
 command:                          # base commands, horizontal frame, rate-limited
   start_s: 1.5                    # velocity commands apply from here [s]
@@ -126,7 +176,9 @@ log:
 
 success:                          # criteria checked at the end of the run
   checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist,
-                                  #         centred, in_view
+                                  #         centred, in_view, grasped, behaviour
+  min_lift_m: 0.10                # grasped: the object this far above its start, both pads on it, for the last
+  hold_s: 2.0                     #   hold_s seconds of the run [m, s]
   max_drift_m: 0.3                # drift: horizontal distance from the start [m]
   speed_tolerance_rel: 0.15       # speed: |mean forward speed / command.vx - 1|
   heading_tolerance_deg: 15.0     # heading: |heading change - command.yaw_delta_deg|

@@ -1,7 +1,9 @@
 <!--
   The default world of sag: a flat floor in a 12 m x 12 m room with neutral walls, a wooden stool and a blue
   bottle (the only blue thing in the scene: colour segmentation looks for it). The scenario file places the
-  robot, the stool and the bottle; the positions below are only the defaults.
+  robot, the stool and the bottle; the positions below are only the defaults. A second stool ("stool2") waits
+  in a corner for scenarios that need a second place to put the bottle, and an invisible, collision-free mocap
+  body ("carrier", a person's hand) can carry the bottle through the weld "carry_bottle" (sim/object_mover.h).
 -->
 <mujoco model="sag_arena">
   <include file="hyqreal_gen3.xml"/>
@@ -44,6 +46,21 @@
       <geom type="cylinder" pos="-0.055 -0.095 0.235" size="0.015 0.235" material="wood"/>
     </body>
 
+    <!-- A second stool, the same as the first, parked in a corner until a scenario places it. -->
+    <body name="stool2" pos="5.0 -5.0 0">
+      <geom name="stool2_seat" type="cylinder" pos="0 0 0.485" size="0.17 0.015" material="wood"/>
+      <geom type="cylinder" pos="0.11 0.0 0.235" size="0.015 0.235" material="wood"/>
+      <geom type="cylinder" pos="-0.055 0.095 0.235" size="0.015 0.235" material="wood"/>
+      <geom type="cylinder" pos="-0.055 -0.095 0.235" size="0.015 0.235" material="wood"/>
+    </body>
+
+    <!-- The hand that moves the bottle in a scenario (sim/object_mover.h): a mocap body with no geom, only an
+         invisible site (alpha 0, group 5), parked out of the way. It acts on the bottle only through the weld
+         below, which is off unless a move is under way. -->
+    <body name="carrier" mocap="true" pos="5.5 5.5 0.05">
+      <site name="carrier" type="sphere" size="0.005" rgba="0 0 0 0" group="5"/>
+    </body>
+
     <!-- 0.5 l PET bottle: 66 mm diameter, 0.20 m tall, 0.40 kg with water. -->
     <body name="bottle" pos="1.6 0.3 0.60">
       <freejoint name="bottle"/>
@@ -54,4 +71,12 @@
             contype="0" conaffinity="0" mass="0"/>
     </body>
   </worldbody>
+
+  <equality>
+    <!-- The carrier's grip on the bottle. Off by default; ObjectMover switches it on with the relative pose of
+         the moment (eq_data), so the bottle does not jump. Stiff and critically damped (time constant 5 ms,
+         5 timesteps): the 0.4 kg bottle sags < 0.1 mm under gravity. -->
+    <weld name="carry_bottle" body1="carrier" body2="bottle" active="false"
+          solref="0.005 1" solimp="0.95 0.99 0.001"/>
+  </equality>
 </mujoco>

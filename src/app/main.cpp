@@ -2,6 +2,7 @@
 //   sag info [--json]
 //   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
 //   sag render SCENARIO --out DIR
+//   sag tree FILE | sag tree --nodes
 // Exit codes: 0 the run completed and met its success criteria; 1 it completed but failed them;
 // 2 bad input (unknown scenario, malformed YAML, unknown key, a model that fails to load, ...).
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "app/runner.h"
 #include "app/scenario.h"
+#include "behavior/tree_behaviour.h"
 #include "common/config.h"
 
 namespace {
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
   info->add_flag("--json", json, "Print JSON");
 
   auto* run = app.add_subcommand("run", "Run a scenario and write its run folder");
-  std::string scenario = "stand", out;
+  std::string scenario = "sag-bottle", out;
   double duration = -1;
   long seed = -1;
   std::vector<std::string> sets;
@@ -72,6 +74,12 @@ int main(int argc, char** argv) {
   std::string render_scenario, render_out;
   render->add_option("SCENARIO", render_scenario, "Scenario name or YAML path")->required();
   render->add_option("--out", render_out, "Output folder")->required();
+
+  auto* tree = app.add_subcommand("tree", "Validate a behaviour tree (BT.CPP v4/v3 XML) and print its outline");
+  std::string tree_file;
+  bool tree_nodes = false;
+  tree->add_option("FILE", tree_file, "Tree XML (e.g. config/trees/sag.xml)");
+  tree->add_flag("--nodes", tree_nodes, "Print the TreeNodesModel XML of every registered node (for Groot2)");
 
   try {
     app.parse(argc, argv);
@@ -111,6 +119,19 @@ int main(int argc, char** argv) {
                   j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
       std::printf("metrics: %s\n", j["metrics"].dump().c_str());
       return r.success ? 0 : 1;
+    }
+    if (*tree) {
+      sag::behavior::Factory f;
+      sag::behavior::registerSagNodesForTools(f);
+      if (tree_nodes) {
+        std::cout << f.treeNodesModelXml();
+        return 0;
+      }
+      if (tree_file.empty()) throw sag::InputError("sag tree: expected a FILE or --nodes");
+      const auto t = f.createTreeFromFile(tree_file);
+      std::cout << t.outline();
+      std::fprintf(stderr, "%s: valid (%zu nodes)\n", tree_file.c_str(), t.nodes().size());
+      return 0;
     }
     if (*render) {
       const auto s = sag::app::loadScenario(render_scenario, {});

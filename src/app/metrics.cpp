@@ -1,5 +1,6 @@
 #include "app/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/math.h"
@@ -15,6 +16,7 @@ constexpr double kSteadyS = 1.0;
 }  // namespace
 
 RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
+  phase_s_.reserve(8);
   yaw_prev_ = yaw_unwrapped_ = s.sim.base_yaw_rad;
   for (const auto& p : s.sim.pushes) {
     push_end_ = std::max(push_end_, p.start_s + p.duration_s);
@@ -56,6 +58,25 @@ void RunMetrics::onTick(const TickRecord& r) {
   }
 
   // Arm.
+  // SAG bookkeeping (the phase names are static strings: compared by address).
+  if (phase_s_.empty() || phase_s_.back().first != r.phase) {
+    auto it = std::find_if(phase_s_.begin(), phase_s_.end(), [&](const auto& e) { return e.first == r.phase; });
+    if (it == phase_s_.end()) phase_s_.emplace_back(r.phase, 0.0);
+    else std::rotate(it, it + 1, phase_s_.end());  // the current phase last
+  }
+  phase_s_.back().second += r.dt_s;
+  if (std::isnan(object_z0_)) object_z0_ = r.object_truth_world.z();
+  object_z_ = r.object_truth_world.z();
+  const double pad = s_.behaviour.tree.sag.pad_contact_n;
+  const bool held = st.pad_force_n[0] > pad && st.pad_force_n[1] > pad &&
+                    object_z_ >= object_z0_ + s_.success.min_lift_m;
+  if (!held) held_since_ = NAN;
+  else if (std::isnan(held_since_)) held_since_ = t;
+  if (r.perception.new_frame && r.perception.seen) last_depth_ = r.perception.det.depth_m;
+  const Eigen::Vector3d o_hf = rotZ(headingOf(R)).transpose() * (r.object_truth_world - st.base_pos);
+  object_dist_ = o_hf.head<2>().norm();
+  object_bearing_ = std::atan2(o_hf.y(), o_hf.x());
+
   if (s_.control.wbc.kind == control::WholeBodyParams::Kind::Posture) return;  // no arm controller
   arm_saturated_ = r.wbc.arm_saturated;
   const Eigen::Vector3d& wrist_hf = r.wrist_hf;
@@ -179,6 +200,17 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     }
   }
   if (frames_ > 0) m["in_view_fraction"] = static_cast<double>(frames_seen_) / frames_;
+  if (s_.behaviour.kind == BehaviourSetup::Kind::Tree) {
+    nlohmann::json ph = nlohmann::json::object();
+    for (const auto& [name, sec] : phase_s_) ph[name] = sec;
+    m["phase_durations_s"] = ph;
+    m["final_object_height_m"] = object_z_;
+    m["object_lift_m"] = object_z_ - object_z0_;
+    m["held_for_s"] = std::isnan(held_since_) ? 0.0 : t_end - held_since_;
+    m["final_camera_depth_m"] = std::isnan(last_depth_) ? nlohmann::json(nullptr) : nlohmann::json(last_depth_);
+    m["final_object_distance_m"] = object_dist_;  // true object from the trunk origin, horizontal
+    m["final_object_bearing_deg"] = object_bearing_ * 180.0 / M_PI;
+  }
 
   for (const auto& c : s_.success.checks) {
     bool ok = false;
@@ -195,6 +227,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.success.max_wrist_error_mm;
     if (c == "centred") ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
                              m["time_to_center_s"].get<double>() <= s_.success.max_time_to_center_s;
+    if (c == "grasped") ok = !std::isnan(held_since_) && t_end - held_since_ >= s_.success.hold_s - 1e-6;
     if (c == "in_view") ok = frames_ > 0 && frames_seen_ == frames_ && feat_max_ <= s_.success.max_feature_err;
     checks[c] = ok;
   }

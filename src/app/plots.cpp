@@ -46,9 +46,18 @@ const Plot kVisionPlots[] = {
      "'' using 't_s':'q_J6' with lines title 'J6', '' using 't_s':'qref_J6' with lines dt 2 title 'J6 ref', '' "
      "using 't_s':'q_J7' with lines title 'J7', '' using 't_s':'qref_J7' with lines dt 2 title 'J7 ref'"},
 };
+// The SAG tree's phases over time (the phase column is a name: gnuplot maps it to a number).
+const Plot kTreePlot = {
+    "sag_phases.png", "SAG phases (0 idle, 1 Search, 2 Approach, 3 Grasp), camera depth, gripper opening",
+    "[-] / [m] / [cm]",
+    "'log.csv' using 't_s':(strcol('phase') eq 'Search' ? 1 : (strcol('phase') eq 'Approach' ? 2 : "
+    "(strcol('phase') eq 'Grasp' ? 3 : 0))) with steps lw 2 title 'phase', '' using 't_s':'det_depth_m' with "
+    "lines title 'camera depth [m]', '' using 't_s':(100 * column('q_finger_left')) with lines title "
+    "'finger opening [cm]', '' using 't_s':'cmd_vx_mps' with lines title 'forward command [m/s]'"};
 }  // namespace
 
-std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision, std::string* error) {
+std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision, bool with_tree,
+                                    std::string* error) {
   std::vector<std::string> written;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     if (error) *error = "gnuplot not found (scripts/install-deps.sh installs gnuplot-nox)";
@@ -73,6 +82,7 @@ std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision
   if (with_vision) {
     for (const auto& p : kVisionPlots) emit(p, false);
   }
+  if (with_tree) emit(kTreePlot, false);
   gp.close();
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp > plots.log 2>&1";
   if (std::system(cmd.c_str()) != 0) {

@@ -1,6 +1,6 @@
 // Plots of a run as PNG files (gnuplot, from log.csv), like the paper's figures: base track and height,
-// leg torques, wrist position in the horizontal frame, and, when the visual servo ran, the visual features,
-// wrist velocities and joints.
+// leg torques, wrist position in the horizontal frame, when the visual servo ran the visual features, wrist
+// velocities and joints, and for a behaviour tree the timeline of the SAG phases.
 #pragma once
 
 #include <string>
@@ -10,6 +10,7 @@ namespace sag::app {
 
 // Writes plots.gp and the PNGs into run_dir. Returns the PNG names written (empty if gnuplot is missing;
 // `error` then says why).
-std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision, std::string* error);
+std::vector<std::string> writePlots(const std::string& run_dir, bool with_vision, bool with_tree,
+                                    std::string* error);
 
 }  // namespace sag::app

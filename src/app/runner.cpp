@@ -285,6 +285,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
 
   nlohmann::json m, checks = nlohmann::json::object();
   metrics.finish(p_end, t_end, fell, m, checks);
+  if (checks.contains("behaviour")) checks["behaviour"] = robot.behaviour().succeeded();
   m["torque_saturations"] = saturated;
   if (rec.wbc.has_qp) m["command_clamped_ticks"] = rec.wbc.clamped_commands;
   m["supervisor"] = std::string(control::toString(sup.reason()));
@@ -308,6 +309,20 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["fell"] = fell;
   j["fall_reason"] = fall_reason;
   j["mujoco_reset"] = mujoco_reset;
+  if (s.behaviour.kind == BehaviourSetup::Kind::Tree) {
+    const auto& tb = static_cast<const behavior::TreeBehaviour&>(robot.behaviour());
+    const behavior::SagStats& st = tb.stats();
+    auto num = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
+    j["behaviour"] = {{"tree", s.behaviour.tree.file},
+                      {"result", finished ? (tb.succeeded() ? "SUCCESS" : "FAILURE") : "RUNNING at the end"},
+                      {"failure", tb.failure()}};
+    m["time_to_detect_s"] = num(st.time_to_detect_s);
+    m["time_to_grasp_s"] = num(st.time_to_grasp_s);
+    m["object_losses"] = st.object_losses;
+    m["grasp_attempts"] = st.grasp_attempts;
+    m["search_turns"] = st.search_turns;
+    if (!success && fall_reason.empty()) fall_reason = tb.failure();
+  }
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
   j["metrics"] = m;
@@ -326,7 +341,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
   log.close();
   std::string plot_error;
-  const auto plots = writePlots(out.string(), m.contains("feature_err_initial"), &plot_error);
+  const auto plots = writePlots(out.string(), m.contains("feature_err_initial"),
+                                s.behaviour.kind == BehaviourSetup::Kind::Tree, &plot_error);
   j["plots"] = plots;
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   j["camera_frames"] = {{"captured", camera.captured()}, {"dropped", camera.dropped()}};

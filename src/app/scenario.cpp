@@ -180,6 +180,65 @@ void loadVision(const Config& c, Scenario& s) {
   }
 }
 
+void loadBehaviour(const Config& c, Scenario& s) {
+  BehaviourSetup& b = s.behaviour;
+  b.kind = oneOf(c, "behaviour.kind", {"script", "tree"}) == "tree" ? BehaviourSetup::Kind::Tree
+                                                                    : BehaviourSetup::Kind::Script;
+  behavior::TreeParams& t = b.tree;
+  t.file = c.getString("behaviour.tree");
+  if (fs::path(t.file).is_relative()) t.file = sagRoot() + "/" + t.file;
+  if (b.kind == BehaviourSetup::Kind::Tree && !fs::is_regular_file(t.file)) {
+    throw InputError(c.origin("behaviour.tree") + ": key 'behaviour.tree': no such file " + t.file);
+  }
+  t.main_tree = c.getString("behaviour.main_tree");
+  t.tick_rate_hz = c.getPositive("behaviour.tick_rate_hz");
+  behavior::SagParams& p = t.sag;
+  p.confirm_frames = positiveInt(c, "sag.confirm_frames", 100);
+  p.lost_after_s = c.getPositive("sag.lost_after_s");
+  p.stop_depth_m = c.getPositive("sag.stop_depth_m");
+  p.arm_move_s = c.getPositive("sag.arm_move_s");
+  p.turn_rate_radps = c.getPositive("sag.turn_rate_radps");
+  p.heading_gain = c.getPositive("sag.heading_gain");
+  p.aligned_rad = c.getPositive("sag.aligned_deg") * M_PI / 180.0;
+  p.approach_speed_mps = c.getPositive("sag.approach_speed_mps");
+  p.wrist_speed_mps = c.getPositive("sag.wrist_speed_mps");
+  p.attempts = positiveInt(c, "sag.attempts", 100);
+  p.approach_gain = c.getPositive("sag.approach_gain");
+  p.walk_stop_m = c.getPositive("sag.walk_stop_m");
+  p.grasp_distance_m = c.getPositive("sag.grasp_distance_m");
+  p.grasp_speed_mps = c.getPositive("sag.grasp_speed_mps");
+  p.wrist_pull_back_m = c.getNonNegative("sag.wrist_pull_back_m");
+  p.wrist_above_object_m = c.getDouble("sag.wrist_above_object_m");
+  p.estimate_s = c.getPositive("sag.estimate_s");
+  p.place_timeout_s = c.getPositive("sag.place_timeout_s");
+  p.settle_s = c.getNonNegative("sag.settle_s");
+  p.lean_s = c.getNonNegative("sag.lean_s");
+  p.descend_s = c.getPositive("sag.descend_s");
+  p.close_s = c.getPositive("sag.close_s");
+  p.pad_contact_n = c.getPositive("sag.pad_contact_n");
+  behavior::SearchParams& sp = p.search;
+  sp.wrist_radius_m = c.getPositive("sag.search.wrist_radius_m");
+  sp.wrist_height_m = c.getDouble("sag.search.wrist_height_m");
+  sp.limit_a_rad = sp.limit_b_rad = c.getPositive("sag.search.limit_deg") * M_PI / 180.0;
+  sp.wrist_rate_rad_s = c.getPositive("sag.search.wrist_rate_radps");
+  sp.ee_pitch_rad = c.getDouble("sag.search.ee_pitch_deg") * M_PI / 180.0;
+  sp.ee_scan_end_rad = c.getPositive("sag.search.ee_scan_end_deg") * M_PI / 180.0;
+  sp.ee_scan_rate_rad_s = c.getPositive("sag.search.ee_scan_rate_radps");
+  if (!behavior::searchCircleReachable(sp)) {
+    throw InputError(c.origin("sag.search.wrist_radius_m") +
+                     ": keys 'sag.search.wrist_radius_m'/'wrist_height_m': the wrist circle is beyond the arm's "
+                     "reach (Sec. III-A keeps it inside to avoid the singularity)");
+  }
+  behavior::GraspParams& gp = p.grasp;
+  gp.approach_pitch_rad = c.getDouble("sag.grasp.approach_pitch_deg") * M_PI / 180.0;
+  gp.grasp_height_m = c.getDouble("sag.grasp.grasp_height_m");
+  gp.pregrasp_back_m = c.getNonNegative("sag.grasp.pregrasp_back_m");
+  gp.lift_m = c.getPositive("sag.grasp.lift_m");
+  if (b.kind == BehaviourSetup::Kind::Tree && c.getString("arm.mode") != "impedance") {
+    throw InputError(c.origin("behaviour.kind") + ": key 'behaviour.kind': the SAG tree needs arm.mode: impedance");
+  }
+}
+
 std::vector<sim::Push> parsePushes(const Config& c) {
   const std::string key = "pushes";
   const YAML::Node& node = c.getNode(key);
@@ -209,6 +268,37 @@ std::vector<sim::Push> parsePushes(const Config& c) {
       out.push_back(push);
     } catch (const YAML::Exception&) {
       throw InputError(where + ": expected {body: name, force: [fx, fy, fz], start_s: s, duration_s: s}");
+    }
+  }
+  return out;
+}
+std::vector<sim::ObjectMove> parseObjectMoves(const Config& c) {
+  const std::string key = "objects.moves";
+  const YAML::Node& node = c.getNode(key);
+  if (!node.IsSequence()) {
+    throw InputError(c.origin(key) + ": key 'objects.moves': expected a list of {start_s, duration_s, to: [x, y, z]}");
+  }
+  std::vector<sim::ObjectMove> out;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node& m = node[i];
+    const std::string where = c.origin(key) + ": key 'objects.moves[" + std::to_string(i) + "]'";
+    try {
+      if (!m.IsMap() || !m["start_s"] || !m["duration_s"] || !m["to"] || m.size() != (m["lift_m"] ? 4u : 3u)) {
+        throw InputError(where + ": expected exactly {start_s, duration_s, to: [x, y, z]} and optionally lift_m");
+      }
+      sim::ObjectMove mv;
+      mv.start_s = m["start_s"].as<double>();
+      mv.duration_s = m["duration_s"].as<double>();
+      const auto to = m["to"].as<std::vector<double>>();
+      if (to.size() != 3) throw InputError(where + ": to: expected 3 numbers [m], world frame");
+      mv.to = Eigen::Vector3d(to[0], to[1], to[2]);
+      if (m["lift_m"]) mv.lift_m = m["lift_m"].as<double>();
+      if (!(mv.start_s >= 0) || !(mv.duration_s > 0) || !mv.to.allFinite() || !(mv.lift_m >= 0)) {
+        throw InputError(where + ": expected start_s >= 0, duration_s > 0, lift_m >= 0 and a finite target");
+      }
+      out.push_back(mv);
+    } catch (const YAML::Exception&) {
+      throw InputError(where + ": expected {start_s: s, duration_s: s, to: [x, y, z]}");
     }
   }
   return out;
@@ -250,6 +340,8 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   wbc.q_home = sim.q_init;
   sim.stool_xy = vec(c, "objects.stool_position", 2);
   sim.bottle_position = vec(c, "objects.bottle_position", 3);
+  sim.stool2_xy = vec(c, "objects.stool2_position", 2);
+  sim.object_moves = parseObjectMoves(c);
 
   const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3), lkd = vec(c, "posture.leg_kd", 3);
   const Eigen::VectorXd akp = vec(c, "posture.arm_kp", kNumArmJoints), akd = vec(c, "posture.arm_kd", kNumArmJoints);
@@ -278,6 +370,7 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   }
   sim.camera_sensor.seed = sim.seed;
   loadVision(c, s);
+  loadBehaviour(c, s);
   OutputSetup& out = s.outputs;
   out.video_enabled = c.getBool("video.enabled");
   out.video_fps = c.getPositive("video.fps");
@@ -291,13 +384,14 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   crit.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
   static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
-                                                   "stiffness", "wrist", "centred", "in_view"};
+                                                   "stiffness", "wrist", "centred", "in_view", "grasped", "behaviour"};
   if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
   for (const auto& item : checks) {
     const std::string name = item.IsScalar() ? item.Scalar() : "";
     if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
-                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view");
+                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view, "
+                       "grasped, behaviour");
     }
     crit.checks.push_back(name);
   }
@@ -311,6 +405,8 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   crit.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
   crit.max_tilt_deg = c.getPositive("success.max_tilt_deg");
   crit.settle_s = c.getNonNegative("success.settle_s");
+  crit.min_lift_m = c.getPositive("success.min_lift_m");
+  crit.hold_s = c.getPositive("success.hold_s");
   sim.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
   sim.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
   sim.pushes = parsePushes(c);

@@ -9,9 +9,11 @@
 #include <Eigen/Dense>
 
 #include "behavior/script_behaviour.h"
+#include "behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "control/whole_body_controller.h"
 #include "sim/camera_sensor.h"
+#include "sim/object_mover.h"
 #include "sim/world.h"
 #include "vision/perception.h"
 
@@ -28,6 +30,8 @@ struct SimSetup {
   Eigen::Vector2d stool_xy = Eigen::Vector2d::Zero();
   Eigen::Vector3d bottle_position = Eigen::Vector3d::Zero();
   std::vector<sim::Push> pushes;
+  Eigen::Vector2d stool2_xy = Eigen::Vector2d(5.0, -5.0);  // a second stool (parked in a corner by default)
+  std::vector<sim::ObjectMove> object_moves;  // the bottle carried elsewhere by a mocap hand during the run
   bool camera_enabled = true;
   int camera_width = 640, camera_height = 480;
   sim::CameraSensorParams camera_sensor;
@@ -42,10 +46,12 @@ struct ControlSetup {
   double object_radius_m = 0;  // the target's radius, for its 3-D position (vision.object_radius_m)
 };
 
-// What decides the references: a time-triggered script (the behaviour tree comes next).
+// What decides the references: a time-triggered script or a behaviour tree.
 struct BehaviourSetup {
+  enum class Kind { Script, Tree } kind = Kind::Script;
   behavior::ScriptParams script;
   Eigen::Vector3d wrist_offset_hf = Eigen::Vector3d::Zero();  // added to the home wrist/end-effector
+  behavior::TreeParams tree;  // Kind::Tree: the XML file, its tick rate and the SAG tuning
 };
 
 struct OutputSetup {
@@ -63,6 +69,7 @@ struct Criteria {
   double stiffness_tolerance_rel = 0.15, max_wrist_error_mm = 20;
   double max_time_to_center_s = 1.5, max_feature_err = 0.15;
   double vision_metrics_start_s = 0.5;  // feature statistics from here [s]
+  double min_lift_m = 0.10, hold_s = 2.0;  // grasped
 };
 
 struct Scenario {

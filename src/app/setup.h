@@ -1,4 +1,4 @@
-// Shared set-up of a scenario's world: initial robot state, furniture, objects, pushes.
+// Shared set-up of a scenario's world: initial robot state, furniture, objects, pushes, object moves.
 #pragma once
 
 #include "app/scenario.h"
@@ -9,10 +9,12 @@ namespace sag::app {
 inline void setUpWorld(const Scenario& s, sim::World& world) {
   const SimSetup& sim = s.sim;
   world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
+  world.setStaticBodyPosition("stool2", Eigen::Vector3d(sim.stool2_xy.x(), sim.stool2_xy.y(), 0.0));
   world.setFreeBodyPosition("bottle", sim.bottle_position);
   world.setBasePose(sim.base_position, sim.base_yaw_rad);
   world.setJointPositions(sim.q_init);
   for (const auto& p : sim.pushes) world.addPush(p);
+  for (const auto& m : sim.object_moves) world.addObjectMove(m);
   world.forward();
 }
 

@@ -2,6 +2,7 @@
 
 #include "arm/arm_controller.h"
 #include "behavior/script_behaviour.h"
+#include "behavior/tree_behaviour.h"
 #include "model/robot_layout.h"
 
 namespace sag::app {
@@ -12,6 +13,9 @@ std::unique_ptr<behavior::Behaviour> makeBehaviour(const Scenario& s, const Robo
   arm::ArmReference home = arm::homeReference(model, s.sim.q_init);
   home.wrist_pos_hf += s.behaviour.wrist_offset_hf;
   home.ee_pos_hf += s.behaviour.wrist_offset_hf;
+  if (s.behaviour.kind == BehaviourSetup::Kind::Tree) {
+    return std::make_unique<behavior::TreeBehaviour>(s.behaviour.tree, home, s.behaviour.script.command, events);
+  }
   return std::make_unique<behavior::ScriptBehaviour>(s.behaviour.script, home, events);
 }
 

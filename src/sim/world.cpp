@@ -126,6 +126,15 @@ void World::addPush(Push push) {
   pushes_.push_back(push);
 }
 
+void World::addObjectMove(const ObjectMove& move) {
+  try {
+    if (!mover_) mover_ = std::make_unique<ObjectMover>(m_, "carrier", "carry_bottle", "bottle");
+    mover_->addMove(move);
+  } catch (const InputError& e) {
+    throw InputError(file_ + ": " + e.what());
+  }
+}
+
 int World::setCommand(const ActuatorVector& tau) {
   int clamped = 0;
   for (int a = 0; a < kNumActuators; ++a) {
@@ -154,6 +163,7 @@ void World::step() {
     mjtNum pt[3] = {point[0], point[1], point[2]};
     mj_applyFT(m_, d_, force, torque, pt, p.body_id, d_->qfrc_applied);
   }
+  if (mover_) mover_->update(m_, d_, d_->time);  // the hand carrying the bottle (mocap + weld)
   const int bad_before = d_->warning[mjWARN_BADQPOS].number + d_->warning[mjWARN_BADQVEL].number +
                          d_->warning[mjWARN_BADQACC].number;
   mj_step(m_, d_);

@@ -1,9 +1,11 @@
 // World: the simulated MuJoCo world (robot + scene), the only owner of the simulator's mjData.
-// 1 kHz physics, torque commands clamped to the actuator limits, measurements out, scripted pushes in,
-// and MuJoCo's warnings counted (a run where MuJoCo reset the state is a failed run).
+// 1 kHz physics, torque commands clamped to the actuator limits, measurements out, scripted pushes and object
+// moves (a person's hand carrying the bottle, sim/object_mover.h) in, and MuJoCo's warnings counted (a run
+// where MuJoCo reset the state is a failed run).
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 
 #include "model/robot_layout.h"
 #include "model/robot_state.h"
+#include "sim/object_mover.h"
 
 namespace sag::sim {
 
@@ -60,6 +63,9 @@ class World {
   void forward();  // recompute derived quantities after setting the state
 
   void addPush(Push push);  // throws InputError for an unknown body
+  // A person's hand moves the bottle (sim/object_mover.h: mocap "carrier", weld "carry_bottle"); applied in
+  // step(). Throws InputError when the scene lacks them or the move is invalid (overlaps the previous one).
+  void addObjectMove(const ObjectMove& move);
 
   // Torque command by actuator (kActuatorNames order). Clamped to each actuator's range; returns how many
   // entries were clamped. Non-finite entries are replaced by 0 (and counted).
@@ -87,6 +93,7 @@ class World {
   std::array<int, kNumGripperJoints> pad_geom_{};
   int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
   std::vector<Push> pushes_;
+  std::unique_ptr<ObjectMover> mover_;  // made by the first addObjectMove()
   ActuatorVector applied_ = ActuatorVector::Zero();
   bool reset_in_last_step_ = false;
 };

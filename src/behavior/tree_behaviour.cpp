@@ -1,0 +1,71 @@
+#include "behavior/tree_behaviour.h"
+
+#include "behavior/sag_nodes.h"
+
+namespace sag::behavior {
+
+namespace {
+Tree loadTree(Factory& f, SagContext* ctx, const TreeParams& p) {
+  registerSagNodes(f, ctx);
+  return f.createTreeFromFile(p.file, p.main_tree);
+}
+}  // namespace
+
+void registerSagNodesForTools(Factory& f) {
+  static SagContext unused;  // the nodes are built, never ticked
+  registerSagNodes(f, &unused);
+}
+
+TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
+                             const locomotion::BaseCommand& base0, EventQueue& events)
+    : p_(p), ctx_{p.sag}, factory_(), tree_(loadTree(factory_, &ctx_, p)) {
+  ctx_.events = &events;
+  ctx_.home = home;
+  ctx_.refs.arm = home;
+  ctx_.refs.base = base0;
+  ctx_.refs.base.vx = ctx_.refs.base.vy = ctx_.refs.base.yaw_rate = 0;
+  // Tunings the XML may remap ({key}); the YAML keys of sag.* set them.
+  Blackboard& bb = tree_.blackboard();
+  bb.set<double>("stop_depth_m", p.sag.stop_depth_m);
+  bb.set<double>("lost_after_s", p.sag.lost_after_s);
+  bb.set<double>("confirm_frames", p.sag.confirm_frames);
+  bb.set<int>("attempts", p.sag.attempts);
+  tree_.setObserver([this](const TreeNode& n, Status from, Status to) {
+    ctx_.events->pushTransition(ctx_.t, n.fullPath().c_str(), toString(from), toString(to));
+  });
+  out_ = ctx_.refs;
+}
+
+const char* TreeBehaviour::failure() const {
+  if (status_ != Status::Failure) return "";
+  return ctx_.stats.failure[0] ? ctx_.stats.failure : "the behaviour tree failed (every attempt used)";
+}
+
+const References& TreeBehaviour::tick(const RobotModel& model, const RobotState& st, const vision::PerceptionOut& p,
+                                      double t) {
+  ctx_.model = &model;
+  ctx_.state = &st;
+  ctx_.perception = &p;
+  ctx_.t = t;
+  if (!finished() && t + 1e-9 >= next_tick_) {
+    status_ = tree_.tickOnce(t);
+    next_tick_ += 1.0 / p_.tick_rate_hz;
+    t_tick_ = t;
+    out_ = ctx_.refs;
+    if (finished()) {
+      ctx_.events->push(t, "behaviour_end", status_ == Status::Success ? "SUCCESS" : failure());
+      out_.base.vx = out_.base.vy = out_.base.yaw_rate = 0;
+      out_.arm.wrist_vel_hf.setZero();
+      out_.arm.ee_vel_hf.setZero();
+      ctx_.refs = out_;
+    }
+    return out_;
+  }
+  // Between tree ticks: the arm's references move on along their velocities (first-order hold).
+  const double dt = t - t_tick_;
+  out_.arm.wrist_pos_hf = ctx_.refs.arm.wrist_pos_hf + dt * ctx_.refs.arm.wrist_vel_hf;
+  out_.arm.ee_pos_hf = ctx_.refs.arm.ee_pos_hf + dt * ctx_.refs.arm.ee_vel_hf;
+  return out_;
+}
+
+}  // namespace sag::behavior

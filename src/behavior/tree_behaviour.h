@@ -1,0 +1,50 @@
+// TreeBehaviour: the Behaviour stage driven by a behaviour tree (BT.CPP v4/v3 XML, e.g. config/trees/sag.xml)
+// whose leaves are the SAG nodes (sag_nodes.h). The tree ticks at tick_rate_hz (BT.CPP-style trees tick at
+// 10-100 Hz); between its ticks the references are held, the arm's advanced along their velocities. Every node
+// transition is an event; the phase is the SAG phase of the running leaf.
+#pragma once
+
+#include <string>
+
+#include "behavior/behaviour.h"
+#include "behavior/bt.h"
+#include "behavior/sag_context.h"
+
+namespace sag::behavior {
+
+struct TreeParams {
+  std::string file;          // the tree XML
+  std::string main_tree;     // the <BehaviorTree> to run ("": the file's main_tree_to_execute)
+  double tick_rate_hz = 100; // [Hz]
+  SagParams sag;
+};
+
+class TreeBehaviour : public Behaviour {
+ public:
+  // Loads and validates the tree (throws InputError naming the file, line and node).
+  TreeBehaviour(const TreeParams& p, const arm::ArmReference& home, const locomotion::BaseCommand& base0,
+                EventQueue& events);
+  // (state, perception, t) => (references of the running SAG node)
+  const References& tick(const RobotModel& model, const RobotState& st, const vision::PerceptionOut& p,
+                         double t) override;
+  const char* phase() const override { return ctx_.phase; }
+  bool finished() const override { return status_ == Status::Success || status_ == Status::Failure; }
+  bool succeeded() const override { return status_ == Status::Success; }
+  const char* failure() const override;
+  const SagStats& stats() const { return ctx_.stats; }
+  const Tree& tree() const { return tree_; }
+
+ private:
+  TreeParams p_;
+  SagContext ctx_;
+  Factory factory_;
+  Tree tree_;
+  References out_;
+  Status status_ = Status::Idle;
+  double next_tick_ = 0, t_tick_ = 0;
+};
+
+// A factory with every SAG node registered (for `sag tree`: validation, outline, TreeNodesModel).
+void registerSagNodesForTools(Factory& f);
+
+}  // namespace sag::behavior

@@ -1,0 +1,172 @@
+// Grasp (paper, Sec. III-C) in the real physics: the standing robot (trunk controller, four feet down, gait never
+// started) takes the 0.4 kg bottle from the 0.50 m stool from above with the impedance arm (Shelbow eq. 6 on the
+// wrist point, wrist eq. 7 on the TCP), lifts it and holds it. The pipeline is built from the components (not
+// src/app); the grasp pose comes from behavior/sag_motion.h and the bottle's true position; everything acts
+// through torques and contacts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+
+#include "arm/arm_controller.h"
+#include "arm/postures.h"
+#include "behavior/sag_motion.h"
+#include "common/math.h"
+#include "locomotion/locomotion_controller.h"
+#include "model/robot_model.h"
+#include "sim/world.h"
+
+using namespace sag;
+namespace bh = sag::behavior;
+
+namespace {
+
+JointVector standingJoints() {
+  JointVector q = JointVector::Zero();
+  for (int l = 0; l < kNumLegs; ++l) q.segment<3>(kLegJoint + 3 * l) = Eigen::Vector3d(0, 0.9, -1.8);
+  for (int j = 0; j < kNumArmJoints; ++j) q[kArmJoint + j] = arm::kHomePosture[j];
+  q.segment<kNumGripperJoints>(kGripperJoint).setConstant(0.0425);  // open
+  return q;
+}
+
+// config/defaults.yaml's locomotion block, as app/scenario.cpp loads it.
+locomotion::LocomotionParams standingParams(RobotModel& model, const JointVector& q0) {
+  locomotion::LocomotionParams p;
+  p.gait.step_frequency_hz = 1.3;
+  p.gait.duty_factor = 0.6;
+  p.swing.height_m = 0.10;
+  p.trunk.kp_lin = {2000, 2000, 6000};
+  p.trunk.kd_lin = {700, 700, 900};
+  p.trunk.kp_ang = {2000, 3000, 1500};
+  p.trunk.kd_ang = {200, 300, 250};
+  p.trunk.mu = 0.6;
+  p.trunk.f_min = 10;
+  p.trunk.f_max = 1500;
+  p.trunk.Q << 1, 1, 1, 20, 20, 20;
+  p.trunk.R = 0.005;
+  p.legs.swing_kp = {2500, 2500, 2500};
+  p.legs.swing_kd = {80, 80, 80};
+  p.legs.stance_kd = 5;
+  p.foothold.capture_gain = 1.0;
+  p.foothold.max_step_m = 0.35;
+  p.initial_height_m = 0.49;
+  p.nominal_feet_hf = locomotion::nominalFeet(model, q0);
+  return p;
+}
+
+// The Grasp phase is open loop: a stiffer Shelbow than the Approach's 50 N/m holds the 3.9 N bottle within
+// ~7 mm; the wrist (eq. 7) keeps its defaults.
+arm::ArmParams graspArmParams(const JointVector& q0) {
+  arm::ArmParams p;
+  p.mode = arm::ArmMode::Impedance;
+  p.shelbow.kp = Eigen::Vector3d(600, 600, 600);
+  p.shelbow.kd = Eigen::Vector3d(40, 40, 40);
+  p.shelbow.q_null = q0.segment<kNumShelbowJoints>(kArmJoint);
+  p.gripper.open_force_n = 20;
+  p.gripper.grip_force_n = 100;
+  return p;
+}
+
+struct StandingRobot {
+  sim::World world{sagRoot() + "/models/scene_arena.xml"};
+  RobotModel model{robotModelPath()};
+  JointVector q0 = standingJoints();
+  std::unique_ptr<locomotion::LocomotionController> loco;
+  std::unique_ptr<arm::ArmController> arm;
+  locomotion::BaseCommand cmd;  // height 0.49 m, pitch 0
+  double min_base_height = 1e9;
+
+  explicit StandingRobot(const Eigen::Vector2d& stool_xy) {
+    world.setStaticBodyPosition("stool", Eigen::Vector3d(stool_xy.x(), stool_xy.y(), 0.0));
+    world.setFreeBodyPosition("bottle", Eigen::Vector3d(stool_xy.x(), stool_xy.y(), 0.60));
+    world.setBasePose(Eigen::Vector3d(0, 0, 0.50), 0.0);
+    world.setJointPositions(q0);
+    world.forward();
+    loco = std::make_unique<locomotion::LocomotionController>(standingParams(model, q0));
+    arm = std::make_unique<arm::ArmController>(graspArmParams(q0));
+  }
+  Eigen::Vector3d bottle() const {
+    const mjtNum* p = world.data()->xpos + 3 * world.bodyId("bottle");
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  // Runs `seconds` of 1 kHz ticks; ref(t) with t from the start of this call.
+  void run(double seconds, const std::function<arm::ArmReference(double)>& ref,
+           const std::function<void(const RobotState&)>& each = nullptr) {
+    const double t0 = world.time(), dt = world.timestep();
+    for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
+      const sim::Measurements meas = world.measure();
+      model.update(meas.state);
+      ActuatorVector tau = loco->update(model, meas.state, cmd, dt);
+      arm->update(model, meas.state, ref(meas.state.time_s - t0), dt, tau);
+      world.setCommand(tau);
+      world.step();
+      min_base_height = std::min(min_base_height, model.basePosition().z());
+      if (each) each(world.measure().state);
+    }
+  }
+};
+
+std::function<arm::ArmReference(double)> blend(const bh::ArmPose& a, const bh::ArmPose& b, double T,
+                                               arm::GripperCommand g) {
+  return [=](double t) { return bh::cartesianReference(bh::blendPoses(a, b, t, T), g); };
+}
+
+}  // namespace
+
+TEST(ScenarioGrasp, TakesTheBottleFromTheStoolFromAboveAndHoldsIt10cmAboveTheSeat) {
+  // The stool 0.90 m ahead of the trunk origin and 5 cm to the left (closer than ~0.78 m its seat touches the
+  // Gen3 base); the bottle's centre 0.10 m above the seat.
+  StandingRobot r(Eigen::Vector2d(0.90, 0.05));
+  const auto open = arm::GripperCommand::Open, close = arm::GripperCommand::Close;
+  const arm::ArmReference home_ref = arm::homeReference(r.model, r.q0);
+  const bh::ArmPose home{home_ref.wrist_pos_hf, home_ref.ee_pos_hf, home_ref.ee_rot_hf};
+  r.run(1.0, blend(home, home, 1.0, open));  // the feet settle
+  const double bottle_z0 = r.bottle().z();
+
+  // The robot's geometry from its model; the grasp from above, TCP 7 cm above the bottle's centre.
+  bh::GraspParams gp;
+  gp.shoulder_hf = r.model.toHorizontal(r.model.armBasePosition()) + Eigen::Vector3d(0, 0, 0.2848);  // facts 2.3
+  gp.tcp_length_m = (home.ee_hf - home.wrist_hf).norm();
+  // Eq. 11 on the grasp point, in the base frame: the trunk leans ~0.15 rad nose down.
+  const Eigen::Vector3d grasp_point_b = r.model.baseRotation().transpose() * (r.bottle() - r.model.basePosition()) +
+                                        Eigen::Vector3d(0, 0, gp.grasp_height_m);
+  const Eigen::Vector3d shoulder_b = r.model.baseRotation().transpose() *
+                                     (r.model.armBasePosition() - r.model.basePosition()) +
+                                     Eigen::Vector3d(0, 0, 0.2848);
+  r.cmd.pitch = bh::basePitchCommand(bh::graspBasePitch(grasp_point_b, shoulder_b));
+  EXPECT_GT(r.cmd.pitch, 0.1);
+  r.run(1.0, blend(home, home, 1.0, open));
+  EXPECT_NEAR(pitchOf(r.model.baseRotation()), r.cmd.pitch, 0.02);
+
+  // The grasp pose from the bottle's true position, once (open loop from here on).
+  const bh::ArmPose grasp = bh::graspPose(gp, r.model.toHorizontal(r.bottle()));
+  const bh::ArmPose pre = bh::preGraspPose(gp, grasp), lift = bh::liftPose(gp, grasp);
+  const bh::ArmPose carry = bh::carryPose(gp, lift);
+  r.run(2.5, blend(home, pre, 2.0, open));
+  r.run(2.0, blend(pre, grasp, 1.5, open));
+  // The TCP reached the bottle: within 3 mm of the point 7 cm above its centre.
+  r.model.update(r.world.measure().state);
+  const Eigen::Vector3d tcp_err = r.model.toHorizontal(r.model.eePosition()) -
+                                  (r.model.toHorizontal(r.bottle()) + Eigen::Vector3d(0, 0, gp.grasp_height_m));
+  EXPECT_LT(tcp_err.norm(), 0.003) << tcp_err.transpose();
+
+  r.run(0.6, blend(grasp, grasp, 1.0, close));
+  EXPECT_TRUE(r.arm->gripper().holding()) << arm::toString(r.arm->gripper().state());
+  r.cmd.pitch = 0.0;  // "the base adjusts its pitch" while the arm lifts
+  r.run(1.8, blend(grasp, lift, 1.5, close));
+  r.run(2.3, blend(lift, carry, 2.0, close));
+
+  // Held for 2 s: both pads press on it and it stays >= 10 cm above where it stood on the seat.
+  double min_lift = 1e9, min_pad = 1e9;
+  r.run(2.0, blend(carry, carry, 1.0, close), [&](const RobotState& st) {
+    min_lift = std::min(min_lift, r.bottle().z() - bottle_z0);
+    min_pad = std::min({min_pad, st.pad_force_n[0], st.pad_force_n[1]});
+  });
+  EXPECT_GE(min_lift, 0.10);
+  EXPECT_GT(min_pad, arm::GripperParams{}.contact_threshold_n);
+  EXPECT_TRUE(r.arm->gripper().holding());
+  // The trunk controller kept the robot standing, and MuJoCo never had to reset the state.
+  EXPECT_GT(r.min_base_height, 0.47);
+  EXPECT_LT(tiltOf(r.model.baseRotation()), 0.02);
+  EXPECT_EQ(r.world.warnings().total, 0) << r.world.warnings().text;
+}

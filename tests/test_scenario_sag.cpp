@@ -1,0 +1,156 @@
+// Search, Approach and Grasp through the real pipeline (physics, rendered camera, colour segmentation, the
+// behaviour tree of config/trees/sag.xml), each phase on its own (behaviour.main_tree) and end to end.
+// The robot starts at the origin facing +x; placements are (distance, bearing) of the bottle on its stool.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/pipeline.h"
+
+using namespace sag;
+
+namespace {
+
+// --set keys that put the stool and the bottle (on its seat) at `dist` m and `bearing_deg` from the robot.
+std::vector<std::string> placeBottle(double dist, double bearing_deg) {
+  const double a = bearing_deg * M_PI / 180.0;
+  const double x = dist * std::cos(a), y = dist * std::sin(a);
+  return {"objects.stool_position=[" + std::to_string(x) + "," + std::to_string(y) + "]",
+          "objects.bottle_position=[" + std::to_string(x) + "," + std::to_string(y) + ",0.60]"};
+}
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// How many events of this name the run wrote.
+int countEvents(const nlohmann::json& summary, const std::string& what) {
+  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += nlohmann::json::parse(line)["event"] == what;
+  return n;
+}
+
+nlohmann::json run(const std::vector<std::string>& sets, bool* ok) {
+  return test::runSummary("sag-bottle", sets, ok);
+}
+
+}  // namespace
+
+// ---- Search on its own --------------------------------------------------------------------------------------
+
+TEST(SagSearch, ABottleBehindTheRobotIsFoundAfterTheHalfTurn) {
+  // The wrist circle leaves out the rear arc (Sec. III-A) and the end-effector scans at A and B look back
+  // only to 135 deg here (the paper's trunk and legs occlude the rear; this camera's 56 deg field of view
+  // would see it over our trunk from a full 180 deg scan): a bottle right behind needs the half turn.
+  bool ok = false;
+  const auto j = run(with({"behaviour.main_tree=Search", "scenario.duration_s=80", "sag.search.ee_scan_end_deg=135"},
+                          placeBottle(2.5, 180)),
+                     &ok);
+  const auto& m = j["metrics"];
+  EXPECT_EQ(j["behaviour"]["result"], "SUCCESS") << j.dump(2);
+  EXPECT_EQ(m["search_turns"].get<int>(), 1);
+  ASSERT_FALSE(m["time_to_detect_s"].is_null());
+  // The 3-D estimate (median depth + the bottle's radius) lands on the bottle: depth noise at 2-3 m is
+  // Z^2 0.08 / (390 * 0.05) = 2-4 cm RMS per pixel, the median over hundreds of pixels far less.
+  EXPECT_LT(m["object_position_error_m"].get<double>(), 0.05);
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+}
+
+TEST(SagSearch, BottlesOnEitherSideAreFoundWithoutTurning) {
+  for (const double bearing : {95.0, -95.0}) {
+    bool ok = false;
+    const auto j = run(with({"behaviour.main_tree=Search", "scenario.duration_s=40"}, placeBottle(2.2, bearing)), &ok);
+    const auto& m = j["metrics"];
+    EXPECT_EQ(j["behaviour"]["result"], "SUCCESS") << "bearing " << bearing;
+    EXPECT_EQ(m["search_turns"].get<int>(), 0) << "bearing " << bearing;
+    EXPECT_LT(m["object_position_error_m"].get<double>(), 0.05) << "bearing " << bearing;
+  }
+}
+
+// ---- Approach ---------------------------------------------------------------------------------------------------
+
+TEST(SagApproach, StopsWithTheCameraAt0p7mFacingTheBottle) {
+  bool ok = false;
+  const auto j = run(with({"behaviour.main_tree=FindAndApproach", "scenario.duration_s=60"}, placeBottle(2.5, 120)), &ok);
+  const auto& m = j["metrics"];
+  ASSERT_EQ(j["behaviour"]["result"], "SUCCESS") << j.dump(2);
+  EXPECT_NEAR(m["final_camera_depth_m"].get<double>(), 0.7, 0.1);
+  // Facing it: the heading follows the end-effector, which looks at the bottle from the wrist 0.9 m ahead.
+  EXPECT_LT(std::fabs(m["final_object_bearing_deg"].get<double>()), 10.0);
+  EXPECT_FALSE(j["fell"].get<bool>());
+}
+
+// ---- Grasp --------------------------------------------------------------------------------------------------------
+
+TEST(SagGrasp, AGraspOnNothingReopensBacksOffAndRetries) {
+  // The grasp pose 0.35 m above the bottle's centre: the pads close on air, twice (sag.attempts=2).
+  bool ok = true;
+  const auto j = run(with({"sag.grasp.grasp_height_m=0.35", "sag.attempts=2", "scenario.duration_s=110"},
+                          placeBottle(2.0, 0)),
+                     &ok);
+  const auto& m = j["metrics"];
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(j["behaviour"]["result"], "FAILURE");
+  EXPECT_EQ(m["grasp_attempts"].get<int>(), 2);
+  EXPECT_EQ(countEvents(j, "grasp_missed"), 2);
+  EXPECT_TRUE(m["time_to_grasp_s"].is_null());
+  EXPECT_NEAR(m["final_object_height_m"].get<double>(), 0.60, 0.01);  // still on the stool, untouched
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+}
+
+// ---- Reactive -----------------------------------------------------------------------------------------------------
+
+TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
+  // A hand (a mocap body welded to the bottle) carries it from its stool at 120 deg to a second one at 60 deg
+  // (2 m away, clear of the robot) while the robot walks towards it: the object is lost, looked for where it
+  // was last seen, then found by the full search.
+  bool ok = false;
+  const auto j = run(with({"objects.stool2_position=[1.0,1.732]",
+                           "objects.moves=[{start_s: 11.0, duration_s: 2.0, to: [1.0, 1.732, 0.60]}]"},
+                          placeBottle(2.5, 120)),
+                     &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_GE(m["object_losses"].get<int>(), 1);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+}
+
+// ---- End to end ---------------------------------------------------------------------------------------------------
+
+struct Placement {
+  double dist, bearing_deg;
+};
+
+class SagBottle : public ::testing::TestWithParam<Placement> {};
+
+TEST_P(SagBottle, SearchesApproachesGraspsAndLiftsTheBottle) {
+  const Placement p = GetParam();
+  bool ok = false;
+  const auto j = run(placeBottle(p.dist, p.bearing_deg), &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  // Success means: both pads on the bottle, >= 10 cm above where it stood, for the last 2 s, within 120 s.
+  EXPECT_GE(m["held_for_s"].get<double>(), 2.0);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+  EXPECT_LE(j["sim_time_s"].get<double>(), 120.0);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_FALSE(m["time_to_detect_s"].is_null());
+  EXPECT_FALSE(m["time_to_grasp_s"].is_null());
+}
+
+INSTANTIATE_TEST_SUITE_P(Placements, SagBottle,
+                         ::testing::Values(Placement{2.5, 120},    // the default: out of view, to the left
+                                           Placement{2.5, 180},    // behind: needs the half turn
+                                           Placement{3.3, -70},    // further than 3 m, to the right
+                                           Placement{2.0, 30}),    // ahead, off-centre
+                         [](const auto& info) {
+                           const Placement& p = info.param;
+                           return "d" + std::to_string(int(p.dist * 10)) + "_b" +
+                                  (p.bearing_deg < 0 ? "m" : "") + std::to_string(int(std::fabs(p.bearing_deg)));
+                         });
