@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <functional>
 
+#include "app/scenario.h"
 #include "arm/arm_controller.h"
 #include "arm/postures.h"
 #include "behavior/sag_motion.h"
@@ -29,41 +30,19 @@ JointVector standingJoints() {
   return q;
 }
 
-// config/defaults.yaml's locomotion block, as app/scenario.cpp loads it.
+// The product's own parameters: the locomotion of config/defaults.yaml, and the arm as the SAG tree's Grasp
+// drives it (impedance, the stiff Shelbow gains arm.shelbow_stiff_kp/kd: the Grasp is open loop, a stiffer
+// Shelbow than the Approach's 50 N/m holds the 3.9 N bottle within ~7 mm; the wrist (eq. 7) at its defaults).
 locomotion::LocomotionParams standingParams(RobotModel& model, const JointVector& q0) {
-  locomotion::LocomotionParams p;
-  p.gait.step_frequency_hz = 1.3;
-  p.gait.duty_factor = 0.6;
-  p.swing.height_m = 0.10;
-  p.trunk.kp_lin = {2000, 2000, 6000};
-  p.trunk.kd_lin = {700, 700, 900};
-  p.trunk.kp_ang = {2000, 3000, 1500};
-  p.trunk.kd_ang = {200, 300, 250};
-  p.trunk.mu = 0.6;
-  p.trunk.f_min = 10;
-  p.trunk.f_max = 1500;
-  p.trunk.Q << 1, 1, 1, 20, 20, 20;
-  p.trunk.R = 0.005;
-  p.legs.swing_kp = {2500, 2500, 2500};
-  p.legs.swing_kd = {80, 80, 80};
-  p.legs.stance_kd = 5;
-  p.foothold.capture_gain = 1.0;
-  p.foothold.max_step_m = 0.35;
-  p.initial_height_m = 0.49;
+  locomotion::LocomotionParams p = app::loadScenario("sag-bottle", {}).control.wbc.locomotion;
   p.nominal_feet_hf = locomotion::nominalFeet(model, q0);
   return p;
 }
 
-// The Grasp phase is open loop: a stiffer Shelbow than the Approach's 50 N/m holds the 3.9 N bottle within
-// ~7 mm; the wrist (eq. 7) keeps its defaults.
 arm::ArmParams graspArmParams(const JointVector& q0) {
-  arm::ArmParams p;
-  p.mode = arm::ArmMode::Impedance;
-  p.shelbow.kp = Eigen::Vector3d(600, 600, 600);
-  p.shelbow.kd = Eigen::Vector3d(40, 40, 40);
+  arm::ArmParams p = app::loadScenario("sag-bottle", {}).control.wbc.arm;
+  p.shelbow = p.shelbow_stiff;
   p.shelbow.q_null = q0.segment<kNumShelbowJoints>(kArmJoint);
-  p.gripper.open_force_n = 20;
-  p.gripper.grip_force_n = 100;
   return p;
 }
 
