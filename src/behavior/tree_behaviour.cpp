@@ -18,7 +18,8 @@ void registerSagNodesForTools(Factory& f) {
 
 TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
                              const locomotion::BaseCommand& base0, EventQueue& events)
-    : p_(p), ctx_{p.sag}, factory_(), tree_(loadTree(factory_, &ctx_, p)) {
+    : p_(p), factory_(), tree_(loadTree(factory_, &ctx_, p)) {
+  ctx_.p = p.sag;  // the nodes read it only when ticked
   ctx_.events = &events;
   ctx_.home = home;
   ctx_.refs.arm = home;
