@@ -23,7 +23,6 @@ class SagAction : public StatefulActionNode {
  protected:
   virtual Status start() { return run(); }
   virtual Status run() = 0;
-  virtual void stop() {}
   double elapsed() const { return c_.t - t0_; }
   // Holds the base still (velocities zero, height and pitch kept).
   void still() {
@@ -47,10 +46,7 @@ class SagAction : public StatefulActionNode {
     c_.phase = phase_;
     return run();
   }
-  void onHalted() final {
-    still();
-    stop();
-  }
+  void onHalted() final { still(); }
   const char* phase_;
   double t0_ = 0;
 };
@@ -256,7 +252,10 @@ class EndEffectorScan : public SagAction {
       r.wrist_vel_hf = -r.wrist_vel_hf;
       r.ee_vel_hf = -r.ee_vel_hf;
     }
-    if (u >= 2.0) r.wrist_vel_hf.setZero(), r.ee_vel_hf.setZero();
+    if (u >= 2.0) {
+      r.wrist_vel_hf.setZero();
+      r.ee_vel_hf.setZero();
+    }
     arm(r);
     return u >= 2.0 ? Status::Success : Status::Running;
   }
@@ -603,7 +602,6 @@ class GraspObject : public SagAction {
     }
     return Status::Failure;
   }
-  void stop() override { stage_ = Stage::Estimate; }
 
  private:
   enum class Stage { Estimate, Place, Settle, Lean, Reach } stage_ = Stage::Estimate;
