@@ -358,16 +358,85 @@ void Renderer::checkSize(int width, int height, const char* what) const {
                                 std::to_string(max_h_));
 }
 
-void Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth) {
+bool ViewMarkers::addArrow(const double from[3], const double to[3], const float rgba[4], double width_m) {
+  if (n_arrows >= kMaxArrows) return false;
+  const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
+  if (!(dx * dx + dy * dy + dz * dz >= 1e-6)) return true;  // < 1 mm (or NaN): nothing to point with
+  ViewArrow& a = arrows[n_arrows++];
+  for (int i = 0; i < 3; ++i) {
+    a.from[i] = from[i];
+    a.to[i] = to[i];
+  }
+  for (int i = 0; i < 4; ++i) a.rgba[i] = rgba[i];
+  a.width_m = width_m;
+  return true;
+}
+
+bool ViewMarkers::addSphere(const double pos[3], double radius_m, const float rgba[4]) {
+  if (n_spheres >= kMaxSpheres) return false;
+  if (!(std::isfinite(pos[0]) && std::isfinite(pos[1]) && std::isfinite(pos[2]) && radius_m > 0)) return true;
+  ViewSphere& s = spheres[n_spheres++];
+  for (int i = 0; i < 3; ++i) s.pos[i] = pos[i];
+  s.radius_m = radius_m;
+  for (int i = 0; i < 4; ++i) s.rgba[i] = rgba[i];
+  return true;
+}
+
+int Renderer::addMarkers(const ViewMarkers& mk) {
+  // Appended to the geoms mjv_updateScene just made (decor category, no model object), as MuJoCo's own
+  // decorations are. camdist (the transparency sort key) is the distance to the head position, the mean of
+  // the two eyes (world = model space: the scene is not scaled or translated).
+  const mjvGLCamera* eye = scn_.camera;
+  const float head[3] = {0.5f * (eye[0].pos[0] + eye[1].pos[0]), 0.5f * (eye[0].pos[1] + eye[1].pos[1]),
+                         0.5f * (eye[0].pos[2] + eye[1].pos[2])};
+  const mjtNum zero[3] = {0, 0, 0};
+  const mjtNum eye3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  int drawn = 0;
+  auto finish = [&](mjvGeom& g) {
+    g.emission = 0.25f;  // a little self-lit: markers stay readable on the shaded side
+    const float dx = g.pos[0] - head[0], dy = g.pos[1] - head[1], dz = g.pos[2] - head[2];
+    g.camdist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    g.transparent = g.rgba[3] < 1.0f;
+    ++scn_.ngeom;
+    ++drawn;
+  };
+  const int n_arrows = std::clamp(mk.n_arrows, 0, ViewMarkers::kMaxArrows);
+  const int n_spheres = std::clamp(mk.n_spheres, 0, ViewMarkers::kMaxSpheres);
+  for (int i = 0; i < n_arrows && scn_.ngeom < scn_.maxgeom; ++i) {
+    const ViewArrow& a = mk.arrows[i];
+    const double dx = a.to[0] - a.from[0], dy = a.to[1] - a.from[1], dz = a.to[2] - a.from[2];
+    if (!(dx * dx + dy * dy + dz * dz >= 1e-6)) continue;  // degenerate (also when set by hand)
+    mjvGeom& g = scn_.geoms[scn_.ngeom];
+    mjv_initGeom(&g, mjGEOM_ARROW, zero, zero, eye3, a.rgba);
+    mjv_makeConnector(&g, mjGEOM_ARROW, a.width_m, a.from[0], a.from[1], a.from[2], a.to[0], a.to[1], a.to[2]);
+    // MuJoCo 2.2's renderer draws an arrow over half of size[2] (render_gl3.c: the shaft over 2/6 of it, the
+    // cone over 1/6), so twice the connector length puts the tip at `to` (test_video_overlay checks pixels).
+    g.size[2] *= 2.0f;
+    finish(g);
+  }
+  for (int i = 0; i < n_spheres && scn_.ngeom < scn_.maxgeom; ++i) {
+    const ViewSphere& s = mk.spheres[i];
+    const mjtNum size[3] = {s.radius_m, s.radius_m, s.radius_m};
+    mjvGeom& g = scn_.geoms[scn_.ngeom];
+    mjv_initGeom(&g, mjGEOM_SPHERE, size, s.pos, eye3, s.rgba);
+    finish(g);
+  }
+  return drawn;
+}
+
+int Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth,
+                          const ViewMarkers* markers) {
   gl_->makeCurrent();
   // The skybox is a textured box at ~0.7 far that writes depth: off for RGB-D so that the background reads
   // exactly far (and one full-screen pass less); on for the external views.
   scn_.flags[mjRND_SKYBOX] = with_depth ? 0 : 1;
   // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
   mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
+  const int drawn = markers ? addMarkers(*markers) : 0;
   const mjrRect vp{0, 0, width, height};
   mjr_render(vp, &scn_, &con_);
   mjr_readPixels(rgb_bottom_up_.data(), with_depth ? depth_raw_.data() : nullptr, vp, &con_);
+  return drawn;
 }
 
 void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
@@ -410,6 +479,16 @@ void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, 
 
 void Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,
                           std::vector<uint8_t>& rgb_top_down) {
+  renderViewImpl(d, v, width, height, rgb_top_down, nullptr);
+}
+
+int Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,
+                         std::vector<uint8_t>& rgb_top_down, const ViewMarkers& markers) {
+  return renderViewImpl(d, v, width, height, rgb_top_down, &markers);
+}
+
+int Renderer::renderViewImpl(const mjData* d, const FreeView& v, int width, int height,
+                             std::vector<uint8_t>& rgb_top_down, const ViewMarkers* markers) {
   checkSize(width, height, "renderView");
   mjvCamera cam;
   mjv_defaultCamera(&cam);
@@ -418,9 +497,10 @@ void Renderer::renderView(const mjData* d, const FreeView& v, int width, int hei
   cam.distance = v.distance;
   cam.azimuth = v.azimuth_deg;
   cam.elevation = v.elevation_deg;
-  renderScene(d, cam, width, height, false);
+  const int drawn = renderScene(d, cam, width, height, false, markers);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
   copyRgbTopDown(width, height, rgb_top_down.data());
+  return drawn;
 }
 
 namespace {

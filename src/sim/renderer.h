@@ -16,6 +16,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -42,6 +43,36 @@ struct FreeView {
   double distance = 3.0;         // [m]
   double azimuth_deg = 90.0;
   double elevation_deg = -20.0;
+};
+
+// Decorations drawn into an external view (renderView with markers): arrows (e.g. the force a person applies
+// to the robot) and small spheres (e.g. a predicted target). Fixed capacity, so filling and drawing them
+// allocates nothing; add*() returns false (and draws nothing more) when full. World frame, SI units.
+// Markers join the scene's geoms (as MuJoCo's own decorations do): lit and depth-tested like them (an arrow
+// inside the trunk is hidden by it); rgba[3] < 1 is blended. Markers beyond the scene's free geom slots
+// (mjvScene::maxgeom) are dropped, never written past the buffer.
+struct ViewArrow {
+  double from[3] = {0, 0, 0};  // [m] world: the tail
+  double to[3] = {0, 0, 0};    // [m] world: the tip (the head is drawn here)
+  float rgba[4] = {1, 0, 0, 1};
+  double width_m = 0.02;       // [m] shaft radius; the head (the last third) is 1.75x wider
+};
+struct ViewSphere {
+  double pos[3] = {0, 0, 0};  // [m] world
+  double radius_m = 0.05;     // [m]
+  float rgba[4] = {1, 1, 0, 1};
+};
+struct ViewMarkers {
+  static constexpr int kMaxArrows = 8;
+  static constexpr int kMaxSpheres = 8;
+  std::array<ViewArrow, kMaxArrows> arrows{};
+  std::array<ViewSphere, kMaxSpheres> spheres{};
+  int n_arrows = 0, n_spheres = 0;
+
+  void clear() { n_arrows = n_spheres = 0; }
+  // Arrows shorter than 1 mm are skipped (no direction to draw) and count as added.
+  bool addArrow(const double from[3], const double to[3], const float rgba[4], double width_m = 0.02);
+  bool addSphere(const double pos[3], double radius_m, const float rgba[4]);
 };
 
 class Renderer {
@@ -73,13 +104,26 @@ class Renderer {
   // Render an external view (with the skybox); rgb_top_down is resized to width*height*3 (no reallocation
   // at a fixed size).
   void renderView(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down);
+  // The same with markers drawn into the scene. Returns how many markers were drawn (fewer than given only
+  // when the scene's geom buffer is full, or for arrows too short to draw).
+  int renderView(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
+                 const ViewMarkers& markers);
+
+  // Vertical field of view of the external view [deg]: the model's <visual><global fovy> (MuJoCo's free
+  // camera); the horizontal one follows from the image's aspect ratio (square pixels).
+  double viewFovyDeg() const { return m_->vis.global.fovy; }
 
   // Make this renderer's GL context current on the calling thread (done automatically by the render calls).
   void makeCurrent();
 
  private:
   void checkSize(int width, int height, const char* what) const;
-  void renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth);
+  // markers: drawn after mjv_updateScene (nullptr: none); returns how many were drawn.
+  int renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth,
+                  const ViewMarkers* markers = nullptr);
+  int addMarkers(const ViewMarkers& markers);
+  int renderViewImpl(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
+                     const ViewMarkers* markers);
   void copyRgbTopDown(int width, int height, uint8_t* dst) const;
 
   struct Gl;  // EGL / OSMesa handles, hidden so that GL headers stay out of the rest of the project
