@@ -135,6 +135,16 @@ void World::addObjectMove(const ObjectMove& move) {
   }
 }
 
+void World::addPeople(std::vector<PersonScript> people, std::vector<Throw> throws) {
+  if (people_) throw InputError(file_ + ": addPeople: the people were added already");
+  try {
+    people_ = std::make_unique<People>(m_, std::move(people), std::move(throws), "bottle");
+  } catch (const InputError& e) {
+    throw InputError(file_ + ": " + e.what());
+  }
+  people_->setUp(m_, d_);  // poses of t = 0, a held bottle in its hand; mj_forward
+}
+
 int World::setCommand(const ActuatorVector& tau) {
   int clamped = 0;
   for (int a = 0; a < kNumActuators; ++a) {
@@ -164,6 +174,7 @@ void World::step() {
     mj_applyFT(m_, d_, force, torque, pt, p.body_id, d_->qfrc_applied);
   }
   if (mover_) mover_->update(m_, d_, d_->time);  // the hand carrying the bottle (mocap + weld)
+  if (people_) people_->update(m_, d_, d_->time);  // people: poses, holds and throws, push springs
   const int bad_before = d_->warning[mjWARN_BADQPOS].number + d_->warning[mjWARN_BADQVEL].number +
                          d_->warning[mjWARN_BADQACC].number;
   mj_step(m_, d_);

@@ -1,7 +1,8 @@
 // World: the simulated MuJoCo world (robot + scene), the only owner of the simulator's mjData.
-// 1 kHz physics, torque commands clamped to the actuator limits, measurements out, scripted pushes and object
-// moves (a person's hand carrying the bottle, sim/object_mover.h) in, and MuJoCo's warnings counted (a run
-// where MuJoCo reset the state is a failed run).
+// 1 kHz physics, torque commands clamped to the actuator limits, measurements out, scripted pushes, object
+// moves (a person's hand carrying the bottle, sim/object_mover.h) and people (figures that push the arm, hand
+// the bottle over, throw and catch it, sim/people.h) in, and MuJoCo's warnings counted (a run where MuJoCo
+// reset the state is a failed run).
 #pragma once
 
 #include <array>
@@ -15,6 +16,7 @@
 #include "model/robot_layout.h"
 #include "model/robot_state.h"
 #include "sim/object_mover.h"
+#include "sim/people.h"
 
 namespace sag::sim {
 
@@ -66,6 +68,15 @@ class World {
   // A person's hand moves the bottle (sim/object_mover.h: mocap "carrier", weld "carry_bottle"); applied in
   // step(). Throws InputError when the scene lacks them or the move is invalid (overlaps the previous one).
   void addObjectMove(const ObjectMove& move);
+  // The scene's people (sim/people.h: bodies personN, personN_hand, weld hold_personN) follow these scripts,
+  // updated in step() after the pushes and the object mover. Call once, after placing the robot and the
+  // furniture and before the first step: it puts the people at their poses of t = 0 and, when a script
+  // holds_object, the bottle in that hand (its free-joint qpos, at rest: the one write of the bottle's state,
+  // overriding setFreeBodyPosition), then runs forward(). Throws InputError (from People, prefixed with the
+  // scene file) for a bad script or a second call.
+  void addPeople(std::vector<PersonScript> people, std::vector<Throw> throws = {});
+  const People* people() const { return people_.get(); }  // nullptr until addPeople()
+  People* people() { return people_.get(); }              // e.g. to drain its events
 
   // Torque command by actuator (kActuatorNames order). Clamped to each actuator's range; returns how many
   // entries were clamped. Non-finite entries are replaced by 0 (and counted).
@@ -94,6 +105,7 @@ class World {
   int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
   std::vector<Push> pushes_;
   std::unique_ptr<ObjectMover> mover_;  // made by the first addObjectMove()
+  std::unique_ptr<People> people_;      // made by addPeople()
   ActuatorVector applied_ = ActuatorVector::Zero();
   bool reset_in_last_step_ = false;
 };
