@@ -161,6 +161,12 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   metrics_start_s: 0.5            # feature error statistics from here [s]
   object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
                                   #   0: the visible surface's centre is the position [m]
+  target_feedforward: false       # beyond the paper: a Kalman filter on the 3-D detections (constant velocity, or
+                                  #   ballistic once the object flies) predicts the target's image motion, fed
+                                  #   forward in the IBVS (xi_c = -lambda L^+ e - L^+ de/dt) and bridging lost frames
+  target_bridge_s: 0.2            # feedforward on: a frame without the object is replaced by the prediction for
+                                  #   up to this long after the last sighting [s]
+  target_meas_noise_m: 0.01       # the filter's 3-D measurement noise, 1 sigma [m]
 
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true
@@ -185,6 +191,7 @@ success:                          # criteria checked at the end of the run
   stiffness_tolerance_rel: 0.15   # stiffness: |measured / arm.shelbow_kp - 1| on every pushed axis
   max_wrist_error_mm: 20.0        # wrist: largest wrist-point error from its reference, HF [mm]
   max_time_to_center_s: 1.5       # centred: |(x, y)| < 0.01 within this time of the visual servo start [s]
+  max_recenter_time_s: 1.5        # recentred: after each person's push, |(x, y)| < 0.02 again within this [s]
   max_feature_err: 0.15           # in_view: the object seen in every frame, |(x, y)| below this
   max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
   max_tilt_deg: 5.0               # trunk tilt [deg]
@@ -195,3 +202,29 @@ fall:                             # a fall ends the run
   max_tilt_deg: 60.0              # [deg]
 
 pushes: []                        # [{body: trunk, force: [0, 200, 0], start_s: 2.0, duration_s: 0.2}] world [N]
+
+# People in the scene (sim/people.h): scripted mocap bodies (the scene has person1 and person2, parked in
+# corners). Each: {name: person1, body: [{t_s, x, y, yaw_deg}], hand: [{t_s, pos: [x, y, z]}] (hand in the
+# person's frame: x forward, y left, z up from the floor), holds_object: false, catch_radius_m: 0.05,
+# release_on_grasp: true, pushes: [{start_s, move: [dx, dy, dz]}]}. A push: the hand grabs the robot point
+# through a spring-damper and moves by `move` (the robot's trunk frame at the grab, as a unit direction scaled by
+# person_push.distance_m, or metres when person_push.distance_m is 0).
+people: []
+person_push:                      # the springs of the people's pushes (issue defaults: 2000 N/m, 50 N s/m)
+  site: forearm                   # the robot point the hand grabs (forearm: the link between J4 and J5)
+  distance_m: 0.10                # how far the hand moves along each push's direction [m]
+  move_s: 1.0                     # the hand moves in [s] (minimum jerk) ...
+  hold_s: 1.0                     # ... holds [s], then lets go
+  reach_s: 1.0                    # the hand reaches the point before, and returns after [s]
+  stiffness: 2000.0               # [N/m]
+  damping: 50.0                   # [N s/m]
+throws:                           # the bottle thrown from one person to another along a ballistic arc
+  count: 0                        # throws; they alternate between `from` and `to`
+  start_s: 8.0                    # the first wind-up starts [s]
+  interval_s: 4.0                 # between throws [s]
+  from: person1
+  to: person2
+  apex_m: 0.44                    # apex above the release at speed_scale 1: flight sqrt(8 apex / g) = 0.60 s
+  speed_scale: 1.0                # horizontal speed x this (flight time / this, apex / this^2)
+  windup_s: 0.25                  # the hand accelerates the bottle from rest to the release speed in [s]
+  caught: true                    # false: the catcher misses, the bottle falls

@@ -163,7 +163,11 @@
                 <!-- Wrist point WR: on the J5 axis where it meets the J6 axis, so J5-J7 cannot move it. -->
                 <site name="wrist" pos="0 -0.31436 -0.006375" size="0.01"/>
                 <!-- Mid-forearm, half way from J4 to J5: where a person grabs the arm (sim/people.h pushes). -->
-                <site name="forearm" pos="0 -0.10 -0.006" size="0.01"/>
+                <!-- Where a person grabs the forearm (the link J4-J5, 0.208 m long): "forearm" near its J5 end (0.18 m
+                     from J4), "forearm_mid" half way. The Shelbow impedance holds the wrist point (0.314 m), so a
+                     push nearer the elbow moves the wrist more (README, Results: disturbance). -->
+                <site name="forearm" pos="0 -0.18 -0.006" size="0.01"/>
+                <site name="forearm_mid" pos="0 -0.10 -0.006" size="0.01"/>
                 <body name="spherical_wrist_1_link" pos="0 -0.20843 -0.006375" quat="1 -1 0 0">
                   <joint name="J5" class="arm_small" limited="false"/>
                   <inertial pos="1e-6 -0.009432 -0.063883" mass="0.6781"

@@ -684,7 +684,7 @@ TEST(People, FiguresHaveMedianSizeAndNoBlue) {
     EXPECT_NEAR(2 * half_breadth, 0.45, 1e-6) << n << " shoulder breadth";
     EXPECT_GT(bottom, 0.02) << n << " touches the floor";
   }
-  // The welds: off, as stiff as carry_bottle; the forearm site half way along forearm_link.
+  // The welds: off, as stiff as carry_bottle; the forearm site on forearm_link.
   const int carry = mj_name2id(m, mjOBJ_EQUALITY, "carry_bottle");
   for (const char* weld : {"hold_person1", "hold_person2"}) {
     const int e = mj_name2id(m, mjOBJ_EQUALITY, weld);

@@ -65,11 +65,15 @@ void RunMetrics::onTick(const TickRecord& r) {
     else std::rotate(it, it + 1, phase_s_.end());  // the current phase last
   }
   phase_s_.back().second += r.dt_s;
-  if (std::isnan(object_z0_)) object_z0_ = r.object_truth_world.z();
+  // The lift is measured from where the object was when both pads first closed on it (a stool, a floor or a
+  // person's hand); before any grasp, from its initial height.
   object_z_ = r.object_truth_world.z();
   const double pad = s_.behaviour.tree.sag.pad_contact_n;
-  const bool held = st.pad_force_n[0] > pad && st.pad_force_n[1] > pad &&
-                    object_z_ >= object_z0_ + s_.success.min_lift_m;
+  const bool pads = st.pad_force_n[0] > pad && st.pad_force_n[1] > pad;
+  // (a pad force that flickers for less than 0.1 s while holding is not a new grasp)
+  if (std::isnan(object_z0_) || (pads && t - pads_last_s_ > 0.1)) object_z0_ = object_z_;
+  if (pads) pads_last_s_ = t;
+  const bool held = pads && object_z_ >= object_z0_ + s_.success.min_lift_m;
   if (!held) held_since_ = NAN;
   else if (std::isnan(held_since_)) held_since_ = t;
   if (r.perception.new_frame && r.perception.seen) last_depth_ = r.perception.det.depth_m;

@@ -56,9 +56,11 @@ class RunMetrics {
   long frames_ = 0, frames_seen_ = 0;
   double feat_sq_ = 0, feat_max_ = 0, feat_last_ = NAN;
   long feat_n_ = 0;
-  // SAG: time per phase, and the grasp hold (both pads on the object, lifted by min_lift_m) since when.
+  // SAG: time per phase, and the grasp hold (both pads on the object, lifted by min_lift_m from where they
+  // closed on it) since when.
   std::vector<std::pair<const char*, double>> phase_s_;
   double object_z0_ = NAN, object_z_ = NAN, held_since_ = NAN;
+  double pads_last_s_ = -INFINITY;  // last tick with both pads on the object
   double last_depth_ = NAN, object_dist_ = NAN, object_bearing_ = NAN;  // at the end
 };
 

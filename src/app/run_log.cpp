@@ -22,7 +22,12 @@ RunLog::RunLog(const std::string& path) : out_(path) {
   for (const auto& n : kLegNames) o << ",stance_" << n;
   o << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
   o << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m";
-  o << ",object_base_x_m,object_base_y_m,object_base_z_m,phase\n";
+  o << ",object_base_x_m,object_base_y_m,object_base_z_m,object_true_x_m,object_true_y_m,object_true_z_m";
+  for (const char* p : {"person1", "person2"}) {
+    o << ',' << p << "_x_m," << p << "_y_m," << p << "_hand_x_m," << p << "_hand_y_m," << p << "_hand_z_m";
+  }
+  o << ",push_active,interaction_force_N,interaction_fx_N,interaction_fy_N,interaction_fz_N,forearm_disp_m";
+  o << ",object_in_flight,phase\n";
 }
 
 void RunLog::row(const TickRecord& r) {
@@ -55,6 +60,20 @@ void RunLog::row(const TickRecord& r) {
   for (int k = 0; k < 3; ++k) o << ',' << (servo ? r.wbc.feature_error[k] : NAN);
   put(o, r.perception.object_world);
   put(o, r.perception.object_base);
+  put(o, r.object_truth_world);
+  const PeopleRecord& pr = r.people;
+  for (int i = 0; i < PeopleRecord::kMax; ++i) {
+    if (i < pr.count) {
+      o << ',' << pr.body[i].x() << ',' << pr.body[i].y();
+      put(o, pr.hand[i]);
+    } else {
+      o << ",nan,nan,nan,nan,nan";
+    }
+  }
+  const Eigen::Vector3d f_base = R.transpose() * pr.push_force;  // the trunk frame: the pushes' axes
+  o << ',' << int(pr.push_on) << ',' << pr.push_force.norm();
+  put(o, f_base);
+  o << ',' << pr.push_disp_m << ',' << int(pr.object_in_flight);
   o << ',' << r.phase << '\n';
 }
 

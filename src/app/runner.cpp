@@ -14,6 +14,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/experiment_metrics.h"
 #include "app/metrics.h"
 #include "app/stages.h"
 #include "app/setup.h"
@@ -21,6 +22,7 @@
 #include "model/robot_model.h"
 #include "app/plots.h"
 #include "app/run_log.h"
+#include "app/video_overlay.h"
 #include "sim/camera_sensor.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
@@ -78,6 +80,31 @@ sim::FreeView viewOf(const Scenario& s, const Eigen::Vector3d& target) {
   v.azimuth_deg = s.outputs.view_azimuth_deg;
   v.elevation_deg = s.outputs.view_elevation_deg;
   return v;
+}
+
+// The people's state of this tick, for the metrics, the log and the video (evaluation data).
+void recordPeople(const sim::People& people, double t, PeopleRecord& pr, Eigen::Vector3d& attach_point) {
+  pr.count = std::min(people.numPeople(), PeopleRecord::kMax);
+  const bool was_on = pr.push_on;
+  pr.push_on = false;
+  pr.push_force.setZero();
+  for (int i = 0; i < pr.count; ++i) {
+    const sim::PersonStatus& ps = people.status(i);
+    pr.hand[i] = ps.hand;
+    if (ps.spring_on) {
+      pr.push_on = true;
+      pr.push_force = ps.spring_force;
+      pr.push_point = ps.spring_point;
+    }
+  }
+  for (int i = 0; i < pr.count; ++i) pr.body[i] = people.bodyAt(i, t);
+  if (pr.push_on && !was_on) attach_point = pr.push_point;
+  pr.push_disp_m = pr.push_on ? (pr.push_point - attach_point).norm() : 0.0;
+  pr.object_in_flight = false;
+  for (int k = 0; k < people.numThrows(); ++k) {
+    pr.object_in_flight |= people.throwRecord(k).outcome == sim::ThrowRecord::Outcome::kInFlight;
+  }
+  pr.object_held = people.holder() >= 0;
 }
 
 class Progress {
@@ -167,8 +194,20 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   std::vector<uint8_t> inset_rgb;
   sim::CameraSensor camera(sim.camera_sensor);
   std::vector<uint8_t> view_rgb;
+  // The video: a view that frames the robot, the object and the people, the force a person applies as an
+  // arrow, a caption (time, phase), and a contact sheet of snapshots at the run's events.
+  ViewFramer framer(1.0);
+  SnapshotPicker picker({sim.duration_s, 12, 6, 0.5});
+  ContactSheet sheet(480);
+  sim::ViewMarkers markers;
+  const char* last_phase = "";
 
   RunMetrics metrics(s);
+  ExperimentMetricsParams emp;
+  emp.max_recenter_time_s = s.success.max_recenter_time_s;
+  ExperimentMetrics experiments(emp);
+  sim::People* people = world.people();
+  Eigen::Vector3d push_attach = Eigen::Vector3d::Zero();
   bool fell = false;
   std::string fall_reason;
   long saturated = 0;
@@ -202,9 +241,22 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     rec.applied = world.appliedCommand();
     deriveFromModel(model, rec);
     for (int i = 0; i < 3; ++i) rec.object_truth_world[i] = world.data()->xpos[3 * bottle + i];
+    if (people) recordPeople(*people, t, rec.people, push_attach);
     robot.record(rec);
     metrics.onTick(rec);
-    if (rec.perception.new_frame) metrics.onFrame(rec);
+    experiments.onTick(rec);
+    if (rec.perception.new_frame) {
+      metrics.onFrame(rec);
+      experiments.onFrame(rec);
+    }
+    if (people) {  // what the people did during the last step
+      for (int k = 0; k < people->numEvents(); ++k) {
+        const sim::PeopleEvent& e = people->event(k);
+        event(e.t_s, sim::eventName(e.what), {{"person", people->script(e.person).name}});
+        picker.mark(e.t_s, sim::eventName(e.what));
+      }
+      people->clearEvents();
+    }
     for (int i = 0; i < events.size(); ++i) {
       const Event& e = events[i];
       if (e.node[0]) event(e.t_s, e.what, {{"node", e.node}, {"from", e.from}, {"to", e.to}});
@@ -233,8 +285,25 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       camera.capture(cam_frame, t, model.cameraPosition(), model.cameraRotation(), model.basePosition(),
                      model.baseRotation());
     }
+    if (rec.phase != last_phase) {  // snapshots at the phases' starts and at the people's events
+      if (rec.phase[0]) picker.mark(t, rec.phase);
+      last_phase = rec.phase;
+    }
     if (video_open && t + 1e-9 >= next_video) {
-      renderer->renderView(world.data(), viewOf(s, st.base_pos), outs.video_width, outs.video_height, view_rgb);
+      const PeopleRecord& pr = rec.people;
+      std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
+      extra.fill(Eigen::Vector3d::Constant(NAN));
+      for (int i = 0; i < pr.count; ++i) {
+        extra[2 * i] = Eigen::Vector3d(pr.body[i].x(), pr.body[i].y(), 1.0);
+        extra[2 * i + 1] = pr.hand[i];
+      }
+      const double aspect = double(outs.video_width) / outs.video_height;
+      const sim::FreeView& view = framer.update(
+          t, frameBoth(st.base_pos, rec.object_truth_world, viewOf(s, st.base_pos), renderer->viewFovyDeg(), aspect,
+                       extra));
+      markers.clear();
+      if (pr.push_on) addForceArrow(markers, pr.push_point, pr.push_force);
+      renderer->renderView(world.data(), view, outs.video_width, outs.video_height, view_rgb, markers);
       inset_rgb = cam_frame.rgb;
       if (rec.perception.everSeen() && rec.perception.det.valid) {
         vision::drawDetection(inset_rgb.data(), cam_frame.width, cam_frame.height, rec.perception.det);
@@ -243,6 +312,16 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       inset.rgb.swap(inset_rgb);
       composeInset(view_rgb, outs.video_width, outs.video_height, inset);
       inset_rgb.swap(inset.rgb);
+      char caption[160], push[40] = "";
+      if (pr.push_on) std::snprintf(push, sizeof(push), "   person's push %.1f N", pr.push_force.norm());
+      std::snprintf(caption, sizeof(caption), "t = %5.1f s   %s%s%s", t, rec.phase[0] ? rec.phase : s.name.c_str(),
+                    push, pr.object_in_flight ? "   bottle in flight" : "");
+      const char* lines[] = {caption};
+      drawCaption(view_rgb, outs.video_width, outs.video_height, lines, 1);
+      if (picker.due(t)) {
+        sheet.add(view_rgb, outs.video_width, outs.video_height, t, picker.label(rec.phase));
+        picker.taken(t);
+      }
       video.write(view_rgb);
       next_video += video_period;
     }
@@ -284,7 +363,43 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   if (damping && fall_reason.empty()) fall_reason = std::string(control::toString(sup.reason()));
 
   nlohmann::json m, checks = nlohmann::json::object();
+  std::string j_people_outcome;
   metrics.finish(p_end, t_end, fell, m, checks);
+  experiments.finish(t_end, checks.contains("recentred"), m, checks);
+  m["max_base_tilt_deg"] = m["max_tilt_deg"];
+  if (people) {
+    const sim::PeopleCounters& pc = people->counters();
+    nlohmann::json th = nlohmann::json::array();
+    static const char* kOutcome[] = {"pending", "skipped", "in flight", "caught", "dropped", "missed"};
+    for (int k = 0; k < people->numThrows(); ++k) {
+      const sim::ThrowRecord& r = people->throwRecord(k);
+      th.push_back({{"from", people->script(r.from).name}, {"to", people->script(r.to).name},
+                    {"release_s", r.t_release}, {"flight_s", r.flight_s},
+                    {"outcome", kOutcome[static_cast<int>(r.outcome)]}});
+    }
+    // What happened to the bottle, in words, for the summary.
+    std::string story;
+    for (int k = 0; k < people->numThrows(); ++k) {
+      const sim::ThrowRecord& r = people->throwRecord(k);
+      char buf[200];
+      std::snprintf(buf, sizeof(buf), "%s%s threw the bottle to %s at %.2f s (%.2f s flight): %s", story.empty() ? "" : "; ",
+                    people->script(r.from).name.c_str(), people->script(r.to).name.c_str(), r.t_release, r.flight_s,
+                    r.outcome == sim::ThrowRecord::Outcome::kCaught    ? "caught"
+                    : r.outcome == sim::ThrowRecord::Outcome::kDropped ? "dropped on the floor"
+                    : r.outcome == sim::ThrowRecord::Outcome::kMissed  ? "missed, it lies somewhere else"
+                    : r.outcome == sim::ThrowRecord::Outcome::kSkipped ? "skipped (the thrower did not hold it)"
+                                                                       : "not over at the end");
+      story += buf;
+    }
+    if (pc.handovers > 0) story += std::string(story.empty() ? "" : "; ") + "handed over into the gripper";
+    if (checks.contains("grasped")) {
+      story += std::string(story.empty() ? "" : "; ") +
+               (checks["grasped"].get<bool>() ? "the robot holds the bottle" : "the robot does not hold the bottle");
+    }
+    j_people_outcome = story;
+    m["people"] = {{"throws", pc.throws}, {"catches", pc.catches}, {"drops", pc.drops}, {"misses", pc.misses},
+                   {"skipped_throws", pc.skipped}, {"handovers", pc.handovers}, {"throw_log", th}};
+  }
   if (checks.contains("behaviour")) checks["behaviour"] = robot.behaviour().succeeded();
   m["torque_saturations"] = saturated;
   if (rec.wbc.has_qp) m["command_clamped_ticks"] = rec.wbc.clamped_commands;
@@ -323,6 +438,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     m["search_turns"] = st.search_turns;
     if (!success && fall_reason.empty()) fall_reason = tb.failure();
   }
+  if (people) j["people_outcome"] = j_people_outcome;
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
   j["metrics"] = m;
@@ -341,8 +457,17 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
   log.close();
   std::string plot_error;
-  const auto plots = writePlots(out.string(), m.contains("feature_err_initial"),
-                                s.behaviour.kind == BehaviourSetup::Kind::Tree, &plot_error);
+  PlotOptions po;
+  po.with_vision = m.contains("feature_err_initial");
+  po.with_tree = s.behaviour.kind == BehaviourSetup::Kind::Tree;
+  po.with_people = !s.sim.people.empty();
+  po.with_push = m.contains("pushes");
+  const auto plots = writePlots(out.string(), po, &plot_error);
+  if (sheet.size() > 0) {
+    std::string sheet_error;
+    if (sheet.write((out / "contact_sheet.png").string(), 4, &sheet_error)) j["contact_sheet"] = "contact_sheet.png";
+    else std::fprintf(stderr, "warning: no contact sheet: %s\n", sheet_error.c_str());
+  }
   j["plots"] = plots;
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   j["camera_frames"] = {{"captured", camera.captured()}, {"dropped", camera.dropped()}};

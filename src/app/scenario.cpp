@@ -157,6 +157,9 @@ void loadVision(const Config& c, Scenario& s) {
   ibvs.lost_timeout_s = c.getPositive("vision.lost_timeout_s");
   ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
   s.control.object_radius_m = c.getNonNegative("vision.object_radius_m");
+  s.control.target_feedforward = c.getBool("vision.target_feedforward");
+  s.control.target_bridge_s = c.getNonNegative("vision.target_bridge_s");
+  s.control.target_meas_noise_m = c.getPositive("vision.target_meas_noise_m");
   const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3), hi = vec(c, "vision.hsv_max", 3);
   const double top[3] = {180, 255, 255};
   for (int i = 0; i < 3; ++i) {
@@ -384,14 +387,15 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   crit.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
   static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
-                                                   "stiffness", "wrist", "centred", "in_view", "grasped", "behaviour"};
+                                                   "stiffness", "wrist", "centred", "in_view", "grasped", "behaviour",
+                                                   "recentred"};
   if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
   for (const auto& item : checks) {
     const std::string name = item.IsScalar() ? item.Scalar() : "";
     if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
                        "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view, "
-                       "grasped, behaviour");
+                       "grasped, behaviour, recentred");
     }
     crit.checks.push_back(name);
   }
@@ -401,6 +405,7 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   crit.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
   crit.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
   crit.max_time_to_center_s = c.getPositive("success.max_time_to_center_s");
+  crit.max_recenter_time_s = c.getPositive("success.max_recenter_time_s");
   crit.max_feature_err = c.getPositive("success.max_feature_err");
   crit.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
   crit.max_tilt_deg = c.getPositive("success.max_tilt_deg");
@@ -410,6 +415,7 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   sim.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
   sim.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
   sim.pushes = parsePushes(c);
+  loadPeople(c, sim);
   return s;
 }
 

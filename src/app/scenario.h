@@ -14,6 +14,7 @@
 #include "control/whole_body_controller.h"
 #include "sim/camera_sensor.h"
 #include "sim/object_mover.h"
+#include "sim/people.h"
 #include "sim/world.h"
 #include "vision/perception.h"
 
@@ -32,6 +33,8 @@ struct SimSetup {
   std::vector<sim::Push> pushes;
   Eigen::Vector2d stool2_xy = Eigen::Vector2d(5.0, -5.0);  // a second stool (parked in a corner by default)
   std::vector<sim::ObjectMove> object_moves;  // the bottle carried elsewhere by a mocap hand during the run
+  std::vector<sim::PersonScript> people;      // scripted people (keys people, person_push.*)
+  std::vector<sim::Throw> throws;             // the bottle thrown between them (keys throws.*)
   bool camera_enabled = true;
   int camera_width = 640, camera_height = 480;
   sim::CameraSensorParams camera_sensor;
@@ -44,6 +47,8 @@ struct ControlSetup {
   control::WholeBodyParams wbc;
   vision::SegmentationParams segmentation;
   double object_radius_m = 0;  // the target's radius, for its 3-D position (vision.object_radius_m)
+  bool target_feedforward = false;  // vision.target_feedforward (beyond the paper)
+  double target_bridge_s = 0.2, target_meas_noise_m = 0.01;
 };
 
 // What decides the references: a time-triggered script or a behaviour tree.
@@ -68,6 +73,7 @@ struct Criteria {
   double max_drift_m = 0.3, speed_tolerance_rel = 0.15, heading_tolerance_deg = 15;
   double stiffness_tolerance_rel = 0.15, max_wrist_error_mm = 20;
   double max_time_to_center_s = 1.5, max_feature_err = 0.15;
+  double max_recenter_time_s = 1.5;  // recentred: after each person's push
   double vision_metrics_start_s = 0.5;  // feature statistics from here [s]
   double min_lift_m = 0.10, hold_s = 2.0;  // grasped
 };
@@ -89,6 +95,9 @@ struct Scenario {
 std::vector<std::string> scenarioNames();
 // SCENARIO is a name from config/scenarios/ or a path to a YAML file. Throws InputError.
 std::string resolveScenario(const std::string& name_or_path);
+// The people and throws of a scenario (scenario_people.cpp). Throws InputError naming the key.
+void loadPeople(const Config& c, SimSetup& sim);
+
 // Loads, applies the --set overrides, validates. Throws InputError naming file, key and expectation.
 Scenario loadScenario(const std::string& name_or_path, const std::vector<std::string>& sets);
 

@@ -15,6 +15,7 @@ inline void setUpWorld(const Scenario& s, sim::World& world) {
   world.setJointPositions(sim.q_init);
   for (const auto& p : sim.pushes) world.addPush(p);
   for (const auto& m : sim.object_moves) world.addObjectMove(m);
+  if (!sim.people.empty() || !sim.throws.empty()) world.addPeople(sim.people, sim.throws);
   world.forward();
 }
 

@@ -27,6 +27,9 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   pp.width = s.sim.camera_width;
   pp.height = s.sim.camera_height;
   pp.object_radius_m = s.control.object_radius_m;
+  pp.target_feedforward = s.control.target_feedforward;
+  pp.bridge_s = s.control.target_bridge_s;
+  pp.estimator.meas_noise_m = s.control.target_meas_noise_m;
   pp.K = vision::cameraIntrinsics(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
                                   pp.width, pp.height);
   perception_ = std::make_unique<vision::Perception>(pp);
@@ -42,7 +45,7 @@ const ActuatorVector& RobotStages::tick(const RobotModel& model, const RobotStat
   if (f) {
     const vision::CameraImage img{f->stamp_s, f->image.rgb.data(), f->image.depth_m.data(), f->cam_pos,
                                   f->cam_rot,  f->base_pos,         f->base_rot};
-    wbc_->onPerception(perception_->onFrame(img), model);
+    wbc_->onPerception(perception_->onFrame(img), model, st.time_s);
   }
   refs_ = &behaviour_->tick(model, st, perception_->out(), st.time_s);
   return wbc_->update(model, st, *refs_, dt);

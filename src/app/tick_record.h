@@ -13,6 +13,20 @@
 
 namespace sag::app {
 
+// Evaluation only, from the simulator: the people of the scene (sim/people.h) at one tick.
+struct PeopleRecord {
+  static constexpr int kMax = 2;
+  int count = 0;                                   // people in the scenario
+  std::array<Eigen::Vector3d, kMax> body{};        // x, y [m], heading [rad], world
+  std::array<Eigen::Vector3d, kMax> hand{};        // hand position, world [m]
+  bool push_on = false;                            // a spring-damper links a hand to the robot
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  // the spring's force ON the robot, world [N]
+  Eigen::Vector3d push_point = Eigen::Vector3d::Zero();  // where it acts (the robot's point), world [m]
+  double push_disp_m = 0;                          // that point's distance from where the spring attached [m]
+  bool object_in_flight = false;                   // the bottle is free after a throw (not yet caught or down)
+  bool object_held = false;                        // a person's hand holds the bottle
+};
+
 struct TickRecord {
   double t_s = 0, dt_s = 1e-3;  // time of the tick and control period [s]
   RobotState state;
@@ -30,6 +44,7 @@ struct TickRecord {
   control::WholeBodyOutput wbc;
   // Evaluation only, from the simulator (never seen by the controllers): the target object's true position.
   Eigen::Vector3d object_truth_world = Eigen::Vector3d::Zero();
+  PeopleRecord people;
 };
 
 // Fills the model-derived fields (model updated with the state of the tick).

@@ -13,8 +13,11 @@ WholeBodyController::WholeBodyController(const WholeBodyParams& p, const RobotMo
   arm_ = std::make_unique<arm::ArmController>(p_.arm);
 }
 
-void WholeBodyController::onPerception(const vision::PerceptionOut& p, const RobotModel& model) {
-  if (servoing_ && p.new_frame) ibvs_.onDetection(p.det, p_.K, model);
+void WholeBodyController::onPerception(const vision::PerceptionOut& p, const RobotModel& model, double t) {
+  // servo_det is the detection, or the target's prediction bridging a frame without it (feed-forward on).
+  if (servoing_ && p.new_frame) {
+    ibvs_.onDetection(p.servo_det, p_.K, model, p.target_rate, t - p.stamp_s);
+  }
 }
 
 const ActuatorVector& WholeBodyController::update(const RobotModel& model, const RobotState& st,

@@ -53,8 +53,8 @@ class WholeBodyController {
   // (model updated with st, state, references) => (leg, arm and gripper commands). Allocation-free.
   const ActuatorVector& update(const RobotModel& model, const RobotState& st, const behavior::References& ref,
                                double dt);
-  // (a processed camera frame) => (the IBVS wrist-rate reference, eq. 9), while visual servoing.
-  void onPerception(const vision::PerceptionOut& p, const RobotModel& model);
+  // (a processed camera frame, now) => (the IBVS wrist-rate reference, eq. 9), while visual servoing.
+  void onPerception(const vision::PerceptionOut& p, const RobotModel& model, double t);
   const WholeBodyOutput& output() const { return out_; }
   const Supervisor& supervisor() const { return supervisor_; }
   const WholeBodyParams& params() const { return p_; }

@@ -881,4 +881,10 @@ void People::addEvent(double t, int person, PeopleEventKind what) {
   events_[n_events_++] = PeopleEvent{t, person, what};
 }
 
+Eigen::Vector3d People::bodyAt(int i, double t) const {
+  double x, y, yaw, vx, vy, vyaw;
+  bodyPose(i, t, x, y, yaw, vx, vy, vyaw);
+  return {x, y, yaw};
+}
+
 }  // namespace sag::sim

@@ -182,7 +182,9 @@ class People {
   int personIndex(const std::string& name) const;  // -1 if none
   const PersonScript& script(int i) const { return scripts_[i]; }
   const PersonStatus& status(int i) const { return rt_[i].status; }
-  int holder() const { return holder_; }  // the person holding the bottle, -1 when none
+  int holder() const { return holder_; }
+  // Where person i stands at time t (the script): x, y [m], yaw [rad], world.
+  Eigen::Vector3d bodyAt(int i, double t) const;  // the person holding the bottle, -1 when none
   const PeopleCounters& counters() const { return counters_; }
   int numThrows() const { return static_cast<int>(throws_.size()); }
   const ThrowRecord& throwRecord(int k) const { return throws_[k]; }

@@ -25,7 +25,8 @@ void Ibvs::hold(IbvsStatus s) {
   status_ = s;
 }
 
-void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model) {
+void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model,
+                       const Eigen::Vector3d& target_rate, double lead_s) {
   if (!d.valid || !d.hasDepth() || !d.center_px.allFinite()) {
     hold(IbvsStatus::NoTarget);
     return;
@@ -34,6 +35,8 @@ void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const Robo
   const Eigen::Matrix3d R_cb = model.baseRotation().transpose() * R_c;  // base <- optical
   const double Z = d.depth_m;
   e_ = features(d, K, R_cb);
+  const bool feed_forward = target_rate.allFinite() && target_rate.squaredNorm() > 0;
+  if (feed_forward) e_.head<2>() += lead_s * target_rate.head<2>();  // where the target is now
   L_ = interactionMatrix(e_.x(), e_.y(), Z, R_cb);
   last_detection_s_ = d.stamp_s;
   if (Z < p_.min_depth_m) {
@@ -46,6 +49,7 @@ void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const Robo
 
   // Feature-space target rate: -lambda e_s, minus (optionally) the rate the other joints already cause.
   Eigen::Vector3d sdot_des = -p_.lambda * e_;
+  if (feed_forward) sdot_des -= target_rate;
   if (p_.compensate_ego_motion) {
     Vector6d tw_world = model.cameraJacobian() * model.u();
     tw_world.noalias() -= J_wr * model.u().segment<kNumWristJoints>(kWristDof);

@@ -68,7 +68,13 @@ class Ibvs {
   // depth: qd_wr^d = 0 (the lost timer runs from the last valid one). Too close: qd_wr^d = 0, not lost.
   // A detection touching the image border is used: its box centre is biased towards the image centre, so the
   // commanded motion still brings the target in (only its magnitude is underestimated).
-  void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model);
+  //
+  // Target feed-forward (beyond the paper; zero by default): target_rate = the target's own image motion
+  // de_s/dt_hat (perception.h), removed from what the wrist must produce,
+  //   xi_c = -lambda L^+ e_s - L^+ de_s/dt_hat     (and qd = (L V J_wr)^+ (-lambda e_s - de_s/dt_hat)),
+  // with e_s first carried forward over lead_s (the frame's age: capture to now) by the same rate.
+  void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model,
+                   const Eigen::Vector3d& target_rate = Eigen::Vector3d::Zero(), double lead_s = 0);
 
   // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to [q_min, q_max] (a velocity component pushing
   // into a limit is zeroed); qd_wr^d = 0 once lost(t). Writes ref.q_wr and ref.qd_wr.

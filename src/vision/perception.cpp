@@ -5,7 +5,9 @@
 namespace sag::vision {
 
 Perception::Perception(const PerceptionParams& p)
-    : p_(p), segmenter_(std::make_unique<ColorSegmenter>(p.segmentation, p.width, p.height)) {}
+    : p_(p),
+      segmenter_(std::make_unique<ColorSegmenter>(p.segmentation, p.width, p.height)),
+      estimator_(p.estimator) {}
 
 const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   PerceptionOut& o = out_;
@@ -26,7 +28,34 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
     // Horizontal frame of the capture time: the trunk's heading, z up.
     o.object_hf = rotZ(headingOf(f.base_rot)).transpose() * d;
   }
+  o.servo_det = o.det;
+  o.bridged = false;
+  if (p_.target_feedforward) feedForward(f);
   return o;
+}
+
+void Perception::feedForward(const CameraImage& f) {
+  PerceptionOut& o = out_;
+  if (o.seen) estimator_.onMeasurement(f.stamp_s, o.object_world);
+  o.target = estimator_.predict(f.stamp_s);
+  o.target_rate.setZero();
+  if (!o.target.valid) return;
+  // The prediction in this frame's optical frame (capture-time camera pose).
+  const Eigen::Vector3d p_c = f.cam_rot.transpose() * (o.target.p - f.cam_pos);
+  const Eigen::Vector3d v_c = f.cam_rot.transpose() * o.target.v;
+  if (!(p_c.z() > 0.05)) return;  // behind or at the camera: nothing to feed forward
+  o.target_rate = targetFeatureRate(p_c, v_c);
+  if (o.seen || !std::isfinite(o.last_seen_s) || f.stamp_s - o.last_seen_s > p_.bridge_s) return;
+  // Bridge: the servo gets the predicted object centre, as a detection of this frame.
+  Detection& d = o.servo_det;
+  d = Detection{};
+  d.valid = true;
+  d.stamp_s = f.stamp_s;
+  d.center_px = Eigen::Vector2d(p_.K.fx * p_c.x() / p_c.z() + p_.K.cx, p_.K.fy * p_c.y() / p_c.z() + p_.K.cy);
+  d.depth_m = p_c.z();
+  d.depth_samples = 1;
+  d.p_optical = p_c;
+  o.bridged = true;
 }
 
 }  // namespace sag::vision

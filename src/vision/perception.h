@@ -15,6 +15,7 @@
 #include "vision/camera_model.h"
 #include "vision/detection.h"
 #include "vision/segmentation.h"
+#include "vision/target_estimator.h"
 
 namespace sag::vision {
 
@@ -26,6 +27,13 @@ struct PerceptionParams {
   // sqrt(3)/2 r in front of its axis (half the visible points are within r/2 of the silhouette's middle), so
   // the object's position is that point moved back horizontally by sqrt(3)/2 r along the view.
   double object_radius_m = 0.0;   // [m]
+  // Moving-target estimation (beyond the paper, vision.target_feedforward): a Kalman filter on the 3-D
+  // detections (target_estimator.h) predicts the target's image motion for the IBVS feed-forward, and a frame
+  // without the object within bridge_s of the last sighting is replaced, for the servo only, by the
+  // prediction projected into that frame.
+  bool target_feedforward = false;
+  double bridge_s = 0.2;          // [s]
+  TargetEstimatorParams estimator;
 };
 
 // One RGB-D frame and the poses of its capture time (world frame).
@@ -54,6 +62,11 @@ struct PerceptionOut {
   Eigen::Vector3d object_base = object_world;
   Eigen::Vector3d object_hf = object_world;
   bool everSeen() const { return std::isfinite(last_seen_s); }
+  // Target feed-forward (PerceptionParams::target_feedforward; otherwise servo_det = det, the rest zero):
+  TargetPrediction target;        // the filter's state at the frame's capture time, world
+  Eigen::Vector3d target_rate = Eigen::Vector3d::Zero();  // the target's own image motion [x_dot, y_dot, 0] [1/s]
+  Detection servo_det;            // what the visual servo uses: det, or the prediction when bridged
+  bool bridged = false;           // servo_det is a prediction (the object was not in this frame)
 };
 
 class Perception {
@@ -67,8 +80,11 @@ class Perception {
   const CameraIntrinsics& intrinsics() const { return p_.K; }
 
  private:
+  void feedForward(const CameraImage& f);
+
   PerceptionParams p_;
   std::unique_ptr<ColorSegmenter> segmenter_;
+  TargetEstimator estimator_;
   PerceptionOut out_;
 };
 

@@ -1,0 +1,123 @@
+// The paper's Sec. V experiments with people in the room, through the real pipeline (physics, people moved
+// by mocap acting through springs and welds, rendered camera, colour segmentation, IBVS, the SAG tree):
+//   disturbance (V-A): a person moves the forearm 10 cm along +y, -y, +z, -z of the base while the robot trots
+//                      in place and the wrist servoes, at the paper's gains;
+//   throw (V-C):       a bottle thrown between two people, tracked, then taken from the catcher's hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/pipeline.h"
+
+using namespace sag;
+
+namespace {
+
+int countEvents(const nlohmann::json& summary, const std::string& what) {
+  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += nlohmann::json::parse(line)["event"] == what;
+  return n;
+}
+
+}  // namespace
+
+// The best law (the paper's IBVS plus the ego-motion compensation, the scenario's default) keeps the bottle in
+// every delivered frame through all four pushes, and the image is centred again (|(x, y)| < 0.02) within
+// 1.5 s of each let-go. The spring really pulled: the forearm moved most of the hand's 10 cm, and the force
+// is the spring's k x, bounded by k times the hand's travel (2000 N/m x 0.1 m).
+TEST(Disturbance, BestLawKeepsTheBottleInViewAndRecentres) {
+  bool ok = false;
+  const auto j = test::runSummary("disturbance", {}, &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(m["in_view_fraction"].get<double>(), 1.0);
+  ASSERT_EQ(m["pushes"].size(), 4u);
+  for (const auto& rt : m["recenter_time_s"]) {
+    ASSERT_FALSE(rt.is_null()) << m["pushes"].dump(2);
+    EXPECT_LT(rt.get<double>(), 1.5);
+  }
+  EXPECT_GT(m["max_forearm_displacement_m"].get<double>(), 0.08);
+  EXPECT_LT(m["max_forearm_displacement_m"].get<double>(), 0.12);
+  EXPECT_GT(m["max_interaction_force_n"].get<double>(), 2.0);
+  EXPECT_LT(m["max_interaction_force_n"].get<double>(), 2000.0 * 0.1);
+  EXPECT_LT(m["max_base_tilt_deg"].get<double>(), 5.0);
+  EXPECT_EQ(countEvents(j, "push_attach"), 4);
+  EXPECT_EQ(countEvents(j, "push_release"), 4);
+}
+
+// The paper's law alone on the same pushes and seed: the compliant Shelbow's swing (the lever of a forearm
+// push moves the wrist point) takes the bottle out of the image for a part of the frames; the compensation
+// is what keeps it in (README, Results).
+TEST(Disturbance, PaperLawAloneLosesFramesTheCompensationKeeps) {
+  const auto j = test::runSummary("disturbance", {"vision.compensate_ego_motion=false"});
+  const auto& m = j["metrics"];
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_LT(m["in_view_fraction"].get<double>(), 1.0);
+  EXPECT_GT(m["in_view_fraction"].get<double>(), 0.5);  // it is pushed away, not lost for good
+}
+
+// The throw, shortened to the flight and the seconds after: with the target feed-forward the bottle is in
+// view in >= 95% of the frames delivered during the flight (the target); the paper's law alone lags
+// the 1.7 rad/s bearing rate by about omega / lambda = 0.58 rad, more than the 0.48 rad half field of view,
+// and loses it on the same seed.
+TEST(Throw, FeedForwardKeepsTheFlightInViewThePaperLawLosesIt) {
+  const std::vector<std::string> shorter = {"scenario.duration_s=6"};
+  auto ff_sets = shorter;
+  ff_sets.push_back("vision.target_feedforward=true");
+  // (both runs write the test's one run folder: each one's events are counted before the next run)
+  const auto paper = test::runSummary("throw", shorter);
+  const int paper_lost = countEvents(paper, "object_lost");
+  const auto ff = test::runSummary("throw", ff_sets);
+  const int ff_lost = countEvents(ff, "object_lost");
+  for (const auto* j : {&ff, &paper}) {
+    const auto& m = (*j)["metrics"];
+    EXPECT_EQ((*j)["mujoco_warnings"].get<int>(), 0);
+    ASSERT_EQ(m["flights"].get<int>(), 1) << m.dump(2);
+    EXPECT_EQ(m["people"]["catches"].get<int>(), 1);
+    // 0.60 s of flight at 30 Hz: 18 frames.
+    EXPECT_NEAR(m["flight_time_s"].get<double>(), 0.60, 0.03);
+    EXPECT_NEAR(m["flight_frames"].get<double>(), 18, 1);
+    EXPECT_LT(m["time_to_detect_s"].get<double>(), 3.0);  // found in the hand before the throw
+  }
+  const double in_ff = ff["metrics"]["in_view_fraction_flight"].get<double>();
+  const double in_paper = paper["metrics"]["in_view_fraction_flight"].get<double>();
+  EXPECT_GE(in_ff, 0.95);
+  EXPECT_LT(in_paper, in_ff);
+  EXPECT_EQ(ff_lost, 0);
+  EXPECT_GE(paper_lost, 1);
+}
+
+// A failed catch breaks nothing: the bottle falls, the people's record says so, the run goes on with no
+// MuJoCo warning or fall, and the tree goes back to searching.
+TEST(Throw, DroppedBottleIsReportedAndSearchedFor) {
+  const auto j = test::runSummary("throw", {"throws.caught=false", "scenario.duration_s=15"});
+  const auto& m = j["metrics"];
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(m["people"]["drops"].get<int>(), 1) << m["people"].dump(2);
+  EXPECT_EQ(m["people"]["catches"].get<int>(), 0);
+  EXPECT_LT(m["final_object_height_m"].get<double>(), 0.15);  // on the floor
+  EXPECT_NE(j["people_outcome"].get<std::string>().find("dropped"), std::string::npos) << j["people_outcome"];
+  EXPECT_GE(countEvents(j, "drop"), 1);
+}
+
+// The whole throw experiment with the feed-forward: found in person1's hand, tracked through the flight,
+// approached in person2's hand, taken from it (person2 lets go when both pads touch) and lifted.
+TEST(Throw, EndToEndTheRobotTakesTheCaughtBottleFromTheHand) {
+  bool ok = false;
+  const auto j = test::runSummary("throw", {"vision.target_feedforward=true"}, &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j["people_outcome"] << "\n" << m.dump(2);
+  EXPECT_TRUE(j["checks"]["grasped"].get<bool>());
+  EXPECT_GE(m["in_view_fraction_flight"].get<double>(), 0.95);
+  EXPECT_EQ(m["people"]["catches"].get<int>(), 1);
+  EXPECT_EQ(m["people"]["handovers"].get<int>(), 1);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+  EXPECT_FALSE(m["time_to_grasp_s"].is_null());
+}
