@@ -89,6 +89,10 @@ TEST(Throw, FeedForwardKeepsTheFlightInViewThePaperLawLosesIt) {
   const double in_paper = paper["metrics"]["in_view_fraction_flight"].get<double>();
   EXPECT_GE(in_ff, 0.95);
   EXPECT_LT(in_paper, in_ff);
+  // and the image error over the flight's frames peaks lower with it (the paper's law's last detected frames
+  // are at the image edge before it loses the bottle)
+  EXPECT_LT(ff["metrics"]["feature_err_max_flight"].get<double>(),
+            paper["metrics"]["feature_err_max_flight"].get<double>());
   EXPECT_EQ(ff_lost, 0);
   EXPECT_GE(paper_lost, 1);
 }

@@ -38,5 +38,8 @@ people:
 throws:
   count: 1
   start_s: 3.0             # soon after the robot has found the bottle (it is then about 2.4 m away)
+video:
+  azimuth_deg: 15.0        # from behind the robot: the people and the flight ahead of it
+  elevation_deg: -25.0
 success:
   checks: [grasped, behaviour]

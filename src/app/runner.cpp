@@ -494,8 +494,24 @@ void renderScenario(const Scenario& s, const std::string& out_dir) {
                          std::max(sim.camera_height, outs.video_height));
   const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
   std::vector<uint8_t> rgb;
-  renderer.renderView(world.data(), viewOf(s, world.measure().state.base_pos), outs.video_width, outs.video_height,
-                      rgb);
+  // The same framing as the run's video: the robot, the bottle and the people in view.
+  std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
+  extra.fill(Eigen::Vector3d::Constant(NAN));
+  if (const sim::People* people = world.people()) {
+    for (int i = 0; i < std::min(people->numPeople(), PeopleRecord::kMax); ++i) {
+      const Eigen::Vector3d b = people->bodyAt(i, 0.0);
+      extra[2 * i] = Eigen::Vector3d(b.x(), b.y(), 1.0);
+      extra[2 * i + 1] = people->status(i).hand;
+    }
+  }
+  const int bottle = world.bodyId("bottle");
+  const Eigen::Vector3d object(world.data()->xpos[3 * bottle], world.data()->xpos[3 * bottle + 1],
+                               world.data()->xpos[3 * bottle + 2]);
+  const Eigen::Vector3d base = world.measure().state.base_pos;
+  renderer.renderView(world.data(),
+                      frameBoth(base, object, viewOf(s, base), renderer.viewFovyDeg(),
+                                double(outs.video_width) / outs.video_height, extra),
+                      outs.video_width, outs.video_height, rgb);
   sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, outs.video_width, outs.video_height);
   sim::RgbdFrame frame;
   renderer.renderCamera(world.data(), cam_id, sim.camera_width, sim.camera_height, frame);
