@@ -4,6 +4,8 @@
 #include "sim/object_mover.h"
 
 #include <gtest/gtest.h>
+
+#include "support/input_error.h"
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -36,16 +38,7 @@ Vector3d bodyZAxis(const World& w, int b) {
   return {R[2], R[5], R[8]};
 }
 
-// The message of the InputError `f` throws ("" if it throws none).
-template <class F>
-std::string inputErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const sag::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using sag::test::inputErrorOf;
 
 // The robot out of the way (3 m behind the origin, limp: it folds where it stands, far from both stools),
 // the bottle standing on the stool at (1.6, 0.3) and the second stool at (1.6, -1.0).

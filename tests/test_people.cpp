@@ -4,6 +4,8 @@
 #include "sim/people.h"
 
 #include <gtest/gtest.h>
+
+#include "support/input_error.h"
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -32,15 +34,7 @@ using sag::sim::World;
 
 const std::string kScene = std::string(SAG_SOURCE_DIR) + "/models/scene_arena.xml";
 
-template <class F>
-std::string inputErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const sag::InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using sag::test::inputErrorOf;
 
 Vector3d read3(const double* p) { return {p[0], p[1], p[2]}; }
 
