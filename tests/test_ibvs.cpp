@@ -10,6 +10,7 @@
 #include "model/robot_model.h"
 #include "support/alloc_counter.h"
 #include "vision/ibvs.h"
+#include "vision/target_estimator.h"
 #include "vision/interaction_matrix.h"
 
 #ifdef SAG_HAVE_VISP
@@ -243,6 +244,8 @@ struct KinematicLoop {
   // Motion of the rest of the robot (ego-motion), in the RobotState convention.
   Eigen::Vector3d base_v_world = Eigen::Vector3d::Zero(), base_w_body = Eigen::Vector3d::Zero();
   double shelbow_rate = 0;  // J1 velocity [rad/s]
+  Eigen::Vector3d target_v_world = Eigen::Vector3d::Zero();  // a moving target [m/s]
+  bool target_feedforward = false;  // pass the target's true image rate to onDetection
 
   // Home pose; the target placed at `p_optical` in the home camera frame, then the wrist moved by `dq_wrist`.
   KinematicLoop(const Eigen::Vector3d& p_optical, const Eigen::Vector3d& dq_wrist) {
@@ -268,7 +271,13 @@ struct KinematicLoop {
       const double t = k * dt;
       st.time_s = t;
       model.update(st);
-      if (k % detection_period == 0) ibvs.onDetection(detectionOf(targetOptical(), K, t), K, model);
+      if (k % detection_period == 0) {
+        const Eigen::Vector3d rate =
+            target_feedforward
+                ? targetFeatureRate(targetOptical(), model.cameraRotation().transpose() * target_v_world)
+                : Eigen::Vector3d::Zero();
+        ibvs.onDetection(detectionOf(targetOptical(), K, t), K, model, rate, 0.0);
+      }
       const Eigen::Matrix3d R_cb = model.baseRotation().transpose() * model.cameraRotation();
       const Eigen::Vector3d p = targetOptical();
       e.emplace_back(p.x() / p.z(), p.y() / p.z(), R_cb(2, 0));
@@ -285,6 +294,7 @@ struct KinematicLoop {
       }
       st.qd[kArmJoint] = shelbow_rate;
       st.q[kArmJoint] += shelbow_rate * dt;
+      target_w += target_v_world * dt;
     }
     return e;
   }
@@ -445,6 +455,26 @@ struct OneShot {
   Eigen::Vector3d qWrist() const { return st.q.segment<3>(kWristJoint); }
 };
 }  // namespace
+
+// A target moving across the view at constant velocity: feedback alone settles at the lag |e| ~ |s_dot| /
+// lambda; with the target's image rate fed forward (target_estimator.h) the error decays as without motion.
+TEST(IbvsLoop, TargetFeedForwardRemovesTheLagOfAMovingTarget) {
+  for (auto law : {IbvsParams::Law::Paper, IbvsParams::Law::JointSpace}) {
+    double final_err[2];
+    for (int ff = 0; ff < 2; ++ff) {
+      KinematicLoop loop(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d::Zero());
+      // 0.45 m/s across the optical x axis at 1.5 m: s_dot = 0.3 1/s, feedback lag 0.3 / 3 = 0.1.
+      loop.target_v_world = loop.model.cameraRotation() * Eigen::Vector3d(0.45, 0.0, 0.0);
+      loop.target_feedforward = ff == 1;
+      Ibvs ibvs(lawParams(law));
+      const auto e = loop.run(ibvs, 2.0, 33);
+      final_err[ff] = e.back().head<2>().norm();
+    }
+    const double lag = 0.3 / 3.0;
+    EXPECT_NEAR(final_err[0], lag, 0.35 * lag) << "feedback alone, law " << int(law);
+    EXPECT_LT(final_err[1], 0.15 * lag) << "with the feed-forward, law " << int(law);
+  }
+}
 
 TEST(Ibvs, SaturationScalesTheWholeVectorAndKeepsItsDirection) {
   OneShot o;
