@@ -3,13 +3,18 @@
 //   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
 //   sag render SCENARIO --out DIR
 //   sag tree FILE | sag tree --nodes
+//   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...] [--shard I/K]
+//                --out DIR
+//   sag campaign-merge DIR1 DIR2 ... --out DIR
 // Exit codes: 0 the run completed and met its success criteria; 1 it completed but failed them;
 // 2 bad input (unknown scenario, malformed YAML, unknown key, a model that fails to load, ...).
+// campaign and campaign-merge: 0 when the table is written (whatever the trials' outcome), 2 bad input.
 #include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
+#include "app/campaign.h"
 #include "app/runner.h"
 #include "app/scenario.h"
 #include "behavior/tree_behaviour.h"
@@ -47,6 +52,15 @@ void printInfo(const nlohmann::json& j) {
               c["frame"].get<std::string>().c_str());
 }
 
+void printCampaign(const nlohmann::ordered_json& c, const std::string& out) {
+  const auto& ci = c["success_rate_ci95"];
+  std::printf("%s: %d trials, %d succeeded (95%% interval %.0f-%.0f%%), %zu failure reason(s), %.1f s, parallel "
+              "efficiency %.2f -> %s/campaign.json, campaign.md\n",
+              c["scenario"].get<std::string>().c_str(), c["completed_trials"].get<int>(), c["successes"].get<int>(),
+              100 * ci[0].get<double>(), 100 * ci[1].get<double>(), c["failure_reasons"].size(),
+              c["total_wall_time_s"].get<double>(), c["parallel_efficiency"].get<double>(), out.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +94,29 @@ int main(int argc, char** argv) {
   bool tree_nodes = false;
   tree->add_option("FILE", tree_file, "Tree XML (e.g. config/trees/sag.xml)");
   tree->add_flag("--nodes", tree_nodes, "Print the TreeNodesModel XML of every registered node (for Groot2)");
+
+  auto* campaign = app.add_subcommand("campaign", "Run N seeded trials of a scenario, J at a time, and tabulate them");
+  sag::app::CampaignOptions co;
+  double c_duration = -1;
+  campaign->add_option("SCENARIO", co.scenario, "Scenario name (config/scenarios/) or YAML path")->required();
+  campaign->add_option("--trials", co.trials, "Number of trials N (trial i: seed S + i)")->required();
+  campaign->add_option("--jobs", co.jobs, "Trials at a time (default: the number of cores)");
+  campaign->add_option("--seed", co.seed, "First seed S (default: the scenario's scenario.seed)");
+  campaign->add_option("--randomize", co.randomize,
+                       "KEY=LO:HI or KEY[i]=LO:HI: drawn uniformly per trial (repeatable)");
+  campaign->add_option("--set", co.sets, "Override a key in every trial: --set key=value (repeatable)");
+  campaign->add_option("--duration", c_duration, "Simulated time of each trial [s]");
+  campaign->add_option("--shard", co.shard, "I/K: run only the trials with index % K == I");
+  campaign->add_option("--out", co.out_dir, "Campaign folder (trial-XXXX/, campaign.json, campaign.md)")->required();
+
+  auto* merge = app.add_subcommand("campaign-merge", "Join the shards of one campaign into one table");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  merge->add_option("DIRS", merge_dirs, "The shards' --out folders")->required();
+  merge->add_option("--out", merge_out, "Merged campaign folder")->required();
+
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + sag::app::shellQuote(argv[i]);
 
   try {
     app.parse(argc, argv);
@@ -131,6 +168,27 @@ int main(int argc, char** argv) {
       const auto t = f.createTreeFromFile(tree_file);
       std::cout << t.outline();
       std::fprintf(stderr, "%s: valid (%zu nodes)\n", tree_file.c_str(), t.nodes().size());
+      return 0;
+    }
+    if (*campaign) {
+      if (campaign->count("--jobs") && co.jobs < 1) {
+        throw sag::InputError("--jobs: expected an integer >= 1, got " + std::to_string(co.jobs));
+      }
+      if (campaign->count("--seed") && co.seed < 0) {
+        throw sag::InputError("--seed: expected an integer >= 0, got " + std::to_string(co.seed));
+      }
+      if (campaign->count("--duration")) {
+        if (!(c_duration > 0)) throw sag::InputError("--duration: expected a number of seconds > 0");
+        co.sets.push_back("scenario.duration_s=" + std::to_string(c_duration));
+      }
+      co.command_line = command_line;
+      const auto c = sag::app::runCampaign(co);
+      printCampaign(c, co.out_dir);
+      return 0;
+    }
+    if (*merge) {
+      const auto c = sag::app::mergeCampaigns(merge_dirs, merge_out, command_line);
+      printCampaign(c, merge_out);
       return 0;
     }
     if (*render) {

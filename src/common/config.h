@@ -25,6 +25,8 @@ class Config {
 
   // Applies "a.b.c=value"; value is parsed as YAML (numbers, booleans, [lists]).
   void set(const std::string& assignment);
+  // Whether `key` is one of the documented keys (for tools that name keys, e.g. `sag campaign --randomize`).
+  bool has(const std::string& key) const { return leaves_.count(key) > 0; }
 
   double getDouble(const std::string& key) const;
   double getPositive(const std::string& key) const;  // > 0
