@@ -1,0 +1,448 @@
+// Campaigns (src/app/campaign.h): the statistics against known values, the --randomize and --shard parsing and
+// their errors, the per-trial seeds and draws; then the CLI for real on short `stand` trials (camera off,
+// 0.5 s, about a second each): a 4-trial campaign on 2 jobs, a trial rerun from its recorded command, two
+// sequential shards merged into the same table, bad input (exit 2, the argument named) and trials that crash,
+// die without a summary or fall (recorded as failures with their reasons while the campaign completes).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/campaign.h"
+#include "app/scenario.h"
+#include "support/input_error.h"
+
+namespace fs = std::filesystem;
+using sag::app::CampaignOptions;
+using sag::app::RandomizeSpec;
+using sag::test::inputErrorOf;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout + stderr
+};
+
+Result shell(const std::string& cmd) {
+  Result r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+Result sagCli(const std::string& args) { return shell(std::string(SAG_BINARY) + " " + args); }
+
+fs::path tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / "sag_test_campaign" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << p;
+  return nlohmann::json::parse(in);
+}
+
+// Short trials: stand, camera off, 0.5 s simulated.
+const std::string kTrial =
+    "stand --duration 0.5 --set camera.enabled=false --randomize 'robot.base_position[2]=0.48:0.52' "
+    "--randomize 'objects.stool_position[1]=-0.4:-0.2'";
+
+}  // namespace
+
+TEST(CampaignStats, WilsonIntervalMatchesKnownValues) {
+  // 8/10: [0.4902, 0.9433] (Wilson 1927; e.g. statsmodels proportion_confint(8, 10, method="wilson")).
+  auto ci = sag::app::wilsonInterval(8, 10);
+  EXPECT_NEAR(ci.lo, 0.4902, 5e-4);
+  EXPECT_NEAR(ci.hi, 0.9433, 5e-4);
+  ci = sag::app::wilsonInterval(10, 10);  // all succeed: the upper end is 1, the lower 0.7225
+  EXPECT_NEAR(ci.lo, 0.7225, 5e-4);
+  EXPECT_DOUBLE_EQ(ci.hi, 1.0);
+  ci = sag::app::wilsonInterval(0, 20);
+  EXPECT_DOUBLE_EQ(ci.lo, 0.0);
+  EXPECT_NEAR(ci.hi, 0.1611, 5e-4);
+  ci = sag::app::wilsonInterval(45, 50);
+  EXPECT_NEAR(ci.lo, 0.7864, 5e-4);
+  EXPECT_NEAR(ci.hi, 0.9565, 5e-4);
+  ci = sag::app::wilsonInterval(0, 0);  // nothing known
+  EXPECT_DOUBLE_EQ(ci.lo, 0.0);
+  EXPECT_DOUBLE_EQ(ci.hi, 1.0);
+}
+
+TEST(CampaignStats, PercentileInterpolatesLikeNumpy) {
+  using sag::app::percentile;
+  std::vector<double> v;
+  for (int i = 20; i >= 1; --i) v.push_back(i);  // unsorted on purpose
+  EXPECT_DOUBLE_EQ(percentile(v, 0.5), 10.5);
+  EXPECT_DOUBLE_EQ(percentile(v, 0.95), 19.05);  // numpy.percentile(range(1, 21), 95)
+  EXPECT_DOUBLE_EQ(percentile(v, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 1.0), 20.0);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({3, 1, 2}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(percentile({7}, 0.95), 7.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
+}
+
+TEST(CampaignStats, StatisticsOfTrialRecords) {
+  nlohmann::ordered_json trials = nlohmann::ordered_json::array();
+  for (int i = 0; i < 10; ++i) {
+    trials.push_back({{"index", i},
+                      {"success", i < 8},
+                      {"failure", i < 8 ? "" : (i == 8 ? "crashed: signal 11 (Segmentation fault)" : "fell")},
+                      {"wall_time_s", 1.5},
+                      {"metrics", i == 9 ? nlohmann::ordered_json::object()
+                                         : nlohmann::ordered_json{{"x", static_cast<double>(i)}}}});
+  }
+  const auto s = sag::app::campaignStatistics(trials);
+  EXPECT_EQ(s["completed_trials"].get<int>(), 10);
+  EXPECT_EQ(s["successes"].get<int>(), 8);
+  EXPECT_DOUBLE_EQ(s["success_rate"].get<double>(), 0.8);
+  EXPECT_NEAR(s["success_rate_ci95"][0].get<double>(), 0.490, 1e-3);
+  EXPECT_NEAR(s["success_rate_ci95"][1].get<double>(), 0.943, 1e-3);
+  EXPECT_EQ(s["metrics"]["x"]["n"].get<int>(), 9);  // trial 9 has no x
+  EXPECT_DOUBLE_EQ(s["metrics"]["x"]["mean"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(s["metrics"]["x"]["p50"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(s["metrics"]["x"]["p95"].get<double>(), 7.6);
+  EXPECT_EQ(s["failure_reasons"].size(), 2u);
+  EXPECT_EQ(s["failure_reasons"]["fell"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(s["trial_wall_time_sum_s"].get<double>(), 15.0);
+}
+
+TEST(CampaignArgs, RandomizeParsesScalarsAndListElements) {
+  RandomizeSpec s = sag::app::parseRandomize("objects.bottle_position[1]=-0.4:-0.2");
+  EXPECT_EQ(s.key, "objects.bottle_position");
+  EXPECT_EQ(s.index, 1);
+  EXPECT_DOUBLE_EQ(s.lo, -0.4);
+  EXPECT_DOUBLE_EQ(s.hi, -0.2);
+  EXPECT_EQ(s.name(), "objects.bottle_position[1]");
+  s = sag::app::parseRandomize("camera.depth_noise_scale=0:2.5e0");
+  EXPECT_EQ(s.key, "camera.depth_noise_scale");
+  EXPECT_EQ(s.index, -1);
+  EXPECT_DOUBLE_EQ(s.hi, 2.5);
+}
+
+TEST(CampaignArgs, RandomizeErrorsNameTheArgument) {
+  using sag::app::parseRandomize;
+  auto err = [](const std::string& a) { return inputErrorOf([&] { (void)parseRandomize(a); }); };
+  EXPECT_NE(err("camera.drop_probability").find("--randomize camera.drop_probability: expected KEY=LO:HI"),
+            std::string::npos);
+  EXPECT_NE(err("x=0.3:0.1").find("empty or inverted range"), std::string::npos);
+  EXPECT_NE(err("x=0.3:0.3").find("empty or inverted range"), std::string::npos);
+  EXPECT_NE(err("x=a:1").find("LO: expected a finite number, got 'a'"), std::string::npos);
+  EXPECT_NE(err("x=0:1:2").find("expected a range LO:HI"), std::string::npos);
+  EXPECT_NE(err("x=0:inf").find("HI: expected a finite number"), std::string::npos);
+  EXPECT_NE(err("x[-1]=0:1").find("expected KEY[i] with i an integer >= 0"), std::string::npos);
+  EXPECT_NE(err("x[1=0:1").find("expected KEY[i]"), std::string::npos);
+
+  const auto cfg = sag::app::loadScenario("stand", {}).config;
+  auto check = [&](const std::string& a) {
+    return inputErrorOf([&] {
+      RandomizeSpec s = parseRandomize(a);
+      sag::app::checkRandomize(s, cfg);
+    });
+  };
+  EXPECT_EQ(check("objects.bottle_position[2]=0.5:0.7"), "");
+  EXPECT_NE(check("objects.botle_position[1]=0:1").find("unknown key 'objects.botle_position'"), std::string::npos);
+  EXPECT_NE(check("objects.bottle_position[3]=0:1").find("index 3 out of range: 'objects.bottle_position' has 3"),
+            std::string::npos);
+  EXPECT_NE(check("objects.bottle_position=0:1").find("randomise one element as objects.bottle_position[i]"),
+            std::string::npos);
+  EXPECT_NE(check("camera.enabled=0:1").find("'camera.enabled' is not a number"), std::string::npos);
+  EXPECT_NE(check("camera.drop_probability[0]=0:1").find("not a list of numbers"), std::string::npos);
+  EXPECT_NE(check("throws.count=0.2:0.8").find("is an integer and no integer lies in"), std::string::npos);
+  RandomizeSpec n = parseRandomize("throws.count=0:3");
+  sag::app::checkRandomize(n, cfg);
+  EXPECT_TRUE(n.integer);
+}
+
+TEST(CampaignArgs, ShardParsing) {
+  const auto s = sag::app::parseShard("1/4");
+  EXPECT_EQ(s.index, 1);
+  EXPECT_EQ(s.count, 4);
+  auto err = [](const std::string& a) { return inputErrorOf([&] { (void)sag::app::parseShard(a); }); };
+  EXPECT_NE(err("0/0").find("--shard 0/0: expected K >= 1"), std::string::npos);
+  EXPECT_NE(err("2/2").find("--shard 2/2: expected I in 0..1"), std::string::npos);
+  EXPECT_NE(err("-1/2").find("--shard -1/2"), std::string::npos);
+  EXPECT_NE(err("1").find("expected I/K"), std::string::npos);
+}
+
+TEST(CampaignPlan, SeedsDrawsAndSetsPerTrial) {
+  CampaignOptions o;
+  o.scenario = "stand";
+  o.trials = 6;
+  o.seed = 40;
+  o.out_dir = "unused";
+  o.sets = {"camera.enabled=false"};
+  o.randomize = {"objects.bottle_position[1]=-0.4:-0.2", "objects.bottle_position[0]=1.0:2.0",
+                 "camera.depth_noise_scale=0:2", "throws.count=1:3"};
+  const auto plan = sag::app::planCampaign(o);
+  ASSERT_EQ(plan.all.size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    const auto& t = plan.all[i];
+    EXPECT_EQ(t.seed, 40 + i);
+    EXPECT_EQ(t.dir, "trial-000" + std::to_string(i));
+    ASSERT_EQ(t.values.size(), 4u);
+    EXPECT_GE(t.values[0], -0.4);
+    EXPECT_LE(t.values[0], -0.2);
+    EXPECT_GE(t.values[1], 1.0);
+    EXPECT_LE(t.values[1], 2.0);
+    EXPECT_GE(t.values[2], 0.0);
+    EXPECT_LE(t.values[2], 2.0);
+    EXPECT_EQ(t.values[3], std::round(t.values[3]));  // integer key: integers in [1, 3]
+    EXPECT_GE(t.values[3], 1.0);
+    EXPECT_LE(t.values[3], 3.0);
+    // The campaign's --set first, then one --set per key: both list elements in one list, the third kept.
+    ASSERT_EQ(t.sets.size(), 4u);
+    EXPECT_EQ(t.sets[0], "camera.enabled=false");
+    EXPECT_EQ(t.sets[1].rfind("objects.bottle_position=[", 0), 0u) << t.sets[1];
+    EXPECT_NE(t.sets[1].find(",0.60]"), std::string::npos) << t.sets[1];
+    // The values passed are exactly the values recorded, and the scenario accepts them.
+    const auto s = sag::app::loadScenario("stand", t.sets);
+    EXPECT_DOUBLE_EQ(s.sim.bottle_position.y(), t.values[0]);
+    EXPECT_DOUBLE_EQ(s.sim.bottle_position.x(), t.values[1]);
+    EXPECT_DOUBLE_EQ(s.sim.camera_sensor.noise_scale, t.values[2]);
+    EXPECT_DOUBLE_EQ(s.sim.bottle_position.z(), 0.60);
+  }
+  EXPECT_NE(plan.all[0].values[0], plan.all[1].values[0]);
+  // A trial's draws depend on (S, i) only: not on N, nor on the shard.
+  o.trials = 3;
+  o.shard = "1/2";
+  const auto plan3 = sag::app::planCampaign(o);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(plan3.all[i].values, plan.all[i].values);
+  EXPECT_EQ(sag::app::drawTrial(plan.randomize, 40, 5), plan.all[5].values);
+  EXPECT_NE(sag::app::drawTrial(plan.randomize, 41, 4), plan.all[5].values);  // seed 41 + 4 is not trial 5
+  // The campaign id: what decides the trials, not the shard.
+  EXPECT_NE(plan3.id, plan.id);  // N differs
+  o.trials = 6;
+  EXPECT_EQ(sag::app::planCampaign(o).id, plan.id);
+  o.seed = 41;
+  EXPECT_NE(sag::app::planCampaign(o).id, plan.id);
+}
+
+TEST(CampaignPlan, BadInputNamesTheArgument) {
+  CampaignOptions o;
+  o.scenario = "stand";
+  o.trials = 2;
+  o.out_dir = "unused";
+  auto err = [&] { return inputErrorOf([&] { (void)sag::app::planCampaign(o); }); };
+  o.trials = 0;
+  EXPECT_NE(err().find("--trials: expected an integer >= 1"), std::string::npos);
+  o.trials = 2;
+  o.randomize = {"camera.drop_probability=0.5:1.5"};  // outside the key's own range
+  EXPECT_NE(err().find("the scenario rejects camera.drop_probability = 1.5"), std::string::npos) << err();
+  o.randomize = {"scenario.duration_s=-1:1"};
+  EXPECT_NE(err().find("the scenario rejects scenario.duration_s = -1"), std::string::npos) << err();
+  o.randomize = {"camera.rate_hz=10:20", "camera.rate_hz=20:30"};
+  EXPECT_NE(err().find("'camera.rate_hz' is randomised twice"), std::string::npos) << err();
+  o.randomize = {};
+  o.sets = {"camera.nosuch=1"};
+  EXPECT_NE(err().find("--set camera.nosuch=1: unknown key"), std::string::npos) << err();
+  o.sets = {};
+  o.seed = 2147483647;
+  EXPECT_NE(err().find("--seed"), std::string::npos) << err();
+}
+
+TEST(CampaignPlan, RerunCommandIsQuotedForTheShell) {
+  sag::app::TrialPlan t;
+  t.seed = 7;
+  t.sets = {"camera.enabled=false", "objects.bottle_position=[1.6,-0.3,0.6]", "scenario.description=it's"};
+  EXPECT_EQ(sag::app::rerunCommand("/b/sag", "stand", t),
+            "/b/sag run stand --seed 7 --set camera.enabled=false --set 'objects.bottle_position=[1.6,-0.3,0.6]' "
+            "--set 'scenario.description=it'\\''s'");
+}
+
+// The whole path: 4 trials on 2 jobs, a rerun of trial 2, the same campaign as two sequential shards, merged.
+TEST(CampaignCli, FourTrialsRerunAndShardsMerged) {
+  const fs::path out = tempDir("four");
+  Result r = sagCli("campaign " + kTrial + " --trials 4 --jobs 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto c = readJson(out / "campaign.json");
+  EXPECT_TRUE(fs::exists(out / "campaign.md"));
+  EXPECT_EQ(c["n_trials"].get<int>(), 4);
+  EXPECT_EQ(c["jobs"].get<int>(), 2);
+  ASSERT_EQ(c["trials"].size(), 4u);
+  EXPECT_EQ(c["seeds"], nlohmann::json({0, 1, 2, 3}));
+  EXPECT_EQ(c["successes"].get<int>(), 4) << c.dump(1);
+  EXPECT_DOUBLE_EQ(c["success_rate"].get<double>(), 1.0);
+  EXPECT_NEAR(c["success_rate_ci95"][0].get<double>(), 0.510, 1e-3);
+  EXPECT_TRUE(c["failure_reasons"].empty());
+  double wall_sum = 0, height_sum = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& t = c["trials"][i];
+    EXPECT_EQ(t["index"].get<int>(), i);
+    EXPECT_EQ(t["seed"].get<int>(), i);
+    EXPECT_EQ(t["exit_code"].get<int>(), 0);
+    const double z = t["values"]["robot.base_position[2]"].get<double>();
+    EXPECT_GE(z, 0.48);
+    EXPECT_LE(z, 0.52);
+    EXPECT_TRUE(fs::exists(out / t["dir"].get<std::string>() / "summary.json"));
+    EXPECT_EQ(readJson(out / t["dir"].get<std::string>() / "summary.json")["seed"].get<int>(), i);
+    wall_sum += t["wall_time_s"].get<double>();
+    height_sum += t["metrics"]["final_base_height_m"].get<double>();
+  }
+  EXPECT_NEAR(c["trial_wall_time_sum_s"].get<double>(), wall_sum, 1e-9);
+  EXPECT_NEAR(c["metrics"]["final_base_height_m"]["mean"].get<double>(), height_sum / 4, 1e-12);
+  EXPECT_EQ(c["metrics"]["final_base_height_m"]["n"].get<int>(), 4);
+  const double eff = c["parallel_efficiency"].get<double>();
+  EXPECT_NEAR(eff, wall_sum / (2 * c["total_wall_time_s"].get<double>()), 1e-9);
+  EXPECT_GT(eff, 0.3);  // both jobs ran side by side (a loose bound: the machine is shared)
+  EXPECT_LE(eff, 1.05);
+
+  // The rerun command reproduces trial 2's metrics exactly.
+  const auto& t2 = c["trials"][2];
+  const fs::path again = tempDir("four_rerun2");
+  r = shell(t2["rerun"].get<std::string>() + " --no-video --out " + again.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readJson(again / "summary.json")["metrics"], readJson(out / "trial-0002" / "summary.json")["metrics"]);
+
+  // The same campaign as two shards, one job each (sequential trials), merged: the same table.
+  const fs::path s0 = tempDir("four_s0"), s1 = tempDir("four_s1"), merged = tempDir("four_merged");
+  for (const auto& [shard, dir] : {std::pair{"0/2", s0}, std::pair{"1/2", s1}}) {
+    r = sagCli("campaign " + kTrial + " --trials 4 --jobs 1 --shard " + shard + " --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  const auto j0 = readJson(s0 / "campaign.json");
+  EXPECT_EQ(j0["shard"]["index"].get<int>(), 0);
+  EXPECT_EQ(j0["shard"]["count"].get<int>(), 2);
+  EXPECT_EQ(j0["campaign_id"], c["campaign_id"]);
+  EXPECT_EQ(j0["seeds"], nlohmann::json({0, 2}));
+  r = sagCli("campaign-merge " + s1.string() + " " + s0.string() + " --out " + merged.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = readJson(merged / "campaign.json");
+  EXPECT_TRUE(fs::exists(merged / "campaign.md"));
+  EXPECT_EQ(m["successes"], c["successes"]);
+  EXPECT_EQ(m["completed_trials"].get<int>(), 4);
+  EXPECT_EQ(m["success_rate_ci95"], c["success_rate_ci95"]);
+  EXPECT_EQ(m["failure_reasons"], c["failure_reasons"]);
+  ASSERT_EQ(m["metrics"].size(), c["metrics"].size());
+  for (const auto& [k, v] : c["metrics"].items()) {
+    EXPECT_EQ(m["metrics"][k]["mean"], v["mean"]) << k;
+    EXPECT_EQ(m["metrics"][k]["p95"], v["p95"]) << k;
+  }
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(m["trials"][i]["index"].get<int>(), i);
+    EXPECT_EQ(m["trials"][i]["values"], c["trials"][i]["values"]);
+    EXPECT_EQ(m["trials"][i]["metrics"], c["trials"][i]["metrics"]);
+    EXPECT_TRUE(fs::exists(merged / m["trials"][i]["dir"].get<std::string>() / "summary.json"));
+  }
+
+  // Merge errors: a missing shard, a duplicate, a shard of another campaign; each names the folder.
+  r = sagCli("campaign-merge " + s0.string() + " --out " + tempDir("bad_merge").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("missing: shard 1/2"), std::string::npos) << r.output;
+  r = sagCli("campaign-merge " + s0.string() + " " + s1.string() + " " + s0.string() + " --out " +
+          tempDir("bad_merge").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(s0.string() + ": shard 0/2 given twice"), std::string::npos) << r.output;
+  const fs::path other = tempDir("four_other");
+  fs::create_directories(other);
+  auto o1 = readJson(s1 / "campaign.json");
+  o1["campaign_id"] = "0123456789abcdef";
+  std::ofstream(other / "campaign.json") << o1.dump();
+  r = sagCli("campaign-merge " + s0.string() + " " + other.string() + " --out " + tempDir("bad_merge").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(other.string() + ": a shard of another campaign"), std::string::npos) << r.output;
+  r = sagCli("campaign-merge " + merged.string() + " --out " + tempDir("bad_merge").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("a merged campaign, not a shard"), std::string::npos) << r.output;
+  r = sagCli("campaign-merge " + tempDir("nothing_here").string() + " --out " + tempDir("bad_merge").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("no campaign.json"), std::string::npos) << r.output;
+}
+
+TEST(CampaignCli, BadInputIsExitCode2AndRunsNothing) {
+  const fs::path out = tempDir("bad");
+  const std::pair<const char*, const char*> cases[] = {
+      {"--trials 2 --randomize nosuch.key=0:1", "unknown key 'nosuch.key'"},
+      {"--trials 2 --randomize objects.bottle_position[1]=0.2:0.1", "empty or inverted range"},
+      {"--trials 2 --randomize objects.bottle_position[5]=0:1", "index 5 out of range"},
+      {"--trials 2 --randomize camera.drop_probability=0.5:2", "the scenario rejects camera.drop_probability = 2"},
+      {"--trials 0", "--trials: expected an integer >= 1"},
+      {"--trials 2 --jobs 0", "--jobs: expected an integer >= 1"},
+      {"--trials 2 --shard 0/0", "--shard 0/0: expected K >= 1"},
+      {"--trials 2 --shard 3/2", "--shard 3/2: expected I in 0..1"},
+      {"--trials 2 --set camera.nosuch=1", "unknown key 'camera.nosuch'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = sagCli(std::string("campaign stand ") + args + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out / "trial-0000")) << args;
+  }
+  EXPECT_EQ(sagCli("campaign stand --out " + out.string()).code, 2);  // --trials is required
+  EXPECT_EQ(sagCli("campaign-merge --out " + out.string()).code, 2);  // no folders
+}
+
+// Trials that crash (SIGSEGV), exit without a summary, or fall: failures with their reasons, the campaign goes on.
+// SAG_CAMPAIGN_EXE points at a wrapper that misbehaves for some seeds and runs sag for the others.
+TEST(CampaignCli, CrashingAndFailingTrialsAreRecorded) {
+  const fs::path dir = tempDir("crash");
+  fs::create_directories(dir);
+  const fs::path wrapper = dir / "wrapper.sh";
+  std::ofstream(wrapper) << "#!/bin/sh\n"
+                            "seed=''; prev=''\n"
+                            "for a in \"$@\"; do [ \"$prev\" = --seed ] && seed=$a; prev=$a; done\n"
+                            "case $seed in\n"
+                            "  1) kill -SEGV $$ ;;\n"
+                            "  2) echo 'dying without a summary' >&2; exit 3 ;;\n"
+                            "  3) exec " SAG_BINARY " \"$@\" --set fall.min_base_height_m=0.6 ;;\n"
+                            "  *) exec " SAG_BINARY " \"$@\" ;;\n"
+                            "esac\n";
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const fs::path out = dir / "out";
+  const Result r = shell("SAG_CAMPAIGN_EXE=" + wrapper.string() + " " + SAG_BINARY +
+                         " campaign stand --duration 0.5 --set camera.enabled=false --trials 5 --jobs 2 --out " +
+                         out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto c = readJson(out / "campaign.json");
+  ASSERT_EQ(c["trials"].size(), 5u);
+  EXPECT_EQ(c["successes"].get<int>(), 2);  // seeds 0 and 4
+  const auto& t = c["trials"];
+  EXPECT_TRUE(t[0]["success"].get<bool>());
+  EXPECT_TRUE(t[4]["success"].get<bool>());
+  EXPECT_FALSE(t[1]["success"].get<bool>());
+  EXPECT_EQ(t[1]["signal"].get<int>(), 11);
+  EXPECT_TRUE(t[1]["exit_code"].is_null());
+  EXPECT_EQ(t[1]["failure"].get<std::string>().rfind("crashed: signal 11", 0), 0u) << t[1].dump();
+  EXPECT_EQ(t[2]["exit_code"].get<int>(), 3);
+  EXPECT_EQ(t[2]["failure"].get<std::string>(), "no summary.json (exit 3)");
+  EXPECT_EQ(t[2]["log_tail"].get<std::string>(), "dying without a summary");
+  EXPECT_EQ(t[3]["exit_code"].get<int>(), 1);
+  EXPECT_EQ(t[3]["failure"].get<std::string>(), "trunk below fall.min_base_height_m") << t[3].dump();
+  EXPECT_EQ(c["failure_reasons"].size(), 3u);
+  for (const auto& [k, v] : c["failure_reasons"].items()) EXPECT_EQ(v.get<int>(), 1) << k;
+  // Metrics of the trials that have a summary: the falling trial's too.
+  EXPECT_EQ(c["metrics"]["drift_m"]["n"].get<int>(), 3);
+  std::ifstream md(out / "campaign.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| no summary.json (exit 3) | 1 |"), std::string::npos) << text;
+}
+
+// The README's GNU parallel form, run for real where GNU parallel is installed.
+TEST(CampaignCli, GnuParallelForm) {
+  if (shell("command -v parallel").code != 0) GTEST_SKIP() << "GNU parallel is not installed (apt-get install parallel)";
+  const fs::path dir = tempDir("parallel");
+  fs::create_directories(dir);
+  const std::string sag_bin = SAG_BINARY;
+  Result r = shell("cd " + dir.string() + " && parallel --will-cite -j 2 " + sag_bin + " campaign " + kTrial +
+                   " --trials 4 --jobs 1 --shard {}/2 --out shard-{} ::: 0 1 && " + sag_bin +
+                   " campaign-merge shard-0 shard-1 --out merged");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = readJson(dir / "merged" / "campaign.json");
+  EXPECT_EQ(m["completed_trials"].get<int>(), 4);
+}
