@@ -446,3 +446,35 @@ TEST(CampaignCli, GnuParallelForm) {
   const auto m = readJson(dir / "merged" / "campaign.json");
   EXPECT_EQ(m["completed_trials"].get<int>(), 4);
 }
+
+// scripts/slurm/campaign.sbatch as array tasks 0 and 1 of 2 would run it (the variables Slurm sets, no daemons:
+// the Slurm cluster itself is not tested here), then merged: the same table as one local run.
+TEST(CampaignCli, SlurmArrayScriptRunsOneShardPerTask) {
+  const fs::path dir = tempDir("sbatch");
+  const std::string script = std::string(SAG_SOURCE_ROOT) + "/scripts/slurm/campaign.sbatch";
+  const std::string opts = "stand --trials 3 --duration 0.5 --set camera.enabled=false "
+                           "--randomize 'robot.base_position[2]=0.48:0.52'";
+  for (int task = 0; task < 2; ++task) {
+    const Result r = shell("SAG=" SAG_BINARY " SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+                           " SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + dir.string() + " " + opts);
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  EXPECT_EQ(readJson(dir / "shard-1" / "campaign.json")["seeds"], nlohmann::json({1}));
+  Result r = sagCli("campaign-merge " + (dir / "shard-0").string() + " " + (dir / "shard-1").string() + " --out " +
+                    (dir / "merged").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path local = tempDir("sbatch_local");
+  r = sagCli("campaign " + opts + " --jobs 2 --out " + local.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = readJson(dir / "merged" / "campaign.json"), l = readJson(local / "campaign.json");
+  EXPECT_EQ(m["campaign_id"], l["campaign_id"]);
+  EXPECT_EQ(m["successes"], l["successes"]);
+  EXPECT_EQ(m["metrics"], l["metrics"]);
+  // Not an array task, or a task outside 0..K-1: exit 2 with the reason.
+  r = shell("bash " + script + " " + dir.string() + " " + opts);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a job array task"), std::string::npos) << r.output;
+  r = shell("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + dir.string() + " " + opts);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("the array must be 0-1"), std::string::npos) << r.output;
+}
