@@ -13,6 +13,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libalglib-dev coinor-libipopt-dev libvisp-dev  # test-only oracles (QP, IBVS)
   ffmpeg gnuplot-nox                 # video and plots of a run
+  parallel                           # campaigns across cores or machines (README, Campaigns)
 )
 missing=()
 for p in "${PKGS[@]}"; do
