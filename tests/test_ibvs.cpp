@@ -456,23 +456,36 @@ struct OneShot {
 };
 }  // namespace
 
-// A target moving across the view at constant velocity: feedback alone settles at the lag |e| ~ |s_dot| /
-// lambda; with the target's image rate fed forward (target_estimator.h) the error decays as without motion.
+// A target moving across the view at constant velocity. Feedback alone settles at a lag: for the joint-space
+// law, whose error obeys e_dot = -lambda e + s_dot exactly, |e| = |s_dot| / lambda (s_dot the target's own image
+// rate, about 0.23 1/s in the final geometry), plus lambda T / 2 = 5% for the 30 Hz sample-and-hold; the paper's
+// law decays at its own rate (docs/ibvs.md), so only its improvement is asserted. With the rate fed forward
+// (target_estimator.h) the lag goes: exactly for the joint-space law, through the pseudo-inverses for the paper's.
 TEST(IbvsLoop, TargetFeedForwardRemovesTheLagOfAMovingTarget) {
+  const double period_s = 0.033, lambda = lawParams(IbvsParams::Law::JointSpace).lambda;
   for (auto law : {IbvsParams::Law::Paper, IbvsParams::Law::JointSpace}) {
-    double final_err[2];
+    double final_err[2], lag = 0;
     for (int ff = 0; ff < 2; ++ff) {
       KinematicLoop loop(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d::Zero());
-      // 0.45 m/s across the optical x axis at 1.5 m: s_dot = 0.3 1/s, feedback lag 0.3 / 3 = 0.1.
+      // 0.45 m/s across the optical x axis at 1.5 m.
       loop.target_v_world = loop.model.cameraRotation() * Eigen::Vector3d(0.45, 0.0, 0.0);
       loop.target_feedforward = ff == 1;
       Ibvs ibvs(lawParams(law));
       const auto e = loop.run(ibvs, 2.0, 33);
       final_err[ff] = e.back().head<2>().norm();
+      // The target's image rate in the final geometry (the camera has turned to follow it: the target is
+      // farther and crosses the view more slowly than at the start).
+      const Eigen::Vector3d rate = targetFeatureRate(
+          loop.targetOptical(), loop.model.cameraRotation().transpose() * loop.target_v_world);
+      if (ff == 0) lag = rate.head<2>().norm() / lambda * (1 + lambda * period_s / 2);
     }
-    const double lag = 0.3 / 3.0;
-    EXPECT_NEAR(final_err[0], lag, 0.35 * lag) << "feedback alone, law " << int(law);
-    EXPECT_LT(final_err[1], 0.15 * lag) << "with the feed-forward, law " << int(law);
+    if (law == IbvsParams::Law::JointSpace) {
+      EXPECT_NEAR(final_err[0], lag, 0.05 * lag) << "feedback alone";
+      EXPECT_LT(final_err[1], 0.05 * lag) << "with the feed-forward";
+    } else {
+      EXPECT_GT(final_err[0], 0.5 * lag) << "feedback alone lags";
+      EXPECT_LT(final_err[1], 0.25 * final_err[0]) << "with the feed-forward";
+    }
   }
 }
 

@@ -13,17 +13,7 @@
 #include "support/pipeline.h"
 
 using namespace sag;
-
-namespace {
-
-int countEvents(const nlohmann::json& summary, const std::string& what) {
-  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += nlohmann::json::parse(line)["event"] == what;
-  return n;
-}
-
-}  // namespace
+using test::countEvents;
 
 // The best law (the paper's IBVS plus the ego-motion compensation, the scenario's default) keeps the bottle in
 // every delivered frame through all four pushes, and the image is centred again (|(x, y)| < 0.02) within

@@ -27,13 +27,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
   return a;
 }
 
-// How many events of this name the run wrote.
-int countEvents(const nlohmann::json& summary, const std::string& what) {
-  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += nlohmann::json::parse(line)["event"] == what;
-  return n;
-}
+using test::countEvents;
 
 nlohmann::json run(const std::vector<std::string>& sets, bool* ok) {
   return test::runSummary("sag-bottle", sets, ok);

@@ -107,6 +107,19 @@ void recordPeople(const sim::People& people, double t, PeopleRecord& pr, Eigen::
   pr.object_held = people.holder() >= 0;
 }
 
+// The external view that frames the robot, the object and the people (standing point and hand of each).
+sim::FreeView framedView(const Scenario& s, const sim::Renderer& r, const Eigen::Vector3d& base,
+                         const Eigen::Vector3d& object, const PeopleRecord& pr) {
+  std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
+  extra.fill(Eigen::Vector3d::Constant(NAN));  // NaN points are left out of the framing
+  for (int i = 0; i < pr.count; ++i) {
+    extra[2 * i] = Eigen::Vector3d(pr.body[i].x(), pr.body[i].y(), 1.0);
+    extra[2 * i + 1] = pr.hand[i];
+  }
+  const double aspect = double(s.outputs.video_width) / s.outputs.video_height;
+  return frameBoth(base, object, viewOf(s, base), r.viewFovyDeg(), aspect, extra);
+}
+
 class Progress {
  public:
   Progress(const std::string& name, double duration, bool enabled)
@@ -291,16 +304,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     }
     if (video_open && t + 1e-9 >= next_video) {
       const PeopleRecord& pr = rec.people;
-      std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
-      extra.fill(Eigen::Vector3d::Constant(NAN));
-      for (int i = 0; i < pr.count; ++i) {
-        extra[2 * i] = Eigen::Vector3d(pr.body[i].x(), pr.body[i].y(), 1.0);
-        extra[2 * i + 1] = pr.hand[i];
-      }
-      const double aspect = double(outs.video_width) / outs.video_height;
-      const sim::FreeView& view = framer.update(
-          t, frameBoth(st.base_pos, rec.object_truth_world, viewOf(s, st.base_pos), renderer->viewFovyDeg(), aspect,
-                       extra));
+      const sim::FreeView& view =
+          framer.update(t, framedView(s, *renderer, st.base_pos, rec.object_truth_world, pr));
       markers.clear();
       if (pr.push_on) addForceArrow(markers, pr.push_point, pr.push_force);
       renderer->renderView(world.data(), view, outs.video_width, outs.video_height, view_rgb, markers);
@@ -495,22 +500,12 @@ void renderScenario(const Scenario& s, const std::string& out_dir) {
   const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
   std::vector<uint8_t> rgb;
   // The same framing as the run's video: the robot, the bottle and the people in view.
-  std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
-  extra.fill(Eigen::Vector3d::Constant(NAN));
-  if (const sim::People* people = world.people()) {
-    for (int i = 0; i < std::min(people->numPeople(), PeopleRecord::kMax); ++i) {
-      const Eigen::Vector3d b = people->bodyAt(i, 0.0);
-      extra[2 * i] = Eigen::Vector3d(b.x(), b.y(), 1.0);
-      extra[2 * i + 1] = people->status(i).hand;
-    }
-  }
+  PeopleRecord pr;
+  Eigen::Vector3d attach = Eigen::Vector3d::Zero();
+  if (const sim::People* people = world.people()) recordPeople(*people, 0.0, pr, attach);
   const int bottle = world.bodyId("bottle");
-  const Eigen::Vector3d object(world.data()->xpos[3 * bottle], world.data()->xpos[3 * bottle + 1],
-                               world.data()->xpos[3 * bottle + 2]);
-  const Eigen::Vector3d base = world.measure().state.base_pos;
-  renderer.renderView(world.data(),
-                      frameBoth(base, object, viewOf(s, base), renderer.viewFovyDeg(),
-                                double(outs.video_width) / outs.video_height, extra),
+  const Eigen::Vector3d object = Eigen::Map<const Eigen::Vector3d>(world.data()->xpos + 3 * bottle);
+  renderer.renderView(world.data(), framedView(s, renderer, world.measure().state.base_pos, object, pr),
                       outs.video_width, outs.video_height, rgb);
   sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, outs.video_width, outs.video_height);
   sim::RgbdFrame frame;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "common/config.h"
 #include "model/robot_layout.h"
@@ -500,7 +501,8 @@ void People::setUp(mjModel* m, mjData* d) {
 }
 
 void People::update(mjModel* m, mjData* d, double t) {
-  if (!set_up_) setUp(m, d);
+  // setUp() places a held bottle by writing its qpos: only before the run (World::addPeople), never here.
+  if (!set_up_) throw std::logic_error("People::update() before People::setUp()");
   const double dt = t > last_t_ ? t - last_t_ : m->opt.timestep;
   last_t_ = t;
 

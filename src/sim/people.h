@@ -175,7 +175,8 @@ class People {
   void setUp(mjModel* m, mjData* d);
 
   // (t, the bottle's and the robot's state, last step's contacts) => mocap poses, weld eq_active/eq_data,
-  // spring forces added to d->qfrc_applied, arm geom sizes. Once per step, before mj_step. Allocates nothing.
+  // spring forces added to d->qfrc_applied, arm geom sizes. Once per step, before mj_step, after setUp()
+  // (std::logic_error otherwise: it would place the bottle mid-run). Allocates nothing.
   void update(mjModel* m, mjData* d, double t);
 
   int numPeople() const { return static_cast<int>(scripts_.size()); }

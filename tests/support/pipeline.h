@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,14 @@ inline nlohmann::json runSummary(const std::string& scenario, const std::vector<
   nlohmann::json j = r.summary;
   j["out_dir"] = r.out_dir;
   return j;
+}
+
+// How many events of this name a run wrote to its events.jsonl (summary["out_dir"] from runSummary).
+inline int countEvents(const nlohmann::json& summary, const std::string& what) {
+  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += nlohmann::json::parse(line)["event"] == what;
+  return n;
 }
 
 }  // namespace sag::test
