@@ -62,6 +62,9 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   mode: hold                      # hold: joint PD + gravity compensation (posture.arm_* gains)
   hold_posture: initial           # what hold mode holds: initial (robot.arm_joints), home or retract (facts 2.7)
                                   # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
+                                  #   (with vision: IBVS through all seven joints, stiff joint loops);
+                                  # full_arm_ibvs: IBVS through all seven joints, each in joint impedance
+                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (README, Ablation)
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
   shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
@@ -71,6 +74,8 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   nullspace_kd: 1.0               # [N m s/rad]
   wrist_kpj: [100.0, 100.0, 100.0]  # K_pj^wr [N m/rad] (paper: 100)
   wrist_kdj: [5.0, 5.0, 5.0]        # K_dj^wr [N m s/rad] (paper: 5)
+  full_arm_kpj: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]  # full_arm_ibvs: eq. 8 on J1-J7 [N m/rad]
+  full_arm_kdj: [20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0]           #   [N m s/rad] (J1-J4: 20, README deviations)
   wrist_kpc: [300.0, 300.0, 300.0]  # K_pc^wr, end-effector [N/m]
   wrist_kdc: [10.0, 10.0, 10.0]     # K_dc^wr [N s/m]
   wrist_k_roll: 5.0               # camera roll about the tool axis [N m/rad]

@@ -246,6 +246,7 @@ struct KinematicLoop {
   double shelbow_rate = 0;  // J1 velocity [rad/s]
   Eigen::Vector3d target_v_world = Eigen::Vector3d::Zero();  // a moving target [m/s]
   bool target_feedforward = false;  // pass the target's true image rate to onDetection
+  bool full_arm = false;  // the IBVS drives all seven joints (Joints::Arm): J1..J7 follow q^d exactly
 
   // Home pose; the target placed at `p_optical` in the home camera frame, then the wrist moved by `dq_wrist`.
   KinematicLoop(const Eigen::Vector3d& p_optical, const Eigen::Vector3d& dq_wrist) {
@@ -266,7 +267,8 @@ struct KinematicLoop {
     const int n = static_cast<int>(std::lround(seconds / dt));
     std::vector<Eigen::Vector3d> e;
     arm::ArmReference ref;
-    ibvs.reset(qWrist());
+    if (full_arm) ibvs.resetArm(st.q.segment<kNumArmJoints>(kArmJoint));
+    else ibvs.reset(qWrist());
     for (int k = 0; k < n; ++k) {
       const double t = k * dt;
       st.time_s = t;
@@ -285,6 +287,11 @@ struct KinematicLoop {
       // Kinematic integration: wrist joints at q_wr^d, the rest of the robot moves as scripted.
       st.q.segment<3>(kWristJoint) = ref.q_wr;
       st.qd.segment<3>(kWristJoint) = ref.qd_wr;
+      if (full_arm) {
+        EXPECT_TRUE(ref.full_arm);
+        st.q.segment<kNumArmJoints>(kArmJoint) = ref.q_arm;
+        st.qd.segment<kNumArmJoints>(kArmJoint) = ref.qd_arm;
+      }
       st.base_linvel_world = base_v_world;
       st.base_angvel_body = base_w_body;
       st.base_pos += base_v_world * dt;
@@ -392,6 +399,29 @@ TEST(IbvsLoop, PaperLawDecreasesMonotonicallyAndConverges) {
     // Near convergence the error lives along the slowest eigenvector: rate = lambda min eig(M), to the 2 % of the
     // Euler step and of the fit.
     EXPECT_NEAR(rate_late, 3.0 * ev_min, 0.02 * 3.0 * ev_min);
+  }
+}
+
+TEST(IbvsLoop, FullArmLawsBothDecayAtLambda) {
+  // The ablation's full-arm IBVS: J_a (6x7) has full row rank, so J_a J_a^+ = I and the camera realises the
+  // whole 6-D twist -lambda L^+ e_s; with L (3x6) of full row rank, L L^+ = I, so s_dot = -lambda e_s: the
+  // paper's law decays at lambda too (the wrist alone cannot produce the translation, see above), to the
+  // 1.5e-3 of the Euler step and the 2 % of the fit. The joint-space law over seven joints: the same.
+  for (const auto law : {IbvsParams::Law::Paper, IbvsParams::Law::JointSpace}) {
+    KinematicLoop loop(kTargetOffAxis, kWristOffset);
+    loop.full_arm = true;
+    IbvsParams p = lawParams(law);
+    p.joints = IbvsParams::Joints::Arm;
+    Ibvs ibvs(p);
+    const Eigen::Matrix<double, kNumArmJoints, 1> q0 = loop.st.q.segment<kNumArmJoints>(kArmJoint);
+    const auto e = loop.run(ibvs, 2.0);
+    const double rate = decayRate(e, 1e-3, 0.0, 2.0);
+    const Eigen::Matrix<double, kNumArmJoints, 1> dq = loop.st.q.segment<kNumArmJoints>(kArmJoint) - q0;
+    std::printf("full-arm %s law: |e0| = %.3f, rate %.4f 1/s (lambda 3); |dq J1-J4| = %.3f rad\n",
+                law == IbvsParams::Law::Paper ? "paper" : "joint-space", e.front().norm(), rate,
+                dq.head<kNumShelbowJoints>().norm());
+    EXPECT_NEAR(rate, 3.0, 0.02 * 3.0);
+    EXPECT_GT(dq.head<kNumShelbowJoints>().norm(), 1e-3);  // the Shelbow joints did take part
   }
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -114,4 +115,29 @@ TEST(Throw, EndToEndTheRobotTakesTheCaughtBottleFromTheHand) {
   EXPECT_EQ(m["people"]["handovers"].get<int>(), 1);
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
   EXPECT_FALSE(m["time_to_grasp_s"].is_null());
+}
+
+// The ablation's three arms (issue 10), each on the first push of `disturbance` (8 s: the push at 4 s, let go
+// at 6 s): each keeps the bottle in view and recentres within 1.5 s. The stiff velocity-controlled arm
+// (2000 N m/rad joint loops) barely yields to the spring, so it transmits several times the force of the
+// paper's compliant Shelbow (50 N/m at the wrist point); with the rigid arm's limit k x = 2000 N/m x 0.1 m.
+TEST(Ablation, EachArmModePassesAShortDisturbanceRun) {
+  double force[3] = {0, 0, 0};
+  const char* modes[3] = {"impedance", "full_arm_ibvs", "velocity"};
+  for (int i = 0; i < 3; ++i) {
+    bool ok = false;
+    const auto j = test::runSummary("disturbance", {std::string("arm.mode=") + modes[i], "scenario.duration_s=8"}, &ok);
+    const auto& m = j["metrics"];
+    EXPECT_TRUE(ok) << modes[i] << ": " << j.dump(2);
+    EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0) << modes[i];
+    EXPECT_DOUBLE_EQ(m["in_view_fraction"].get<double>(), 1.0) << modes[i];
+    ASSERT_EQ(m["recenter_time_s"].size(), 1u) << modes[i];
+    ASSERT_FALSE(m["recenter_time_s"][0].is_null()) << modes[i];
+    EXPECT_LT(m["recenter_time_s"][0].get<double>(), 1.5) << modes[i];
+    force[i] = m["max_interaction_force_n"].get<double>();
+    EXPECT_LT(force[i], 2000.0 * 0.1) << modes[i];
+  }
+  std::printf("peak push force: impedance %.1f N, full_arm_ibvs %.1f N, velocity %.1f N\n", force[0], force[1],
+              force[2]);
+  EXPECT_LT(2.0 * force[0], force[2]);
 }

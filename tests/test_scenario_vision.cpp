@@ -34,6 +34,19 @@ TEST(ScenarioVision, TheJointSpaceLawAlsoCentres) {
   EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.01);
 }
 
+// The ablation's seven-joint servos (issue 10): the IBVS twist through all seven arm joints, in joint
+// impedance (full_arm_ibvs) or in the stiff velocity-controlled arm, centres the static bottle as the
+// wrist-only law does (within the same 1.5 s, to below 0.01).
+TEST(ScenarioVision, FullArmServosCentreLikeTheWristOnlyLaw) {
+  for (const char* mode : {"full_arm_ibvs", "velocity"}) {
+    const auto j = run("visual-servo", {std::string("arm.mode=") + mode});
+    ASSERT_FALSE(j["metrics"]["time_to_center_s"].is_null()) << mode;
+    EXPECT_LE(j["metrics"]["time_to_center_s"].get<double>(), 1.5) << mode;
+    EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.01) << mode;
+    EXPECT_TRUE(j["success"].get<bool>()) << mode;
+  }
+}
+
 TEST(ScenarioVision, TrottingTheBottleStaysInViewWithErrorBelow0p15) {
   const auto j = run("visual-servo-trot");
   EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);

@@ -108,8 +108,13 @@ void loadArm(const Config& c, Scenario& s) {
   arm::ArmParams& p = s.control.wbc.arm;
   behavior::ScriptParams& script = s.behaviour.script;
   const locomotion::PostureParams& posture = s.control.wbc.posture;
-  const std::string mode = oneOf(c, "arm.mode", {"hold", "impedance", "velocity"});
-  p.mode = mode == "hold" ? arm::ArmMode::Hold : mode == "impedance" ? arm::ArmMode::Impedance : arm::ArmMode::Velocity;
+  const std::string mode = oneOf(c, "arm.mode", {"hold", "impedance", "velocity", "full_arm_ibvs"});
+  p.mode = mode == "hold"            ? arm::ArmMode::Hold
+           : mode == "impedance"     ? arm::ArmMode::Impedance
+           : mode == "full_arm_ibvs" ? arm::ArmMode::FullArmIbvs
+                                     : arm::ArmMode::Velocity;
+  // The ablation's arms servo the camera through all seven joints; the paper's through the wrist.
+  s.control.wbc.ibvs.joints = mode == "impedance" ? vision::IbvsParams::Joints::Wrist : vision::IbvsParams::Joints::Arm;
   script.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
                                                                                : arm::WristMode::Cartesian;
   p.shelbow.kp = vec3(c, "arm.shelbow_kp");
@@ -122,6 +127,15 @@ void loadArm(const Config& c, Scenario& s) {
   p.shelbow_stiff.kd = vec3(c, "arm.shelbow_stiff_kd");
   p.wrist_joint.kpj = vec3(c, "arm.wrist_kpj");
   p.wrist_joint.kdj = vec3(c, "arm.wrist_kdj");
+  const Eigen::VectorXd fkp = vec(c, "arm.full_arm_kpj", kNumArmJoints), fkd = vec(c, "arm.full_arm_kdj", kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    if (!(fkp[j] >= 0) || !(fkd[j] >= 0)) {
+      throw InputError(c.origin("arm.full_arm_kpj") + ": keys 'arm.full_arm_kpj'/'arm.full_arm_kdj': expected " +
+                       "seven gains >= 0");
+    }
+  }
+  p.full_arm.kp = fkp;
+  p.full_arm.kd = fkd;
   p.wrist_cartesian.kpc = vec3(c, "arm.wrist_kpc");
   p.wrist_cartesian.kdc = vec3(c, "arm.wrist_kdc");
   p.wrist_cartesian.k_roll = c.getNonNegative("arm.wrist_k_roll");
@@ -178,8 +192,9 @@ void loadVision(const Config& c, Scenario& s) {
   if (vision && !c.getBool("camera.enabled")) {
     throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs camera.enabled: true");
   }
-  if (vision && c.getString("arm.mode") != "impedance") {
-    throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs arm.mode: impedance (eq. 8)");
+  if (vision && c.getString("arm.mode") == "hold") {
+    throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs arm.mode: impedance (eq. 8), " +
+                     "full_arm_ibvs or velocity, not hold");
   }
 }
 
@@ -237,8 +252,9 @@ void loadBehaviour(const Config& c, Scenario& s) {
   gp.grasp_height_m = c.getDouble("sag.grasp.grasp_height_m");
   gp.pregrasp_back_m = c.getNonNegative("sag.grasp.pregrasp_back_m");
   gp.lift_m = c.getPositive("sag.grasp.lift_m");
-  if (b.kind == BehaviourSetup::Kind::Tree && c.getString("arm.mode") != "impedance") {
-    throw InputError(c.origin("behaviour.kind") + ": key 'behaviour.kind': the SAG tree needs arm.mode: impedance");
+  if (b.kind == BehaviourSetup::Kind::Tree && c.getString("arm.mode") == "hold") {
+    throw InputError(c.origin("behaviour.kind") + ": key 'behaviour.kind': the SAG tree needs arm.mode: " +
+                     "impedance, full_arm_ibvs or velocity, not hold");
   }
 }
 

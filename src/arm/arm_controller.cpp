@@ -27,6 +27,17 @@ void ArmController::update(const RobotModel& model, const RobotState& s, const A
     case ArmMode::Hold:
       holdArmJoints(model, s, p_.hold_q, p_.hold_kp, p_.hold_kd, tau);
       break;
+    case ArmMode::FullArmIbvs:
+      if (ref.full_arm) {
+        const auto q = s.q.segment<kNumArmJoints>(kArmJoint);
+        const auto qd = s.qd.segment<kNumArmJoints>(kArmJoint);
+        tau.segment<kNumArmJoints>(kArmJoint) = p_.full_arm.kp.cwiseProduct(ref.q_arm - q) +
+                                                p_.full_arm.kd.cwiseProduct(ref.qd_arm - qd) +
+                                                model.h().segment<kNumArmJoints>(kArmDof);
+        tel_.ee_err_hf = ref.ee_pos_hf - tel_.ee_hf;
+        break;
+      }
+      [[fallthrough]];  // not servoing: the paper's arm
     case ArmMode::Impedance:
       shelbowImpedance(model, s, ref.gains == ArmGains::Stiff ? p_.shelbow_stiff : p_.shelbow, ref, tau,
                        &tel_.shelbow);
@@ -60,6 +71,14 @@ void ArmController::velocityBaseline(const RobotModel& model, const RobotState& 
   if (!servo_init_) {
     q_servo_ = q;
     servo_init_ = true;
+  }
+  if (ref.full_arm) {  // the IBVS integrates q^d itself (eq. 10 over J1-J7); the stiff loops servo it
+    q_servo_ = ref.q_arm;
+    tau.segment<kNumArmJoints>(kArmJoint) = p_.velocity.kp.cwiseProduct(q_servo_ - q) +
+                                            p_.velocity.kd.cwiseProduct(ref.qd_arm - qd) +
+                                            model.h().segment<kNumArmJoints>(kArmDof);
+    tel_.ee_err_hf = ref.ee_pos_hf - tel_.ee_hf;
+    return;
   }
   const Eigen::Matrix3d& R_hf = model.horizontalRotation();
   const Eigen::Vector3d x = model.toHorizontal(model.eePosition());

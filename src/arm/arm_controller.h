@@ -4,6 +4,10 @@
 //   Velocity (baseline, the paper's point of comparison): a stiff velocity-controlled arm. All seven joints
 //     track qd_d = J_e^+ [v_d + k_p (x_d - x); k_r e_o] (damped pseudo-inverse, end-effector pose in the HF),
 //     integrated and servoed by stiff joint loops, as an industrial arm in velocity mode does.
+//     While the IBVS drives the whole arm (ref.full_arm), the same stiff loops servo q^d, qd^d of the IBVS.
+//   FullArmIbvs (the ablation's middle configuration, not the paper): the IBVS twist through all seven joints
+//     (ref.full_arm), each in the joint impedance of eq. 8 with full_arm gains (default: the paper's wrist
+//     gains on every joint); without a full-arm reference (Search, Grasp), exactly the Impedance mode.
 //   Hold: joint PD + gravity compensation (a parked arm).
 // Torques are saturated at the actuator limits; the count is kept. Allocation-free after construction.
 #pragma once
@@ -17,7 +21,7 @@
 
 namespace sag::arm {
 
-enum class ArmMode { Hold, Impedance, Velocity };
+enum class ArmMode { Hold, Impedance, Velocity, FullArmIbvs };
 
 struct VelocityBaselineParams {
   double k_pos = 5.0, k_rot = 5.0;  // task-space gains [1/s]
@@ -28,6 +32,12 @@ struct VelocityBaselineParams {
   DampingParams damping;
 };
 
+// Eq. 8 on all seven joints: tau = K_p (q^d - q) + K_d (qd^d - qd) + h_a.
+struct FullArmJointParams {
+  Eigen::Matrix<double, kNumArmJoints, 1> kp = Eigen::Matrix<double, kNumArmJoints, 1>::Constant(100);  // [N m/rad]
+  Eigen::Matrix<double, kNumArmJoints, 1> kd = Eigen::Matrix<double, kNumArmJoints, 1>::Constant(5);  // [N m s/rad] (scenario: 20 on J1-J4)
+};
+
 struct ArmParams {
   ArmMode mode = ArmMode::Hold;
   ShelbowParams shelbow;        // nominal gains (ArmGains::Nominal)
@@ -35,6 +45,7 @@ struct ArmParams {
   WristCartesianParams wrist_cartesian;
   WristJointParams wrist_joint;
   VelocityBaselineParams velocity;
+  FullArmJointParams full_arm;
   GripperParams gripper;
   JointVector hold_q = JointVector::Zero(), hold_kp = JointVector::Zero(), hold_kd = JointVector::Zero();
 };

@@ -34,6 +34,12 @@ struct ArmReference {
   Eigen::Vector3d qd_wr = Eigen::Vector3d::Zero();  // [rad/s]
   GripperCommand gripper = GripperCommand::Open;
   ArmGains gains = ArmGains::Nominal;
+  // Full-arm servo (the ablation's full_arm_ibvs and velocity modes, not the paper): while set, all seven
+  // joints follow q^d, qd^d integrated from the IBVS through the whole arm (eq. 10 over J1-J7), and the
+  // wrist point and end-effector references above are not used. Set by the whole-body controller.
+  bool full_arm = false;
+  Eigen::Matrix<double, kNumArmJoints, 1> q_arm = Eigen::Matrix<double, kNumArmJoints, 1>::Zero();   // [rad]
+  Eigen::Matrix<double, kNumArmJoints, 1> qd_arm = Eigen::Matrix<double, kNumArmJoints, 1>::Zero();  // [rad/s]
 };
 
 }  // namespace sag::arm

@@ -37,7 +37,7 @@ const ActuatorVector& WholeBodyController::update(const RobotModel& model, const
     tau_ = loco_->update(model, st, ref.base, dt);
     out_.arm_ref = ref.arm;
     if (ref.visual_servo && !servoing_) {
-      ibvs_.reset(st.q.segment<kNumWristJoints>(kArmJoint + kNumShelbowJoints));  // q_wr^d(0) of eq. 10
+      ibvs_.resetArm(st.q.segment<kNumArmJoints>(kArmJoint));  // q^d(0) of eq. 10 (the wrist's: J5..J7)
       servoing_ = true;
       lost_reported_ = true;
       events_.push(t, "visual_servo", "on");

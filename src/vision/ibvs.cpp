@@ -8,7 +8,14 @@ namespace sag::vision {
 Ibvs::Ibvs(const IbvsParams& p) : p_(p) {}
 
 void Ibvs::reset(const Eigen::Vector3d& q_wr_now) {
-  q_ = q_wr_now;
+  ArmJointVector q = ArmJointVector::Zero();
+  q.tail<kNumWristJoints>() = q_wr_now;
+  resetArm(q);
+}
+
+void Ibvs::resetArm(const ArmJointVector& q_arm_now) {
+  q_ = q_arm_now;
+  if (p_.joints == IbvsParams::Joints::Wrist) q_.head<kNumShelbowJoints>().setZero();
   qd_.setZero();
   xi_c_.setZero();
   e_.setZero();
@@ -44,36 +51,62 @@ void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const Robo
     return;
   }
 
-  // Wrist block of the camera Jacobian (world frame, linear velocity of the camera origin).
-  const Eigen::Matrix<double, 6, kNumWristJoints> J_wr = model.cameraJacobian().middleCols<kNumWristJoints>(kWristDof);
-
-  // Feature-space target rate: -lambda e_s, minus (optionally) the rate the other joints already cause.
+  // Feature-space target rate: -lambda e_s, minus (optionally) the target's own image motion.
   Eigen::Vector3d sdot_des = -p_.lambda * e_;
   if (feed_forward) sdot_des -= target_rate;
+
+  bool ok;
+  if (p_.joints == IbvsParams::Joints::Wrist) {
+    // Wrist block of the camera Jacobian (world frame, linear velocity of the camera origin).
+    const Eigen::Matrix<double, 6, kNumWristJoints> J_wr = model.cameraJacobian().middleCols<kNumWristJoints>(kWristDof);
+    Eigen::Vector3d qd;
+    ok = solve<kNumWristJoints>(J_wr, model, sdot_des, qd);
+    qd_.head<kNumShelbowJoints>().setZero();
+    qd_.tail<kNumWristJoints>() = qd;
+  } else {
+    // The seven arm columns J_a: the full-arm servo.
+    const Eigen::Matrix<double, 6, kNumArmJoints> J_a = model.cameraJacobian().middleCols<kNumArmJoints>(kArmDof);
+    ok = solve<kNumArmJoints>(J_a, model, sdot_des, qd_);
+  }
+  if (!ok) {
+    hold(IbvsStatus::NoTarget);
+    return;
+  }
+  status_ = IbvsStatus::Tracking;
+}
+
+template <int N>
+bool Ibvs::solve(const Eigen::Matrix<double, 6, N>& J, const RobotModel& model, const Eigen::Vector3d& sdot_des_in,
+                 Eigen::Matrix<double, N, 1>& qd_out) {
+  using VectorN = Eigen::Matrix<double, N, 1>;
+  const Eigen::Matrix3d& R_c = model.cameraRotation();  // world <- optical
+  Eigen::Vector3d sdot_des = sdot_des_in;
   if (p_.compensate_ego_motion) {
+    // The camera twist of every joint the servo does not drive (base, legs and, for the wrist, the Shelbow).
     Vector6d tw_world = model.cameraJacobian() * model.u();
-    tw_world.noalias() -= J_wr * model.u().segment<kNumWristJoints>(kWristDof);
+    const int first = N == kNumWristJoints ? kWristDof : kArmDof;
+    tw_world.noalias() -= J * model.u().template segment<N>(first);
     Vector6d tw_cam;
     tw_cam.head<3>().noalias() = R_c.transpose() * tw_world.head<3>();
     tw_cam.tail<3>().noalias() = R_c.transpose() * tw_world.tail<3>();
     sdot_des.noalias() -= L_ * tw_cam;
   }
 
-  Eigen::Vector3d qd;
+  VectorN qd;
   if (p_.law == IbvsParams::Law::Paper) {
-    // Sec. III-B: xi_c^d = -lambda L^+ e_s, then qd_wr^d = J_wr^+ [R 0; 0 R] xi_c^d (eq. 10).
+    // Sec. III-B: xi_c^d = -lambda L^+ e_s, then qd^d = J^+ [R 0; 0 R] xi_c^d (eq. 10).
     xi_c_.noalias() = dampedPinv<3, 6>(L_, p_.damping) * sdot_des;
     Vector6d xi_world;
     xi_world.head<3>().noalias() = R_c * xi_c_.head<3>();
     xi_world.tail<3>().noalias() = R_c * xi_c_.tail<3>();
-    qd.noalias() = dampedPinv<6, kNumWristJoints>(J_wr, p_.damping) * xi_world;
+    qd.noalias() = dampedPinv<6, N>(J, p_.damping) * xi_world;
   } else {
-    // Joint space: s_dot = L V J_wr qd_wr, V = blockdiag(R_c^T, R_c^T) (world -> optical).
-    Eigen::Matrix<double, 6, kNumWristJoints> VJ;
-    VJ.topRows<3>().noalias() = R_c.transpose() * J_wr.topRows<3>();
-    VJ.bottomRows<3>().noalias() = R_c.transpose() * J_wr.bottomRows<3>();
-    const Eigen::Matrix3d A = L_ * VJ;
-    qd.noalias() = dampedPinv<3, 3>(A, p_.damping) * sdot_des;
+    // Joint space: s_dot = L V J qd, V = blockdiag(R_c^T, R_c^T) (world -> optical).
+    Eigen::Matrix<double, 6, N> VJ;
+    VJ.template topRows<3>().noalias() = R_c.transpose() * J.template topRows<3>();
+    VJ.template bottomRows<3>().noalias() = R_c.transpose() * J.template bottomRows<3>();
+    const Eigen::Matrix<double, 3, N> A = L_ * VJ;
+    qd.noalias() = dampedPinv<3, N>(A, p_.damping) * sdot_des;
     xi_c_.noalias() = VJ * qd;
   }
 
@@ -84,28 +117,33 @@ void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const Robo
     qd *= p_.max_qd / m;
     xi_c_ *= p_.max_qd / m;
   }
-  if (!qd.allFinite()) {
-    hold(IbvsStatus::NoTarget);
-    return;
-  }
-  qd_ = qd;
-  status_ = IbvsStatus::Tracking;
+  if (!qd.allFinite()) return false;
+  qd_out = qd;
+  return true;
 }
 
 void Ibvs::update(double t, double dt, arm::ArmReference& ref) {
   if (lost(t)) qd_.setZero();
   q_ += qd_ * dt;  // eq. 10
-  for (int i = 0; i < kNumWristJoints; ++i) {
-    if (q_[i] >= p_.q_max[i]) {
-      q_[i] = p_.q_max[i];
+  const bool arm = p_.joints == IbvsParams::Joints::Arm;
+  for (int i = arm ? 0 : kNumShelbowJoints; i < kNumArmJoints; ++i) {
+    const double hi = arm ? p_.arm_q_max[i] : p_.q_max[i - kNumShelbowJoints];
+    const double lo = arm ? p_.arm_q_min[i] : p_.q_min[i - kNumShelbowJoints];
+    if (q_[i] >= hi) {
+      q_[i] = hi;
       qd_[i] = std::min(qd_[i], 0.0);
-    } else if (q_[i] <= p_.q_min[i]) {
-      q_[i] = p_.q_min[i];
+    } else if (q_[i] <= lo) {
+      q_[i] = lo;
       qd_[i] = std::max(qd_[i], 0.0);
     }
   }
-  ref.q_wr = q_;
-  ref.qd_wr = qd_;
+  ref.q_wr = q_.tail<kNumWristJoints>();
+  ref.qd_wr = qd_.tail<kNumWristJoints>();
+  ref.full_arm = arm;
+  if (arm) {
+    ref.q_arm = q_;
+    ref.qd_arm = qd_;
+  }
 }
 
 }  // namespace sag::vision

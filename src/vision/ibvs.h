@@ -10,6 +10,8 @@
 //   Law::JointSpace  qd_wr^d = -lambda (L V J_wr)^+ e_s, V = blockdiag(R_c^T, R_c^T): the 3x3 map from wrist
 //                    joint rates to feature rates, so e_s decays as exp(-lambda t) wherever it is regular.
 // See docs/ibvs.md for the frames, the transport of the paper's J_wr and the measured decay rates.
+// Full arm (IbvsParams::Joints::Arm, the ablation's baseline, not the paper): the same laws with the seven arm
+// columns J_a of the camera Jacobian in place of J_wr, so q^d, qd^d cover J1-J7 (README, Results: Ablation).
 //
 // onDetection() and update() allocate nothing (fixed-size Eigen only).
 #pragma once
@@ -26,6 +28,8 @@
 #include "vision/interaction_matrix.h"
 
 namespace sag::vision {
+
+using ArmJointVector = Eigen::Matrix<double, kNumArmJoints, 1>;
 
 struct IbvsParams {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -44,6 +48,17 @@ struct IbvsParams {
   // Feed-forward of the camera motion caused by the other joints (base, legs, Shelbow): the measured twist
   // J_cam,other u_other is removed, in feature space, from what the wrist must produce. Not in the paper.
   bool compensate_ego_motion = false;
+  // Which joints the servo drives: the wrist J5-J7 (the paper) or all seven arm joints (full-arm IBVS).
+  enum class Joints { Wrist, Arm } joints = Joints::Wrist;
+  // Limits on q^d in the full-arm case: the Gen3 stops of J2, J4, J6 (models/hyqreal_gen3.xml) less the
+  // margin; J1, J3, J5, J7 are continuous.
+  static constexpr double kJ2Limit = 2.2497, kJ4Limit = 2.5796;
+  ArmJointVector arm_q_min = -armLimits(), arm_q_max = armLimits();  // [rad]
+
+  static ArmJointVector armLimits() {
+    return (ArmJointVector() << kInf, kJ2Limit - kLimitMargin, kInf, kJ4Limit - kLimitMargin, kInf,
+            kJ6Limit - kLimitMargin, kInf).finished();
+  }
 };
 
 enum class IbvsStatus {
@@ -62,6 +77,8 @@ class Ibvs {
 
   // Eq. 10's q_wr^d(0): the integration restarts from the current wrist joints (J5..J7) and qd_wr^d = 0.
   void reset(const Eigen::Vector3d& q_wr_now);
+  // The same from all seven arm joints (J1..J7), for the full-arm servo (Joints::Arm).
+  void resetArm(const ArmJointVector& q_arm_now);
 
   // A new detection (camera rate). `model` must be updated with the state at (or near) the capture time.
   // Computes e_s, L and the new qd_wr^d, which is then held until the next detection. Invalid detection or no
@@ -76,8 +93,10 @@ class Ibvs {
   void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model,
                    const Eigen::Vector3d& target_rate = Eigen::Vector3d::Zero(), double lead_s = 0);
 
-  // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to [q_min, q_max] (a velocity component pushing
-  // into a limit is zeroed); qd_wr^d = 0 once lost(t). Writes ref.q_wr and ref.qd_wr.
+  // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to
+  // [q_min, q_max] (a velocity component pushing into a limit is zeroed); qd_wr^d = 0 once lost(t).
+  // Joints::Arm: the same over J1..J7 (arm_q_min, arm_q_max), also written to ref.q_arm, ref.qd_arm and
+  // ref.full_arm = true.
   void update(double t, double dt, arm::ArmReference& ref);
 
   // No valid detection (capture stamp) within lost_timeout_s before t (also true before the first one).
@@ -85,8 +104,10 @@ class Ibvs {
 
   const Eigen::Vector3d& error() const { return e_; }         // e_s = [x, y, (R_cb)_zx] of the last detection
   double lastDetectionTime() const { return last_detection_s_; }  // stamp of the last valid one [s]
-  const Eigen::Vector3d& qdDesired() const { return qd_; }    // qd_wr^d [rad/s]
-  const Eigen::Vector3d& qDesired() const { return q_; }      // q_wr^d [rad]
+  Eigen::Vector3d qdDesired() const { return qd_.tail<kNumWristJoints>(); }  // qd_wr^d [rad/s]
+  Eigen::Vector3d qDesired() const { return q_.tail<kNumWristJoints>(); }    // q_wr^d [rad]
+  const ArmJointVector& qdArmDesired() const { return qd_; }  // J1..J7 (Joints::Arm; else J1..J4 are 0)
+  const ArmJointVector& qArmDesired() const { return q_; }
   const Interaction& interaction() const { return L_; }       // L_s (3x6) of the last detection
   const Vector6d& cameraTwist() const { return xi_c_; }       // camera twist the wrist should produce, optical
   bool saturated() const { return saturated_; }               // the last qd_wr^d was scaled by max_qd
@@ -95,10 +116,15 @@ class Ibvs {
 
  private:
   void hold(IbvsStatus s);
+  // The law for the N driven joints (their 6xN camera Jacobian block J): qd, or false when not finite.
+  template <int N>
+  bool solve(const Eigen::Matrix<double, 6, N>& J, const RobotModel& model, const Eigen::Vector3d& sdot_des,
+             Eigen::Matrix<double, N, 1>& qd);
 
   IbvsParams p_;
-  Eigen::Vector3d q_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d qd_ = Eigen::Vector3d::Zero();
+  // q^d, qd^d over J1..J7; the wrist servo drives the last three (J1..J4 stay 0).
+  ArmJointVector q_ = ArmJointVector::Zero();
+  ArmJointVector qd_ = ArmJointVector::Zero();
   Eigen::Vector3d e_ = Eigen::Vector3d::Zero();
   Interaction L_ = Interaction::Zero();
   Vector6d xi_c_ = Vector6d::Zero();
