@@ -14,6 +14,7 @@ PKGS=(
   libalglib-dev coinor-libipopt-dev libvisp-dev  # test-only oracles (QP, IBVS)
   ffmpeg gnuplot-nox                 # video and plots of a run
   parallel                           # campaigns across cores or machines (README, Campaigns)
+  slurm-wlm munge                    # the Slurm campaign test: a one-node Slurm (tests/slurm_campaign.sh)
 )
 missing=()
 for p in "${PKGS[@]}"; do

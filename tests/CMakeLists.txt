@@ -37,3 +37,9 @@ if(TARGET test_ibvs AND VISP_FOUND)
   target_link_libraries(test_ibvs PRIVATE ${VISP_LIBRARIES})
   target_compile_definitions(test_ibvs PRIVATE SAG_HAVE_VISP=1)
 endif()
+
+# The Slurm path of `sag campaign` for real (a private one-node Slurm, a 2-task job array, merged, compared
+# with the local run). Exit code 77, shown as skipped with the reason, where Slurm cannot start (not root,
+# slurm-wlm/munge missing, a daemon that does not come up).
+add_test(NAME SlurmCampaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:sag>)
+set_tests_properties(SlurmCampaign PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)

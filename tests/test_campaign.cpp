@@ -448,7 +448,7 @@ TEST(CampaignCli, GnuParallelForm) {
 }
 
 // scripts/slurm/campaign.sbatch as array tasks 0 and 1 of 2 would run it (the variables Slurm sets, no daemons:
-// the Slurm cluster itself is not tested here), then merged: the same table as one local run.
+// the Slurm daemons are tests/slurm_campaign.sh's), then merged: the same table as one local run.
 TEST(CampaignCli, SlurmArrayScriptRunsOneShardPerTask) {
   const fs::path dir = tempDir("sbatch");
   const std::string script = std::string(SAG_SOURCE_ROOT) + "/scripts/slurm/campaign.sbatch";

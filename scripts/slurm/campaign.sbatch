@@ -20,6 +20,7 @@
 # each shard's campaign.json; the trials' run folders stay in OUT/shard-I/trial-XXXX/).
 # Environment: SAG, the sag binary (default: $SLURM_SUBMIT_DIR/build/sag). Exit code: sag campaign's (0 the
 # shard's table is written, 2 bad input).
+# Tested on a real one-node Slurm by tests/slurm_campaign.sh (CTest SlurmCampaign).
 #SBATCH --job-name=sag-campaign
 #SBATCH --cpus-per-task=1
 #SBATCH --output=sag-campaign-%A_%a.out
