@@ -2,7 +2,9 @@
 // their errors, the per-trial seeds and draws; then the CLI for real on short `stand` trials (camera off,
 // 0.5 s, about a second each): a 4-trial campaign on 2 jobs, a trial rerun from its recorded command, two
 // sequential shards merged into the same table, bad input (exit 2, the argument named) and trials that crash,
-// die without a summary or fall (recorded as failures with their reasons while the campaign completes).
+// die without a summary or fall (recorded as failures with their reasons while the campaign completes);
+// --compare with a fake trial executable: the same trials per configuration, each configuration's block equal to
+// the campaign run alone with --set KEY=V, the paired comparison, bad --compare input, shards merged.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -477,4 +479,295 @@ TEST(CampaignCli, SlurmArrayScriptRunsOneShardPerTask) {
   r = shell("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=2 bash " + script + " " + dir.string() + " " + opts);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("the array must be 0-1"), std::string::npos) << r.output;
+}
+
+// --compare, with a fake trial executable (SAG_CAMPAIGN_EXE; no simulation): it reads --out, --seed and the
+// --set arm.mode=V it is given, writes a summary.json whose metrics depend on the seed and the mode (score =
+// seed x 1 for hold, x 3 for velocity; `same` = 7 in both; `only_velocity` in velocity only) and succeeds for
+// hold unless seed % 3 == 0, for velocity unless seed is odd. It keeps its arguments in args.txt and appends
+// "seed mode" to $FAKE_ORDER, the order the trials were started in.
+namespace {
+
+fs::path writeFakeTrial(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path fake = dir / "fake_trial.sh";
+  std::ofstream(fake) << "#!/bin/sh\n"
+                         "out=''; seed=''; mode=hold; prev=''\n"
+                         "for a in \"$@\"; do\n"
+                         "  [ \"$prev\" = --out ] && out=$a\n"
+                         "  [ \"$prev\" = --seed ] && seed=$a\n"
+                         "  case \"$prev=$a\" in --set=arm.mode=*) mode=${a#arm.mode=} ;; esac\n"
+                         "  prev=$a\n"
+                         "done\n"
+                         "echo \"$@\" > \"$out/args.txt\"\n"
+                         "[ -n \"$FAKE_ORDER\" ] && echo \"$seed $mode\" >> \"$FAKE_ORDER\"\n"
+                         "if [ \"$mode\" = velocity ]; then k=3; ok=$(( seed % 2 == 0 )); extra=', \"only_velocity\": 1';\n"
+                         "else k=1; ok=$(( seed % 3 != 0 )); extra=''; fi\n"
+                         "if [ $ok = 1 ]; then s=true; fall=''; else s=false; fall=\"fake fall ($mode)\"; fi\n"
+                         "printf '{\"success\": %s, \"seed\": %s, \"sim_time_s\": 0.5, \"fall_reason\": \"%s\", "
+                         "\"metrics\": {\"score\": %s, \"same\": 7%s}}\\n' $s $seed \"$fall\" $((seed * k)) \"$extra\" "
+                         "> \"$out/summary.json\"\n"
+                         "[ $ok = 1 ]\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  return fake;
+}
+
+const std::string kCompareTrial =
+    "stand --trials 3 --seed 10 --set camera.enabled=false --randomize 'robot.base_position[2]=0.48:0.52'";
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST(CampaignArgs, CompareParsing) {
+  auto c = sag::app::parseCompare("arm.mode=impedance, full_arm_ibvs ,velocity");
+  EXPECT_EQ(c.key, "arm.mode");
+  EXPECT_EQ(c.values, (std::vector<std::string>{"impedance", "full_arm_ibvs", "velocity"}));
+  EXPECT_EQ(c.canonical(), "arm.mode=impedance,full_arm_ibvs,velocity");
+  // Commas inside a list belong to the value.
+  c = sag::app::parseCompare("objects.bottle_position=[1.6,-0.3,0.6],[1.8,-0.3,0.6]");
+  EXPECT_EQ(c.values, (std::vector<std::string>{"[1.6,-0.3,0.6]", "[1.8,-0.3,0.6]"}));
+  EXPECT_EQ(sag::app::compareDirName("objects.bottle_position", "[1.6, -0.3,0.6]"),
+            "objects.bottle_position=_1.6__-0.3_0.6_");
+  EXPECT_EQ(sag::app::compareDirName("arm.mode", "velocity"), "arm.mode=velocity");
+  auto err = [](const std::string& a) { return inputErrorOf([&] { (void)sag::app::parseCompare(a); }); };
+  EXPECT_NE(err("arm.mode").find("--compare arm.mode: expected KEY=V1,V2,..."), std::string::npos) << err("arm.mode");
+  EXPECT_NE(err("arm.mode=").find("empty value list"), std::string::npos);
+  EXPECT_NE(err("arm.mode=hold").find("only one value ('hold')"), std::string::npos);
+  EXPECT_NE(err("arm.mode=hold,velocity,hold").find("the value 'hold' is given twice"), std::string::npos);
+  EXPECT_NE(err("arm.mode=hold,,velocity").find("value 2 is empty"), std::string::npos);
+  EXPECT_NE(err("x=[1,2").find("unbalanced brackets"), std::string::npos);
+}
+
+TEST(CampaignPlan, CompareRunsTheSameTrialsPerConfiguration) {
+  CampaignOptions o;
+  o.scenario = "stand";
+  o.trials = 3;
+  o.seed = 10;
+  o.out_dir = "unused";
+  o.sets = {"camera.enabled=false"};
+  o.randomize = {"robot.base_position[2]=0.48:0.52"};
+  const auto single = sag::app::planCampaign(o);
+  o.compare = "arm.mode=hold,velocity";
+  const auto plan = sag::app::planCampaign(o);
+  ASSERT_EQ(plan.configs.size(), 2u);
+  EXPECT_EQ(plan.compare_key, "arm.mode");
+  EXPECT_EQ(plan.configs[1].set, "arm.mode=velocity");
+  EXPECT_EQ(plan.configs[1].dir, "arm.mode=velocity");
+  ASSERT_EQ(plan.all.size(), 6u);
+  for (int k = 0; k < 6; ++k) {  // trial index major, configuration minor
+    const auto& t = plan.all[k];
+    EXPECT_EQ(t.index, k / 2);
+    EXPECT_EQ(t.config, k % 2);
+    EXPECT_EQ(t.seed, 10 + k / 2);
+    EXPECT_EQ(t.values, single.all[k / 2].values);  // the same draws in every configuration
+    EXPECT_EQ(t.dir, plan.configs[k % 2].dir + "/trial-000" + std::to_string(k / 2));
+    // The campaign's --set, the configuration's, then the randomised keys.
+    ASSERT_EQ(t.sets.size(), 3u);
+    EXPECT_EQ(t.sets[0], "camera.enabled=false");
+    EXPECT_EQ(t.sets[1], plan.configs[k % 2].set);
+    EXPECT_EQ(t.sets[2], single.all[k / 2].sets[1]);
+  }
+  EXPECT_NE(plan.id, single.id);
+  o.compare = "arm.mode=velocity,hold";  // the baseline is part of the campaign
+  EXPECT_NE(sag::app::planCampaign(o).id, plan.id);
+  o.compare = "arm.mode=hold, velocity";  // the same values
+  EXPECT_EQ(sag::app::planCampaign(o).id, plan.id);
+}
+
+TEST(CampaignCli, CompareSideBySideEqualsSeparateCampaigns) {
+  const fs::path dir = tempDir("compare");
+  const fs::path fake = writeFakeTrial(dir);
+  const std::string env = "SAG_CAMPAIGN_EXE=" + fake.string() + " FAKE_ORDER=" + (dir / "order.txt").string() + " ";
+  const fs::path out = dir / "out";
+  Result r = shell(env + SAG_BINARY + " campaign " + kCompareTrial +
+                   " --compare arm.mode=hold,velocity --jobs 1 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("arm.mode=velocity: 3 trials, 2 succeeded"), std::string::npos) << r.output;
+  // Started interleaved (one job): every configuration progresses.
+  EXPECT_EQ(readText(dir / "order.txt"), "10 hold\n10 velocity\n11 hold\n11 velocity\n12 hold\n12 velocity\n");
+  const auto c = readJson(out / "campaign.json");
+  EXPECT_EQ(c["compare"]["key"], "arm.mode");
+  EXPECT_EQ(c["compare"]["values"], nlohmann::json({"hold", "velocity"}));
+  EXPECT_EQ(c["compare"]["dirs"], nlohmann::json({"arm.mode=hold", "arm.mode=velocity"}));
+  EXPECT_EQ(c["n_trials"].get<int>(), 3);
+  EXPECT_EQ(c["completed_trials"].get<int>(), 6);
+  EXPECT_EQ(c["seeds"], nlohmann::json({10, 11, 12}));
+  ASSERT_EQ(c["configurations"].size(), 2u);
+  const auto& hold = c["configurations"][0];
+  const auto& vel = c["configurations"][1];
+  ASSERT_EQ(hold["trials"].size(), 3u);
+  ASSERT_EQ(vel["trials"].size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const auto& th = hold["trials"][i];
+    const auto& tv = vel["trials"][i];
+    EXPECT_EQ(th["seed"].get<int>(), 10 + i);
+    EXPECT_EQ(tv["seed"].get<int>(), 10 + i);
+    EXPECT_EQ(th["values"], tv["values"]);  // the same draws
+    EXPECT_EQ(th["config"], "arm.mode=hold");
+    EXPECT_EQ(tv["config_index"].get<int>(), 1);
+    EXPECT_EQ(tv["dir"], "arm.mode=velocity/trial-000" + std::to_string(i));
+    EXPECT_NE(readText(out / tv["dir"].get<std::string>() / "args.txt").find("--set arm.mode=velocity"),
+              std::string::npos);
+    EXPECT_NE(tv["rerun"].get<std::string>().find(" --set arm.mode=velocity --set 'robot.base_position=["),
+              std::string::npos)
+        << tv["rerun"];
+    EXPECT_EQ(tv["metrics"]["score"].get<double>(), 3 * (10 + i));
+  }
+  EXPECT_EQ(hold["successes"].get<int>(), 2);  // seeds 10, 11
+  EXPECT_EQ(vel["successes"].get<int>(), 2);   // seeds 10, 12
+  EXPECT_EQ(vel["failure_reasons"]["fake fall (velocity)"].get<int>(), 1);
+
+  // Each configuration's block is the campaign run alone with --set arm.mode=V: same trials, same statistics.
+  for (int k = 0; k < 2; ++k) {
+    const std::string mode = k == 0 ? "hold" : "velocity";
+    const fs::path alone = dir / ("alone_" + mode);
+    r = shell(env.substr(0, env.find(' ') + 1) + SAG_BINARY + " campaign " + kCompareTrial + " --set arm.mode=" + mode +
+              " --jobs 2 --out " + alone.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto a = readJson(alone / "campaign.json");
+    const auto& b = c["configurations"][k];
+    EXPECT_FALSE(a.contains("compare"));
+    EXPECT_FALSE(a.contains("configurations"));
+    for (const char* key : {"completed_trials", "successes", "success_rate", "success_rate_ci95",
+                            "success_rate_ci95_method", "metrics", "failure_reasons"}) {
+      EXPECT_EQ(b[key], a[key]) << mode << " " << key;
+    }
+    ASSERT_EQ(a["trials"].size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      for (const char* key : {"seed", "values", "rerun", "exit_code", "success", "failure", "metrics"}) {
+        EXPECT_EQ(b["trials"][i][key], a["trials"][i][key]) << mode << " " << i << " " << key;
+      }
+    }
+  }
+
+  // Paired, against the baseline hold: score d = 2 x seed on every seed; success: 10 both, 11 only hold, 12 only
+  // velocity; `same` equal everywhere; `only_velocity` has no pair.
+  ASSERT_EQ(c["paired"].size(), 1u);
+  const auto& p = c["paired"][0];
+  EXPECT_EQ(p["baseline"], "arm.mode=hold");
+  EXPECT_EQ(p["config"], "arm.mode=velocity");
+  EXPECT_EQ(p["seeds"].get<int>(), 3);
+  EXPECT_EQ(p["success"]["both"].get<int>(), 1);
+  EXPECT_EQ(p["success"]["only_baseline"].get<int>(), 1);
+  EXPECT_EQ(p["success"]["only_config"].get<int>(), 1);
+  EXPECT_EQ(p["success"]["neither"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(p["success"]["mean_diff"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(p["metrics"]["score"]["mean_diff"].get<double>(), 22.0);
+  EXPECT_EQ(p["metrics"]["score"]["higher"].get<int>(), 3);
+  EXPECT_EQ(p["metrics"]["score"]["lower"].get<int>(), 0);
+  EXPECT_EQ(p["metrics"]["same"]["equal"].get<int>(), 3);
+  EXPECT_FALSE(p["metrics"].contains("only_velocity"));
+
+  // campaign.md: one table side by side, failure reasons per configuration, the paired rows.
+  const std::string md = readText(out / "campaign.md");
+  EXPECT_NE(md.find("| | `arm.mode=hold` | `arm.mode=velocity` |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| success rate (95% Wilson interval) | 66.7% (20.8 - 93.9%) | 66.7% (20.8 - 93.9%) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| `score` mean | 11 | 33 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `score` p95 | 11.9 | 35.7 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `only_velocity` mean | - | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| fake fall (hold) | 1 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `score` | 3 | +22 | 3 | 0 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| success (1/0; d > 0: only this one succeeded) | 3 | +0.0 pts | 1 | 1 | 1 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("1 metric(s) equal on every seed, not listed."), std::string::npos) << md;
+  EXPECT_NE(md.find("| trial-0001 | 11 |"), std::string::npos) << md;
+  EXPECT_NE(md.find(" yes | no: fake fall (velocity) |"), std::string::npos) << md;
+}
+
+TEST(CampaignCli, BadCompareIsExitCode2AndRunsNothing) {
+  const fs::path dir = tempDir("compare_bad");
+  const fs::path fake = writeFakeTrial(dir);
+  const fs::path out = dir / "out";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--compare arm.mode", "--compare arm.mode: expected KEY=V1,V2,..."},
+      {"--compare arm.mode=", "--compare arm.mode=: empty value list"},
+      {"--compare arm.mode=hold", "--compare arm.mode=hold: only one value"},
+      {"--compare arm.mode=hold,velocity,hold", "the value 'hold' is given twice"},
+      {"--compare arm.mode=hold,,velocity", "value 2 is empty"},
+      {"--compare arm.nosuch=a,b", "--compare arm.nosuch=a,b: unknown key 'arm.nosuch' (expected a documented key"},
+      {"--compare arm.mode=hold,flying", "--compare arm.mode=hold,flying: the scenario rejects arm.mode=flying"},
+      {"--compare 'robot.base_position=[0,0,0.5],[0,0,0.52]' --randomize 'robot.base_position[2]=0.48:0.52'",
+       "'robot.base_position' is also randomised"},
+      {"--compare arm.mode=hold,velocity --compare arm.mode=hold,impedance", "--compare"},
+      {"--compare ''", "--compare: expected KEY=V1,V2,..."},
+      {"--compare scenario.seed=1,2", "--compare scenario.seed=1,2: trial i has seed S + i"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = shell("SAG_CAMPAIGN_EXE=" + fake.string() + " " + SAG_BINARY +
+                           " campaign stand --trials 2 " + args + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+// A --compare campaign as two shards (each with every configuration), merged: the same as one run; a shard of
+// another compare set (or of the campaign without --compare) is refused by its campaign id.
+TEST(CampaignCli, CompareShardsMergeIntoOneRun) {
+  const fs::path dir = tempDir("compare_shards");
+  const fs::path fake = writeFakeTrial(dir);
+  const std::string cli = "SAG_CAMPAIGN_EXE=" + fake.string() + " " + SAG_BINARY + " ";
+  const std::string args = "campaign " + kCompareTrial + " --compare arm.mode=hold,velocity --jobs 2 ";
+  Result r = shell(cli + args + "--out " + (dir / "one").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int s = 0; s < 2; ++s) {
+    r = shell(cli + args + "--shard " + std::to_string(s) + "/2 --out " + (dir / ("s" + std::to_string(s))).string());
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  const auto s0 = readJson(dir / "s0" / "campaign.json");
+  EXPECT_EQ(s0["seeds"], nlohmann::json({10, 12}));
+  ASSERT_EQ(s0["configurations"].size(), 2u);
+  EXPECT_EQ(s0["configurations"][1]["trials"].size(), 2u);  // trials 0 and 2 of every configuration
+  EXPECT_EQ(s0["completed_trials"].get<int>(), 4);
+  EXPECT_TRUE(fs::exists(dir / "s0" / "arm.mode=velocity" / "trial-0002" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "s0" / "arm.mode=velocity" / "trial-0001"));
+  const fs::path merged = dir / "merged";
+  r = shell(cli + "campaign-merge " + (dir / "s1").string() + " " + (dir / "s0").string() + " --out " + merged.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto one = readJson(dir / "one" / "campaign.json"), m = readJson(merged / "campaign.json");
+  EXPECT_EQ(m["campaign_id"], one["campaign_id"]);
+  EXPECT_EQ(m["compare"], one["compare"]);
+  EXPECT_EQ(m["seeds"], one["seeds"]);
+  EXPECT_EQ(m["completed_trials"].get<int>(), 6);
+  EXPECT_EQ(m["paired"], one["paired"]);
+  ASSERT_EQ(m["configurations"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const auto& a = one["configurations"][k];
+    const auto& b = m["configurations"][k];
+    for (const char* key : {"value", "set", "dir", "completed_trials", "successes", "success_rate_ci95", "metrics",
+                            "failure_reasons"}) {
+      EXPECT_EQ(b[key], a[key]) << k << " " << key;
+    }
+    ASSERT_EQ(b["trials"].size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+      for (const char* key : {"index", "seed", "values", "rerun", "success", "metrics", "config"}) {
+        EXPECT_EQ(b["trials"][i][key], a["trials"][i][key]) << k << " " << i << " " << key;
+      }
+      EXPECT_TRUE(fs::exists(merged / b["trials"][i]["dir"].get<std::string>() / "summary.json"));
+    }
+  }
+  EXPECT_NE(readText(merged / "campaign.md").find("merged from 2 shards"), std::string::npos);
+
+  // Another compare set, or no --compare: another campaign.
+  r = shell(cli + "campaign " + kCompareTrial + " --compare arm.mode=hold,impedance --jobs 2 --shard 1/2 --out " +
+            (dir / "other").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = shell(cli + "campaign-merge " + (dir / "s0").string() + " " + (dir / "other").string() + " --out " +
+            (dir / "bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find((dir / "other").string() + ": a shard of another campaign"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--compare arm.mode=hold,impedance"), std::string::npos) << r.output;
+  r = shell(cli + "campaign " + kCompareTrial + " --jobs 2 --shard 1/2 --out " + (dir / "plain").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = shell(cli + "campaign-merge " + (dir / "s0").string() + " " + (dir / "plain").string() + " --out " +
+            (dir / "bad").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("a shard of another campaign"), std::string::npos) << r.output;
 }

@@ -17,7 +17,8 @@
 # The array must be 0..K-1 (K = SLURM_ARRAY_TASK_COUNT shards). Each task runs --jobs $SLURM_CPUS_PER_TASK trials
 # at a time (1 unless --cpus-per-task is given; a --jobs among the options wins). --shard and --out are this
 # script's. OUT must be on a file system every node sees (the merge reads
-# each shard's campaign.json; the trials' run folders stay in OUT/shard-I/trial-XXXX/).
+# each shard's campaign.json; the trials' run folders stay in OUT/shard-I/trial-XXXX/, with --compare in
+# OUT/shard-I/KEY=V/trial-XXXX/).
 # Environment: SAG, the sag binary (default: $SLURM_SUBMIT_DIR/build/sag). Exit code: sag campaign's (0 the
 # shard's table is written, 2 bad input).
 #SBATCH --job-name=sag-campaign

@@ -147,12 +147,17 @@ std::string lastLine(const fs::path& file) {
 }
 
 // The record of a finished trial, from its exit status and its run folder.
-ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, const std::string& rerun,
-                  const fs::path& dir, int status, bool spawned, const std::string& spawn_error, double wall) {
+ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, const std::string& config,
+                  const std::string& rerun, const fs::path& dir, int status, bool spawned,
+                  const std::string& spawn_error, double wall) {
   ojson r;
   r["index"] = t.index;
   r["seed"] = t.seed;
   r["dir"] = t.dir;
+  if (t.config >= 0) {  // --compare: the configuration (its index in the campaign's and its KEY=Vc)
+    r["config_index"] = t.config;
+    r["config"] = config;
+  }
   ojson values = ojson::object();
   for (size_t k = 0; k < specs.size(); ++k) values[specs[k].name()] = t.values[k];
   r["values"] = values;
@@ -230,6 +235,60 @@ std::string etaText(double s) {
   return std::to_string(static_cast<int>(std::lround(s / 60))) + " m";
 }
 
+// campaign.json's "compare": the key, the values (the first is the baseline), their --set and folders.
+ojson compareJson(const CampaignPlan& plan) {
+  ojson values = ojson::array(), sets = ojson::array(), dirs = ojson::array();
+  for (const auto& cc : plan.configs) {
+    values.push_back(cc.value);
+    sets.push_back(cc.set);
+    dirs.push_back(cc.dir);
+  }
+  return {{"key", plan.compare_key}, {"values", values}, {"sets", sets}, {"dirs", dirs}, {"baseline", values[0]}};
+}
+
+// The results part of campaign.json from the trials (in index order; with --compare index, then configuration):
+// without --compare the statistics, wall times and trials as before; with it (c["compare"] set) the totals, one
+// block per configuration (a single campaign's statistics and its trials) and the paired comparison.
+// slot_time: the job slots' time (J x total wall time) for the parallel efficiency.
+void addResults(ojson& c, std::vector<ojson> trials, double total_wall, double slot_time) {
+  if (!c.contains("compare")) {
+    ojson tl = ojson::array();
+    for (auto& t : trials) tl.push_back(std::move(t));
+    const ojson stats = campaignStatistics(tl);
+    for (const auto& [k, v] : stats.items()) c[k] = v;
+    c["total_wall_time_s"] = total_wall;
+    c["parallel_efficiency"] = slot_time > 0 ? c["trial_wall_time_sum_s"].get<double>() / slot_time : 0.0;
+    c["trials"] = tl;
+    return;
+  }
+  const ojson cmp = c["compare"];  // a copy: adding keys to c (an ordered_json, a vector) moves its elements
+  const size_t n_configs = cmp["values"].size();
+  std::vector<ojson> per(n_configs, ojson::array());
+  double wall_sum = 0;
+  for (auto& t : trials) {
+    if (t.contains("wall_time_s") && t["wall_time_s"].is_number()) wall_sum += t["wall_time_s"].get<double>();
+    per.at(t["config_index"].get<size_t>()).push_back(std::move(t));
+  }
+  c["completed_trials"] = trials.size();
+  c["trial_wall_time_sum_s"] = wall_sum;
+  c["total_wall_time_s"] = total_wall;
+  c["parallel_efficiency"] = slot_time > 0 ? wall_sum / slot_time : 0.0;
+  ojson configs = ojson::array();
+  for (size_t k = 0; k < n_configs; ++k) {
+    ojson b;
+    b["value"] = cmp["values"][k];
+    b["set"] = cmp["sets"][k];
+    b["dir"] = cmp["dirs"][k];
+    const ojson stats = campaignStatistics(per[k]);
+    for (const auto& [key, v] : stats.items()) b[key] = v;
+    b["trials"] = std::move(per[k]);
+    configs.push_back(std::move(b));
+  }
+  const ojson paired = pairedComparison(configs);
+  c["configurations"] = std::move(configs);
+  c["paired"] = paired;
+}
+
 void writeOutputs(const fs::path& out, const ojson& campaign) {
   std::ofstream(out / "campaign.json") << campaign.dump(2) << "\n";
   std::ofstream(out / "campaign.md") << campaignMarkdown(campaign);
@@ -242,7 +301,8 @@ ojson loadCampaignJson(const std::string& dir) {
   try {
     ojson j;
     in >> j;
-    if (!j.is_object() || !j.contains("campaign_id") || !j.contains("trials") || !j.contains("shard")) {
+    if (!j.is_object() || !j.contains("campaign_id") || !(j.contains("trials") || j.contains("configurations")) ||
+        !j.contains("shard")) {
       throw InputError(p.string() + ": expected campaign_id, shard and trials (a `sag campaign` output)");
     }
     return j;
@@ -338,6 +398,66 @@ ShardSpec parseShard(const std::string& arg) {
   return s;
 }
 
+std::string CompareSpec::canonical() const {
+  std::string t = key + "=";
+  for (size_t i = 0; i < values.size(); ++i) t += (i ? "," : "") + values[i];
+  return t;
+}
+
+CompareSpec parseCompare(const std::string& arg) {
+  const std::string where = "--compare " + arg + ": ";
+  const std::string expected = "expected KEY=V1,V2,... (one documented key, at least 2 distinct values)";
+  CompareSpec c;
+  c.text = arg;
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(where + expected);
+  c.key = arg.substr(0, eq);
+  if (c.key.find_first_of(" \t[],") != std::string::npos) throw InputError(where + expected + ", got the key '" + c.key + "'");
+  const std::string rhs = arg.substr(eq + 1);
+  auto trim = [](std::string v) {
+    const auto a = v.find_first_not_of(" \t"), b = v.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+  };
+  if (trim(rhs).empty()) throw InputError(where + "empty value list: " + expected);
+  // Split on the commas outside [...] and {...} (a list value such as [1,2,3] is one value).
+  std::vector<std::string> parts;
+  std::string cur;
+  int depth = 0;
+  for (char ch : rhs) {
+    if (ch == '[' || ch == '{') ++depth;
+    if (ch == ']' || ch == '}') --depth;
+    if (ch == ',' && depth == 0) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  parts.push_back(cur);
+  if (depth != 0) throw InputError(where + "unbalanced brackets in the values: " + expected);
+  std::set<std::string> seen;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string v = trim(parts[i]);
+    if (v.empty()) throw InputError(where + "value " + std::to_string(i + 1) + " is empty: " + expected);
+    if (!seen.insert(v).second) throw InputError(where + "the value '" + v + "' is given twice: " + expected);
+    c.values.push_back(v);
+  }
+  if (c.values.size() < 2) {
+    throw InputError(where + "only one value ('" + c.values[0] + "'): " + expected +
+                     " (for a single configuration use --set " + c.key + "=" + c.values[0] + ")");
+  }
+  return c;
+}
+
+std::string compareDirName(const std::string& key, const std::string& value) {
+  std::string d = key + "=" + value;
+  for (char& ch : d) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::strchr("._=+-", ch) == nullptr) ch = '_';
+  }
+  if (d.size() > 80) d.resize(80);
+  return d;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -379,10 +499,12 @@ std::vector<double> drawTrial(const std::vector<RandomizeSpec>& specs, std::int6
 }
 
 std::string campaignId(const std::string& scenario, int trials, std::int64_t seed,
-                       const std::vector<std::string>& randomize, const std::vector<std::string>& sets) {
+                       const std::vector<std::string>& randomize, const std::vector<std::string>& sets,
+                       const std::string& compare) {
   std::string text = "scenario=" + scenario + "\ntrials=" + std::to_string(trials) + "\nseed=" + std::to_string(seed);
   for (const auto& r : randomize) text += "\nrandomize=" + r;
   for (const auto& s : sets) text += "\nset=" + s;
+  if (!compare.empty()) text += "\ncompare=" + compare;  // absent without --compare: the ids stay as they were
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
   for (unsigned char ch : text) {
     h ^= ch;
@@ -432,31 +554,84 @@ CampaignPlan planCampaign(const CampaignOptions& o) {
     if (!names.insert(s.name()).second) throw InputError("--randomize " + arg + ": '" + s.name() + "' is randomised twice");
     plan.randomize.push_back(s);
   }
-  // Each range's ends must be values the scenario accepts (e.g. a probability in [0, 1]).
-  for (const auto& s : plan.randomize) {
-    for (double end : {s.integer ? std::ceil(s.lo) : s.lo, s.integer ? std::floor(s.hi) : s.hi}) {
-      // The other specs keep the scenario's value: set only this one.
-      std::vector<RandomizeSpec> one{s};
+  // --compare: a documented key (as --set checks it), each value one the scenario accepts.
+  CompareSpec compare;
+  if (!o.compare.empty()) {
+    compare = parseCompare(o.compare);
+    const std::string where = "--compare " + o.compare + ": ";
+    if (!base.config.has(compare.key)) {
+      throw InputError(where + "unknown key '" + compare.key +
+                       "' (expected a documented key, as --set takes it: config/defaults.yaml)");
+    }
+    if (compare.key == "scenario.seed") {  // `sag run --seed` would override it in every trial
+      throw InputError(where + "trial i has seed S + i in every configuration: compare another key (for other "
+                       "seeds, another --seed)");
+    }
+    for (const auto& s : plan.randomize) {
+      if (s.key == compare.key) {
+        throw InputError(where + "'" + compare.key + "' is also randomised (--randomize " + s.text +
+                         "): compare a key that is not randomised");
+      }
+    }
+    plan.compare_key = compare.key;
+    std::set<std::string> dirs;
+    for (const auto& v : compare.values) {
+      CompareConfig cc;
+      cc.value = v;
+      cc.set = compare.key + "=" + v;
       auto sets = o.sets;
-      for (const auto& a : randomSets(one, {end}, base.config)) sets.push_back(a);
+      sets.push_back(cc.set);
       try {
         (void)loadScenario(o.scenario, sets);
       } catch (const InputError& e) {
-        throw InputError("--randomize " + s.text + ": the scenario rejects " + s.name() + " = " + numberText(end) +
-                         ": " + e.what());
+        throw InputError(where + "the scenario rejects " + cc.set + ": " + e.what());
+      }
+      cc.dir = compareDirName(compare.key, v);
+      for (int k = 2; !dirs.insert(cc.dir).second; ++k) cc.dir = compareDirName(compare.key, v) + "-" + std::to_string(k);
+      plan.configs.push_back(cc);
+    }
+  }
+  // The --set arguments of configuration c (-1: none): the campaign's, then the compare KEY=Vc.
+  auto configSets = [&](int c) {
+    auto sets = o.sets;
+    if (c >= 0) sets.push_back(plan.configs[c].set);
+    return sets;
+  };
+  const int n_configs = plan.configs.empty() ? 1 : static_cast<int>(plan.configs.size());
+  const int first_config = plan.configs.empty() ? -1 : 0;
+  // Each range's ends must be values the scenario accepts (e.g. a probability in [0, 1]), in every configuration.
+  for (const auto& s : plan.randomize) {
+    for (double end : {s.integer ? std::ceil(s.lo) : s.lo, s.integer ? std::floor(s.hi) : s.hi}) {
+      for (int c = first_config; c < first_config + n_configs; ++c) {
+        // The other specs keep the scenario's value: set only this one.
+        std::vector<RandomizeSpec> one{s};
+        auto sets = configSets(c);
+        for (const auto& a : randomSets(one, {end}, base.config)) sets.push_back(a);
+        try {
+          (void)loadScenario(o.scenario, sets);
+        } catch (const InputError& e) {
+          throw InputError("--randomize " + s.text + ": the scenario rejects " + s.name() + " = " + numberText(end) +
+                           (c >= 0 ? " with --compare's " + plan.configs[c].set : std::string()) + ": " + e.what());
+        }
       }
     }
   }
-  plan.id = campaignId(o.scenario, o.trials, plan.seed, o.randomize, o.sets);
+  plan.id = campaignId(o.scenario, o.trials, plan.seed, o.randomize, o.sets,
+                       plan.configs.empty() ? std::string() : compare.canonical());
   for (int i = 0; i < o.trials; ++i) {
-    TrialPlan t;
-    t.index = i;
-    t.seed = plan.seed + i;
-    t.values = drawTrial(plan.randomize, plan.seed, i);
-    t.sets = o.sets;
-    for (const auto& a : randomSets(plan.randomize, t.values, base.config)) t.sets.push_back(a);
-    t.dir = trialDir(i);
-    plan.all.push_back(t);
+    const std::vector<double> values = drawTrial(plan.randomize, plan.seed, i);
+    const auto random_sets = randomSets(plan.randomize, values, base.config);
+    for (int c = first_config; c < first_config + n_configs; ++c) {
+      TrialPlan t;
+      t.index = i;
+      t.seed = plan.seed + i;
+      t.values = values;
+      t.sets = configSets(c);
+      for (const auto& a : random_sets) t.sets.push_back(a);
+      t.dir = c >= 0 ? plan.configs[c].dir + "/" + trialDir(i) : trialDir(i);
+      t.config = c;
+      plan.all.push_back(t);
+    }
   }
   return plan;
 }
@@ -501,7 +676,214 @@ ojson campaignStatistics(const ojson& trials) {
   return s;
 }
 
+ojson pairedComparison(const ojson& configs) {
+  ojson out = ojson::array();
+  if (configs.size() < 2) return out;
+  auto byIndex = [](const ojson& block) {
+    std::map<int, const ojson*> m;
+    for (const auto& t : block["trials"]) m[t["index"].get<int>()] = &t;
+    return m;
+  };
+  const auto base = byIndex(configs[0]);
+  for (size_t k = 1; k < configs.size(); ++k) {
+    const auto other = byIndex(configs[k]);
+    int n = 0, both = 0, neither = 0, only_base = 0, only_other = 0;
+    struct Acc {
+      int n = 0, higher = 0, lower = 0, equal = 0;
+      double sum = 0;
+    };
+    std::map<std::string, Acc> acc;
+    for (const auto& [i, b] : base) {
+      const auto it = other.find(i);
+      if (it == other.end()) continue;
+      const ojson& o = *it->second;
+      ++n;
+      const bool sb = b->value("success", false), so = o.value("success", false);
+      if (sb && so) ++both;
+      else if (!sb && !so) ++neither;
+      else if (sb) ++only_base;
+      else ++only_other;
+      if (!b->contains("metrics") || !o.contains("metrics")) continue;
+      for (const auto& [key, vb] : (*b)["metrics"].items()) {
+        if (!vb.is_number() || !o["metrics"].contains(key) || !o["metrics"][key].is_number()) continue;
+        const double d = o["metrics"][key].get<double>() - vb.get<double>();
+        Acc& a = acc[key];
+        ++a.n;
+        a.sum += d;
+        if (d > 0) ++a.higher;
+        else if (d < 0) ++a.lower;
+        else ++a.equal;
+      }
+    }
+    ojson p;
+    p["baseline"] = configs[0]["set"];
+    p["config"] = configs[k]["set"];
+    p["seeds"] = n;
+    p["success"] = {{"both", both},
+                    {"neither", neither},
+                    {"only_baseline", only_base},
+                    {"only_config", only_other},
+                    {"mean_diff", n > 0 ? ojson(static_cast<double>(only_other - only_base) / n) : ojson(nullptr)}};
+    ojson m = ojson::object();
+    for (const auto& [key, a] : acc) {
+      m[key] = {{"n", a.n}, {"mean_diff", a.sum / a.n}, {"higher", a.higher}, {"lower", a.lower}, {"equal", a.equal}};
+    }
+    p["metrics"] = m;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+namespace {
+
+// campaign.md of a --compare campaign: the configurations side by side, the failure reasons per configuration,
+// the paired comparison with the baseline, the trials.
+std::string compareMarkdown(const ojson& c) {
+  std::ostringstream md;
+  auto num = [](const ojson& v) { return v.is_number() ? fmt("%.4g", v.get<double>()) : std::string("-"); };
+  auto signedNum = [](const ojson& v) { return v.is_number() ? fmt("%+.4g", v.get<double>()) : std::string("-"); };
+  const auto& cmp = c["compare"];
+  const auto& configs = c["configurations"];
+  const size_t nc = configs.size();
+  md << "# Campaign: " << c.value("scenario", std::string("?")) << ", " << c.value("n_trials", 0) << " trials x "
+     << nc << " configurations of `" << cmp["key"].get<std::string>() << "`\n\n";
+  md << "`" << c.value("command_line", std::string()) << "`\n\n";
+  md << "campaign id `" << c.value("campaign_id", std::string()) << "`, ";
+  size_t shard_trials = 0;
+  for (const auto& b : configs) shard_trials = std::max(shard_trials, b["trials"].size());
+  if (c["shard"].is_object()) {
+    md << "shard " << c["shard"]["index"].get<int>() << "/" << c["shard"]["count"].get<int>() << " ("
+       << shard_trials << " of the " << c.value("n_trials", 0) << " trials, in every configuration)";
+  } else {
+    md << "merged from " << c["merged_from"].size() << " shards";
+  }
+  md << ", seeds " << c.value("seed", 0LL) << " + trial index, the same seeds and draws in every configuration; "
+     << "baseline `" << configs[0]["set"].get<std::string>() << "`\n\n";
+  if (!c["randomize"].empty()) {
+    md << "Randomised (uniform):";
+    for (const auto& r : c["randomize"]) md << " `" << r["arg"].get<std::string>() << "`";
+    md << "\n\n";
+  }
+  // Side by side.
+  md << "| |";
+  for (const auto& b : configs) md << " `" << b["set"].get<std::string>() << "` |";
+  md << "\n| --- |";
+  for (size_t k = 0; k < nc; ++k) md << " --- |";
+  md << "\n| trials |";
+  for (const auto& b : configs) md << " " << b["completed_trials"] << " |";
+  md << "\n| success rate (95% Wilson interval) |";
+  for (const auto& b : configs) {
+    const auto& ci = b["success_rate_ci95"];
+    md << " " << (b["success_rate"].is_number() ? fmt("%.1f%%", 100 * b["success_rate"].get<double>()) : "-") << " ("
+       << fmt("%.1f", 100 * ci[0].get<double>()) << " - " << fmt("%.1f%%", 100 * ci[1].get<double>()) << ") |";
+  }
+  md << "\n";
+  std::set<std::string> metric_names;
+  for (const auto& b : configs) {
+    for (const auto& [k, v] : b["metrics"].items()) metric_names.insert(k);
+  }
+  for (const auto& name : metric_names) {
+    for (const char* stat : {"mean", "p50", "p95"}) {
+      md << "| `" << name << "` " << stat << " |";
+      for (const auto& b : configs) {
+        const auto& m = b["metrics"];
+        md << " " << (m.contains(name) ? num(m[name][stat]) : std::string("-")) << " |";
+      }
+      md << "\n";
+    }
+  }
+  md << "\n";
+  std::set<std::string> reasons;
+  for (const auto& b : configs) {
+    for (const auto& [k, v] : b["failure_reasons"].items()) reasons.insert(k);
+  }
+  if (!reasons.empty()) {
+    md << "| failure reason |";
+    for (const auto& b : configs) md << " `" << b["set"].get<std::string>() << "` |";
+    md << "\n| --- |";
+    for (size_t k = 0; k < nc; ++k) md << " --- |";
+    md << "\n";
+    for (const auto& r : reasons) {
+      md << "| " << r << " |";
+      for (const auto& b : configs) {
+        md << " " << (b["failure_reasons"].contains(r) ? b["failure_reasons"][r].get<int>() : 0) << " |";
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
+  // Paired, seed by seed.
+  for (const auto& p : c["paired"]) {
+    md << "Paired by seed: `" << p["config"].get<std::string>() << "` vs the baseline `"
+       << p["baseline"].get<std::string>() << "` (d = configuration - baseline on the same seed)\n\n";
+    md << "| | seeds | mean d | d > 0 | d < 0 | d = 0 |\n| --- | --- | --- | --- | --- | --- |\n";
+    const auto& s = p["success"];
+    md << "| success (1/0; d > 0: only this one succeeded) | " << p["seeds"] << " | "
+       << (s["mean_diff"].is_number() ? fmt("%+.1f pts", 100 * s["mean_diff"].get<double>()) : "-") << " | "
+       << s["only_config"] << " | " << s["only_baseline"] << " | "
+       << s["both"].get<int>() + s["neither"].get<int>() << " |\n";
+    int same = 0;
+    for (const auto& [k, v] : p["metrics"].items()) {
+      if (v["equal"] == v["n"]) {
+        ++same;
+        continue;
+      }
+      md << "| `" << k << "` | " << v["n"] << " | " << signedNum(v["mean_diff"]) << " | " << v["higher"] << " | "
+         << v["lower"] << " | " << v["equal"] << " |\n";
+    }
+    md << "\n";
+    if (same > 0) md << same << " metric(s) equal on every seed, not listed.\n\n";
+  }
+  if (!c["paired"].empty()) {
+    md << "Whether higher is better depends on the metric (an error, a time: lower is better).\n\n";
+  }
+  // The trials, one row per seed.
+  md << "| trial | seed |";
+  for (const auto& r : c["randomize"]) md << " `" << r["name"].get<std::string>() << "` |";
+  for (const auto& b : configs) md << " `" << b["set"].get<std::string>() << "` |";
+  md << "\n| --- | --- |";
+  for (size_t i = 0; i < c["randomize"].size() + nc; ++i) md << " --- |";
+  md << "\n";
+  std::map<int, std::vector<const ojson*>> rows;
+  for (size_t k = 0; k < nc; ++k) {
+    for (const auto& t : configs[k]["trials"]) {
+      auto& row = rows[t["index"].get<int>()];
+      row.resize(nc, nullptr);
+      row[k] = &t;
+    }
+  }
+  for (const auto& [i, row] : rows) {
+    const ojson* any = nullptr;
+    for (const auto* t : row) any = any ? any : t;
+    char name[32];
+    std::snprintf(name, sizeof name, "trial-%04d", i);
+    md << "| " << name << " | " << (*any)["seed"] << " |";
+    for (const auto& r : c["randomize"]) {
+      const auto& v = (*any)["values"];
+      const std::string rn = r["name"].get<std::string>();
+      md << " " << (v.contains(rn) ? fmt("%.6g", v[rn].get<double>()) : std::string("-")) << " |";
+    }
+    for (const auto* t : row) {
+      if (!t) md << " - |";
+      else if ((*t)["success"].get<bool>()) md << " yes |";
+      else md << " no: " << t->value("failure", std::string()) << " |";
+    }
+    md << "\n";
+  }
+  md << "\nTrial folders: `" << configs[0]["dir"].get<std::string>() << "/trial-XXXX/`";
+  for (size_t k = 1; k < nc; ++k) md << ", `" << configs[k]["dir"].get<std::string>() << "/trial-XXXX/`";
+  md << ".\n";
+  md << "\nWall time " << num(c["total_wall_time_s"]) << " s; the trials' wall times add up to "
+     << num(c["trial_wall_time_sum_s"]) << " s on " << c["jobs"] << " jobs: parallel efficiency "
+     << num(c["parallel_efficiency"]) << ".\n";
+  md << "\nRerun a trial exactly: its `rerun` command in campaign.json (it carries the configuration's --set).\n";
+  return md.str();
+}
+
+}  // namespace
+
 std::string campaignMarkdown(const ojson& c) {
+  if (c.contains("compare")) return compareMarkdown(c);
   std::ostringstream md;
   auto num = [](const ojson& v) { return v.is_number() ? fmt("%.4g", v.get<double>()) : std::string("-"); };
   const auto& trials = c["trials"];
@@ -587,20 +969,35 @@ ojson runCampaign(const CampaignOptions& o) {
   const auto t0 = Clock::now();
   size_t next = 0, done = 0;
   int ok = 0;
+  // --compare: done and ok per configuration, and the trials per configuration in this shard.
+  const size_t n_configs = std::max<size_t>(1, plan.configs.size());
+  std::vector<int> c_done(n_configs, 0), c_ok(n_configs, 0);
+  const size_t c_total = mine.size() / n_configs;
   const bool progress = o.progress && isatty(STDERR_FILENO);
   auto report = [&] {
     if (!progress) return;
     const double el = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::string eta = done > 0 ? ", eta " + etaText(el / done * (mine.size() - done)) : "";
-    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s   ", done, mine.size(), ok, eta.c_str());
+    std::string per;  // e.g. " (impedance 3/10 2 ok, velocity 4/10 4 ok)"
+    for (size_t k = 0; k < plan.configs.size(); ++k) {
+      per += (k ? ", " : " (") + plan.configs[k].value + " " + std::to_string(c_done[k]) + "/" +
+             std::to_string(c_total) + " " + std::to_string(c_ok[k]) + " ok";
+    }
+    if (!per.empty()) per += ")";
+    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s   ", done, mine.size(), ok, per.c_str(), eta.c_str());
     std::fflush(stderr);
   };
   auto finish = [&](size_t slot, int status, bool spawned, const std::string& err, double wall) {
     const TrialPlan& t = *mine[slot];
-    records[slot] = trialRecord(t, plan.randomize, rerunCommand(sag, plan.scenario, t), out / t.dir, status, spawned,
-                                err, wall);
+    records[slot] = trialRecord(t, plan.randomize, t.config >= 0 ? plan.configs[t.config].set : std::string(),
+                                rerunCommand(sag, plan.scenario, t), out / t.dir, status, spawned, err, wall);
     ++done;
-    if (records[slot]["success"].get<bool>()) ++ok;
+    const bool success = records[slot]["success"].get<bool>();
+    if (success) ++ok;
+    if (t.config >= 0) {
+      ++c_done[t.config];
+      if (success) ++c_ok[t.config];
+    }
     report();
   };
   report();
@@ -661,7 +1058,9 @@ ojson runCampaign(const CampaignOptions& o) {
   c["n_trials"] = plan.trials;
   c["seed"] = plan.seed;
   ojson seeds = ojson::array();
-  for (const auto* t : mine) seeds.push_back(t->seed);
+  for (const auto* t : mine) {
+    if (t->config <= 0) seeds.push_back(t->seed);  // with --compare, once per trial index
+  }
   c["seeds"] = seeds;
   c["shard"] = {{"index", plan.shard.index}, {"count", plan.shard.count}};
   ojson rnd = ojson::array();
@@ -671,17 +1070,12 @@ ojson runCampaign(const CampaignOptions& o) {
   }
   c["randomize"] = rnd;
   c["sets"] = plan.sets;
+  if (!plan.configs.empty()) c["compare"] = compareJson(plan);
   c["sag"] = sag;
   c["jobs"] = jobs;
-  ojson trials = ojson::array();
-  for (auto& r : records) trials.push_back(std::move(r));
-  const ojson stats = campaignStatistics(trials);
-  for (const auto& [k, v] : stats.items()) c[k] = v;
-  c["total_wall_time_s"] = total;
   // Efficiency over the job slots that could be busy (a shard of 3 trials on 8 cores keeps at most 3).
   const int slots = std::max<int>(1, std::min<int>(jobs, static_cast<int>(mine.size())));
-  c["parallel_efficiency"] = total > 0 ? c["trial_wall_time_sum_s"].get<double>() / (slots * total) : 0.0;
-  c["trials"] = trials;
+  addResults(c, std::move(records), total, slots * total);
   writeOutputs(out, c);
   return c;
 }
@@ -701,8 +1095,16 @@ ojson mergeCampaigns(const std::vector<std::string>& dirs, const std::string& ou
     const int idx = j["shard"]["index"].get<int>(), k = j["shard"]["count"].get<int>();
     const std::string jid = j["campaign_id"].get<std::string>();
     auto describe = [](const ojson& x) {
+      std::string cmp;
+      if (x.contains("compare") && x["compare"].is_object()) {
+        cmp = ", --compare " + x["compare"].value("key", std::string("?")) + "=";
+        for (size_t v = 0; v < x["compare"]["values"].size(); ++v) {
+          cmp += (v ? "," : "") + x["compare"]["values"][v].get<std::string>();
+        }
+      }
       return x["campaign_id"].get<std::string>() + " (" + x.value("scenario", std::string("?")) + ", " +
-             std::to_string(x.value("n_trials", 0)) + " trials, seed " + std::to_string(x.value("seed", 0LL)) + ")";
+             std::to_string(x.value("n_trials", 0)) + " trials, seed " + std::to_string(x.value("seed", 0LL)) + cmp +
+             ")";
     };
     if (parts.empty()) {
       id = jid;
@@ -740,31 +1142,52 @@ ojson mergeCampaigns(const std::vector<std::string>& dirs, const std::string& ou
   for (size_t p = 0; p < parts.size(); ++p) {
     const auto& j = parts[p];
     const std::string& d = dirs[p];
-    const int n = static_cast<int>(j["trials"].size());
+    // With --compare the trials are in the configurations' blocks.
+    ojson shard_trials = ojson::array();
+    if (j.contains("configurations")) {
+      for (const auto& b : j["configurations"]) {
+        for (const auto& t : b["trials"]) shard_trials.push_back(t);
+      }
+    } else {
+      shard_trials = j["trials"];
+    }
+    const int n = static_cast<int>(shard_trials.size());
     const double total = j.value("total_wall_time_s", 0.0);
     const int jobs = j.value("jobs", 1);
     total_max = std::max(total_max, total);
     slot_time += std::max(1, std::min(jobs, n)) * total;
     from.push_back({{"dir", d}, {"shard", std::to_string(j["shard"]["index"].get<int>()) + "/" + std::to_string(count)},
                     {"trials", n}, {"jobs", jobs}, {"total_wall_time_s", total}});
-    for (auto t : j["trials"]) {
+    for (auto t : shard_trials) {
       const fs::path rel = (fs::absolute(d) / t["dir"].get<std::string>()).lexically_normal().lexically_relative(
           fs::absolute(out).lexically_normal());
       t["dir"] = rel.string();
       trials.push_back(std::move(t));
     }
   }
-  std::sort(trials.begin(), trials.end(),
-            [](const ojson& a, const ojson& b) { return a["index"].get<int>() < b["index"].get<int>(); });
+  // Index order; with --compare index, then configuration (the order of a single run).
+  auto config_of = [](const ojson& t) { return t.value("config_index", 0); };
+  std::sort(trials.begin(), trials.end(), [&](const ojson& a, const ojson& b) {
+    const int ia = a["index"].get<int>(), ib = b["index"].get<int>();
+    return ia != ib ? ia < ib : config_of(a) < config_of(b);
+  });
   const ojson& h = parts.front();
   const int n_all = h.value("n_trials", 0);
-  if (static_cast<int>(trials.size()) != n_all) {
+  const bool compare = h.contains("compare");
+  const int n_configs = compare ? static_cast<int>(h["compare"]["values"].size()) : 1;
+  if (static_cast<int>(trials.size()) != n_all * n_configs) {
     throw InputError("sag campaign-merge: the shards hold " + std::to_string(trials.size()) + " trials, campaign " +
-                     id + " has " + std::to_string(n_all));
+                     id + " has " + std::to_string(n_all * n_configs) +
+                     (compare ? " (" + std::to_string(n_all) + " x " + std::to_string(n_configs) + " configurations)"
+                              : std::string()));
   }
-  for (int i = 0; i < n_all; ++i) {
-    if (trials[i]["index"].get<int>() != i) {
-      throw InputError("sag campaign-merge: trial " + std::to_string(i) + " of campaign " + id + " is missing");
+  for (int i = 0; i < n_all * n_configs; ++i) {
+    const ojson& t = trials[i];
+    if (t["index"].get<int>() != i / n_configs || config_of(t) != i % n_configs) {
+      throw InputError("sag campaign-merge: trial " + std::to_string(i / n_configs) +
+                       (compare ? " of configuration " + h["compare"]["sets"][i % n_configs].get<std::string>()
+                                : std::string()) +
+                       " of campaign " + id + " is missing");
     }
   }
   ojson c;
@@ -772,23 +1195,21 @@ ojson mergeCampaigns(const std::vector<std::string>& dirs, const std::string& ou
   c["command_line"] = cmd;
   for (const char* k : {"scenario", "scenario_file", "n_trials", "seed"}) c[k] = h[k];
   ojson seeds = ojson::array();
-  for (const auto& t : trials) seeds.push_back(t["seed"]);
+  for (const auto& t : trials) {
+    if (config_of(t) == 0) seeds.push_back(t["seed"]);  // with --compare, once per trial index
+  }
   c["seeds"] = seeds;
   c["shard"] = nullptr;
   c["merged_from"] = from;
-  for (const char* k : {"randomize", "sets", "sag"}) c[k] = h[k];
+  for (const char* k : {"randomize", "sets"}) c[k] = h[k];
+  if (compare) c["compare"] = h["compare"];
+  c["sag"] = h["sag"];
   int jobs_sum = 0;
   for (const auto& f : from) jobs_sum += f["jobs"].get<int>();
   c["jobs"] = jobs_sum;
-  ojson tl = ojson::array();
-  for (auto& t : trials) tl.push_back(std::move(t));
-  const ojson stats = campaignStatistics(tl);
-  for (const auto& [k, v] : stats.items()) c[k] = v;
   // The shards may have run one after another or side by side: the longest one, and the efficiency over every
   // shard's job slots.
-  c["total_wall_time_s"] = total_max;
-  c["parallel_efficiency"] = slot_time > 0 ? c["trial_wall_time_sum_s"].get<double>() / slot_time : 0.0;
-  c["trials"] = tl;
+  addResults(c, std::move(trials), total_max, slot_time);
   writeOutputs(out, c);
   return c;
 }

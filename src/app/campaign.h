@@ -1,6 +1,6 @@
 // Campaigns: many seeded runs of one scenario, J at a time, and the statistics of their outcome.
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
-//                [--shard I/K] --out DIR
+//                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
 // Why separate processes: a trial is exactly `sag run` (same code path, same run folder, same exit codes), a
 // trial that crashes cannot take the campaign with it, and a trial is rerun from its seed and --set values
@@ -9,6 +9,10 @@
 // so K shards of a campaign run the very trials of the whole campaign and merge into the same table.
 // Outputs: DIR/trial-XXXX/ (each trial's run folder, with run.log: the child's stdout and stderr),
 // DIR/campaign.json (the plan, every trial, the statistics) and DIR/campaign.md (the same as tables).
+// --compare KEY=V1,V2,...: every configuration c runs the same N trials (same seeds, same draws) with
+// --set KEY=Vc after the campaign's own --set values, into DIR/<KEY=Vc>/trial-XXXX/; campaign.json holds one
+// block per configuration (the statistics and trials of a single campaign) and the paired comparison of
+// every configuration with the first (the baseline), seed by seed; campaign.md puts them side by side.
 #pragma once
 
 #include <cstdint>
@@ -43,6 +47,18 @@ struct ShardSpec {
 };
 ShardSpec parseShard(const std::string& arg);  // throws InputError naming --shard
 
+// --compare KEY=V1,V2,...: one key, at least 2 distinct values, each as --set takes it (commas inside [...] or
+// {...} belong to the value). Syntax only; throws InputError naming --compare.
+struct CompareSpec {
+  std::string text;  // as given
+  std::string key;
+  std::vector<std::string> values;
+  std::string canonical() const;  // KEY=V1,V2,... (trimmed), for the campaign id
+};
+CompareSpec parseCompare(const std::string& arg);
+// The folder of configuration `value`: KEY=V with characters other than [A-Za-z0-9._=+-] as '_' (at most 80).
+std::string compareDirName(const std::string& key, const std::string& value);
+
 // Statistics. percentile: linear interpolation between order statistics (numpy's default), p in [0, 1];
 // NaN for no values. wilsonInterval: the 95% Wilson score interval of successes/n ([0, 1] for n = 0).
 double percentile(std::vector<double> values, double p);
@@ -61,6 +77,7 @@ struct CampaignOptions {
   std::int64_t seed = -1;  // -1: the scenario's scenario.seed
   std::vector<std::string> randomize;  // KEY=LO:HI
   std::vector<std::string> sets;       // key=value, applied to every trial before the randomised keys
+  std::string compare;                 // KEY=V1,V2,... or empty
   std::string shard;                   // "I/K" or empty
   std::string out_dir;
   std::string command_line;  // for the record
@@ -72,8 +89,16 @@ struct TrialPlan {
   int index = 0;
   std::int64_t seed = 0;
   std::vector<double> values;     // one per randomize spec
-  std::vector<std::string> sets;  // --set arguments: the campaign's, then the randomised keys
-  std::string dir;                // trial-XXXX
+  std::vector<std::string> sets;  // --set arguments: the campaign's, the compare KEY=Vc, the randomised keys
+  std::string dir;                // trial-XXXX, or <KEY=Vc>/trial-XXXX with --compare
+  int config = -1;                // the configuration (index into CampaignPlan::configs); -1: no --compare
+};
+
+// One configuration of a --compare campaign.
+struct CompareConfig {
+  std::string value;  // Vc as given
+  std::string set;    // KEY=Vc
+  std::string dir;    // compareDirName(), unique within the campaign
 };
 
 struct CampaignPlan {
@@ -83,17 +108,23 @@ struct CampaignPlan {
   ShardSpec shard;
   std::vector<RandomizeSpec> randomize;
   std::vector<std::string> sets;
+  std::string compare_key;            // empty: no --compare
+  std::vector<CompareConfig> configs;  // empty: no --compare
   std::string id;                 // campaignId()
-  std::vector<TrialPlan> all;     // every trial of the campaign (not only this shard's)
+  // Every trial of the campaign (not only this shard's). With --compare: N x C trials, trial index major and
+  // configuration minor (i0c0, i0c1, ..., i1c0, ...), the order they are started in.
+  std::vector<TrialPlan> all;
 };
 
 // Validates everything up front (the scenario loads with the sets, every randomize spec, N, the seeds, the
 // shard) and plans every trial. Throws InputError naming the argument.
 CampaignPlan planCampaign(const CampaignOptions& options);
 
-// A hash (16 hex digits) of what decides the trials: scenario, N, S, randomize specs and sets.
+// A hash (16 hex digits) of what decides the trials: scenario, N, S, randomize specs, sets and the compare
+// key and values (CompareSpec::canonical(); empty: no --compare, the id of the campaign without it).
 std::string campaignId(const std::string& scenario, int trials, std::int64_t seed,
-                       const std::vector<std::string>& randomize, const std::vector<std::string>& sets);
+                       const std::vector<std::string>& randomize, const std::vector<std::string>& sets,
+                       const std::string& compare = "");
 
 // `sag run SCENARIO --seed N --set ...` quoted for a POSIX shell.
 std::string rerunCommand(const std::string& sag, const std::string& scenario, const TrialPlan& trial);
@@ -102,6 +133,11 @@ std::string shellQuote(const std::string& s);
 // The statistics of a list of trial records (campaign.json's "trials"): success rate, Wilson interval,
 // mean/p50/p95/n of every metric, failure reasons counted.
 nlohmann::ordered_json campaignStatistics(const nlohmann::ordered_json& trials);
+// The paired comparison of a --compare campaign: for each configuration after the first, against the first
+// (the baseline), trial by trial (same seed, same draws): success (both, neither, only one) and, for every
+// metric both have, n, the mean of the per-seed difference (configuration - baseline) and the number of seeds
+// where it is higher, lower, equal. `configs`: campaign.json's "configurations" (each with its trials).
+nlohmann::ordered_json pairedComparison(const nlohmann::ordered_json& configs);
 // campaign.md from campaign.json.
 std::string campaignMarkdown(const nlohmann::ordered_json& campaign);
 

@@ -3,8 +3,8 @@
 //   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
 //   sag render SCENARIO --out DIR
 //   sag tree FILE | sag tree --nodes
-//   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...] [--shard I/K]
-//                --out DIR
+//   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
+//                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
 // Exit codes: 0 the run completed and met its success criteria; 1 it completed but failed them;
 // 2 bad input (unknown scenario, malformed YAML, unknown key, a model that fails to load, ...).
@@ -53,6 +53,20 @@ void printInfo(const nlohmann::json& j) {
 }
 
 void printCampaign(const nlohmann::ordered_json& c, const std::string& out) {
+  if (c.contains("compare")) {  // one line per configuration
+    std::printf("%s: %d trials x %zu configurations of %s, %.1f s, parallel efficiency %.2f -> %s/campaign.json, "
+                "campaign.md\n",
+                c["scenario"].get<std::string>().c_str(), c["n_trials"].get<int>(), c["configurations"].size(),
+                c["compare"]["key"].get<std::string>().c_str(), c["total_wall_time_s"].get<double>(),
+                c["parallel_efficiency"].get<double>(), out.c_str());
+    for (const auto& b : c["configurations"]) {
+      const auto& ci = b["success_rate_ci95"];
+      std::printf("  %s: %d trials, %d succeeded (95%% interval %.0f-%.0f%%), %zu failure reason(s)\n",
+                  b["set"].get<std::string>().c_str(), b["completed_trials"].get<int>(), b["successes"].get<int>(),
+                  100 * ci[0].get<double>(), 100 * ci[1].get<double>(), b["failure_reasons"].size());
+    }
+    return;
+  }
   const auto& ci = c["success_rate_ci95"];
   std::printf("%s: %d trials, %d succeeded (95%% interval %.0f-%.0f%%), %zu failure reason(s), %.1f s, parallel "
               "efficiency %.2f -> %s/campaign.json, campaign.md\n",
@@ -106,8 +120,13 @@ int main(int argc, char** argv) {
                        "KEY=LO:HI or KEY[i]=LO:HI: drawn uniformly per trial (repeatable)");
   campaign->add_option("--set", co.sets, "Override a key in every trial: --set key=value (repeatable)");
   campaign->add_option("--duration", c_duration, "Simulated time of each trial [s]");
+  campaign->add_option("--compare", co.compare,
+                       "KEY=V1,V2,...: run the same trials once per value (--set KEY=V), side by side")
+      ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   campaign->add_option("--shard", co.shard, "I/K: run only the trials with index % K == I");
-  campaign->add_option("--out", co.out_dir, "Campaign folder (trial-XXXX/, campaign.json, campaign.md)")->required();
+  campaign->add_option("--out", co.out_dir,
+                       "Campaign folder (trial-XXXX/ or KEY=V/trial-XXXX/, campaign.json, campaign.md)")
+      ->required();
 
   auto* merge = app.add_subcommand("campaign-merge", "Join the shards of one campaign into one table");
   std::vector<std::string> merge_dirs;
@@ -180,6 +199,9 @@ int main(int argc, char** argv) {
       if (campaign->count("--duration")) {
         if (!(c_duration > 0)) throw sag::InputError("--duration: expected a number of seconds > 0");
         co.sets.push_back("scenario.duration_s=" + std::to_string(c_duration));
+      }
+      if (campaign->count("--compare") && co.compare.empty()) {
+        throw sag::InputError("--compare: expected KEY=V1,V2,... (one documented key, at least 2 distinct values)");
       }
       co.command_line = command_line;
       const auto c = sag::app::runCampaign(co);
