@@ -23,8 +23,10 @@ THROW=(--trials 20 --jobs "$JOBS" --seed 0 --duration 8 --randomize throws.start
        --set "success.checks=[tilt,in_view]" "${ARMS[@]}")
 "$SAG" campaign throw "${THROW[@]}" --out "$OUT/ablation-throw"
 
-# Sec. V-B: SAG of the bottle out of view, 50 seeds (camera noise and drops differ per seed).
-"$SAG" campaign sag-bottle --trials 50 --jobs "$JOBS" --seed 0 --out "$OUT/sag-bottle-50"
+# Sec. V-B: SAG of the bottle out of view, 50 seeds: the robot's heading (so where the bottle is, out of view)
+# and the depth noise drawn per seed, the camera's noise and drops differing too.
+"$SAG" campaign sag-bottle --trials 50 --jobs "$JOBS" --seed 0 \
+    --randomize robot.base_yaw_deg=-30:30 --randomize camera.depth_noise_scale=0.5:2 --out "$OUT/sag-bottle-50"
 
 for d in ablation-disturbance ablation-throw sag-bottle-50; do
   echo "== $OUT/$d/campaign.md"
