@@ -64,7 +64,7 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
                                   # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
                                   #   (with vision: IBVS through all seven joints, stiff joint loops);
                                   # full_arm_ibvs: IBVS through all seven joints, each in joint impedance
-                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (README, Ablation)
+                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (README, Results: campaigns)
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
   shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)

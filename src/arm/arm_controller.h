@@ -6,8 +6,9 @@
 //     integrated and servoed by stiff joint loops, as an industrial arm in velocity mode does.
 //     While the IBVS drives the whole arm (ref.full_arm), the same stiff loops servo q^d, qd^d of the IBVS.
 //   FullArmIbvs (the ablation's middle configuration, not the paper): the IBVS twist through all seven joints
-//     (ref.full_arm), each in the joint impedance of eq. 8 with full_arm gains (default: the paper's wrist
-//     gains on every joint); without a full-arm reference (Search, Grasp), exactly the Impedance mode.
+//     (ref.full_arm), each in the joint impedance of eq. 8 with full_arm gains (defaults.yaml: 100 N m/rad on
+//     every joint, damping 20 on J1-J4 and the wrist's 5 on J5-J7); without a full-arm reference (Search,
+//     Grasp), exactly the Impedance mode.
 //   Hold: joint PD + gravity compensation (a parked arm).
 // Torques are saturated at the actuator limits; the count is kept. Allocation-free after construction.
 #pragma once
@@ -35,7 +36,7 @@ struct VelocityBaselineParams {
 // Eq. 8 on all seven joints: tau = K_p (q^d - q) + K_d (qd^d - qd) + h_a.
 struct FullArmJointParams {
   Eigen::Matrix<double, kNumArmJoints, 1> kp = Eigen::Matrix<double, kNumArmJoints, 1>::Constant(100);  // [N m/rad]
-  Eigen::Matrix<double, kNumArmJoints, 1> kd = Eigen::Matrix<double, kNumArmJoints, 1>::Constant(5);  // [N m s/rad] (scenario: 20 on J1-J4)
+  Eigen::Matrix<double, kNumArmJoints, 1> kd = Eigen::Matrix<double, kNumArmJoints, 1>::Constant(5);  // [N m s/rad] (defaults.yaml: 20 on J1-J4)
 };
 
 struct ArmParams {
