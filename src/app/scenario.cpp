@@ -1,6 +1,7 @@
 #include "app/scenario.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <filesystem>
 
@@ -34,62 +35,59 @@ std::string resolveScenario(const std::string& s) {
 }
 
 namespace {
-Eigen::VectorXd vec(const Config& c, const std::string& key, int n) {
-  const auto v = c.getVector(key, n);
+using namespace ranges;
+
+Eigen::VectorXd vec(const Config& c, const std::string& key, int n, const Range& range) {
+  const auto v = c.getVectorInRange(key, n, range);
   return Eigen::Map<const Eigen::VectorXd>(v.data(), n);
 }
 
-int positiveInt(const Config& c, const std::string& key, int max) {
-  const int v = c.getInt(key);
-  if (v <= 0 || v > max) {
-    throw InputError(c.origin(key) + ": key '" + key + "': expected an integer in 1.." + std::to_string(max) +
-                     ", got " + std::to_string(v));
+Eigen::Vector3d vec3(const Config& c, const std::string& key, const Range& range) { return vec(c, key, 3, range); }
+
+// A field of a list item (pushes[i], objects.moves[i]) in its range, else "<where>: <field>: expected ...".
+double inRange(double v, const Range& range, const std::string& where, const std::string& field) {
+  if (!range.contains(v)) {
+    throw InputError(where + ": " + field + ": expected a number in " + range.text() + ", got " + numberText(v));
   }
   return v;
 }
 
-Eigen::Vector3d vec3(const Config& c, const std::string& key) { return vec(c, key, 3); }
-
 void loadLocomotion(const Config& c, Scenario& s) {
   locomotion::LocomotionParams& p = s.control.wbc.locomotion;
   behavior::ScriptParams& script = s.behaviour.script;
-  p.gait.step_frequency_hz = c.getPositive("locomotion.gait.step_frequency_hz");
-  p.gait.duty_factor = c.getPositive("locomotion.gait.duty_factor");
-  if (p.gait.duty_factor <= 0.5 || p.gait.duty_factor >= 1.0) {
-    throw InputError(c.origin("locomotion.gait.duty_factor") +
-                     ": key 'locomotion.gait.duty_factor': expected a number in (0.5, 1) for a walking trot");
-  }
-  p.swing.height_m = c.getPositive("locomotion.gait.swing_height_m");
-  script.gait_start_s = c.getDouble("locomotion.gait.start_s");
-  script.gait_stop_s = c.getDouble("locomotion.gait.stop_s");
-  p.trunk.kp_lin = vec3(c, "locomotion.trunk.kp_lin");
-  p.trunk.kd_lin = vec3(c, "locomotion.trunk.kd_lin");
-  p.trunk.kp_ang = vec3(c, "locomotion.trunk.kp_ang");
-  p.trunk.kd_ang = vec3(c, "locomotion.trunk.kd_ang");
-  p.trunk.mu = c.getPositive("locomotion.trunk.mu");
-  p.trunk.f_min = c.getNonNegative("locomotion.trunk.f_min_n");
-  p.trunk.f_max = c.getPositive("locomotion.trunk.f_max_n");
+  p.gait.step_frequency_hz = c.getInRange("locomotion.gait.step_frequency_hz", Range::leftOpen(0, 10));
+  p.gait.duty_factor = c.getInRange("locomotion.gait.duty_factor", Range::open(0.5, 1));  // a walking trot
+  p.swing.height_m = c.getInRange("locomotion.gait.swing_height_m", Range::leftOpen(0, 0.5));
+  script.gait_start_s = c.getInRange("locomotion.gait.start_s", kTimeOrNever);
+  script.gait_stop_s = c.getInRange("locomotion.gait.stop_s", kTimeOrNever);
+  p.trunk.kp_lin = vec3(c, "locomotion.trunk.kp_lin", kGain);
+  p.trunk.kd_lin = vec3(c, "locomotion.trunk.kd_lin", kGain);
+  p.trunk.kp_ang = vec3(c, "locomotion.trunk.kp_ang", kGain);
+  p.trunk.kd_ang = vec3(c, "locomotion.trunk.kd_ang", kGain);
+  p.trunk.mu = c.getInRange("locomotion.trunk.mu", Range::leftOpen(0, 2));
+  p.trunk.f_min = c.getInRange("locomotion.trunk.f_min_n", kForce);
+  p.trunk.f_max = c.getInRange("locomotion.trunk.f_max_n", Range::leftOpen(0, kMaxForce));
   if (p.trunk.f_max <= p.trunk.f_min) {
     throw InputError(c.origin("locomotion.trunk.f_max_n") + ": key 'locomotion.trunk.f_max_n': expected > f_min_n");
   }
-  p.trunk.Q = vec(c, "locomotion.trunk.wrench_weights", 6);
-  p.trunk.R = c.getPositive("locomotion.trunk.force_regularisation");
-  p.legs.swing_kp = vec3(c, "locomotion.legs.swing_kp");
-  p.legs.swing_kd = vec3(c, "locomotion.legs.swing_kd");
-  p.legs.stance_kd = c.getNonNegative("locomotion.legs.stance_kd");
-  p.foothold.capture_gain = c.getNonNegative("locomotion.foothold.capture_gain");
-  p.foothold.max_step_m = c.getPositive("locomotion.foothold.max_step_m");
+  p.trunk.Q = vec(c, "locomotion.trunk.wrench_weights", 6, Range::closed(0, 1e6));
+  p.trunk.R = c.getInRange("locomotion.trunk.force_regularisation", Range::leftOpen(0, 1e3));
+  p.legs.swing_kp = vec3(c, "locomotion.legs.swing_kp", kGain);
+  p.legs.swing_kd = vec3(c, "locomotion.legs.swing_kd", kGain);
+  p.legs.stance_kd = c.getInRange("locomotion.legs.stance_kd", kGain);
+  p.foothold.capture_gain = c.getInRange("locomotion.foothold.capture_gain", Range::closed(0, 10));
+  p.foothold.max_step_m = c.getInRange("locomotion.foothold.max_step_m", Range::leftOpen(0, 2));
   control::SupervisorParams& sup = s.control.wbc.supervisor;
-  sup.max_tilt_rad = c.getPositive("locomotion.supervisor.max_tilt_deg") * M_PI / 180.0;
-  sup.min_height_m = c.getNonNegative("locomotion.supervisor.min_height_m");
+  sup.max_tilt_rad = c.getInRange("locomotion.supervisor.max_tilt_deg", Range::leftOpen(0, 90)) * M_PI / 180.0;
+  sup.min_height_m = c.getInRange("locomotion.supervisor.min_height_m", Range::closed(0, 2));
 
-  script.command_start_s = c.getNonNegative("command.start_s");
-  script.command.vx = c.getDouble("command.vx");
-  script.command.vy = c.getDouble("command.vy");
-  script.command.yaw_rate = c.getDouble("command.yaw_rate");
-  script.yaw_delta_rad = c.getDouble("command.yaw_delta_deg") * M_PI / 180.0;
-  script.command.height = c.getPositive("command.height_m");
-  script.command.pitch = c.getDouble("command.pitch_deg") * M_PI / 180.0;
+  script.command_start_s = c.getInRange("command.start_s", kTime);
+  script.command.vx = c.getInRange("command.vx", kSpeed);
+  script.command.vy = c.getInRange("command.vy", kSpeed);
+  script.command.yaw_rate = c.getInRange("command.yaw_rate", kYawRate);
+  script.yaw_delta_rad = c.getInRange("command.yaw_delta_deg", Range::closed(-3600, 3600)) * M_PI / 180.0;
+  script.command.height = c.getInRange("command.height_m", Range::leftOpen(0, 2));
+  script.command.pitch = c.getInRange("command.pitch_deg", Range::closed(-90, 90)) * M_PI / 180.0;
   script.max_yaw_rate = p.limits.max_yaw_rate;
   p.initial_height_m = script.command.height;
 }
@@ -117,32 +115,25 @@ void loadArm(const Config& c, Scenario& s) {
   s.control.wbc.ibvs.joints = mode == "impedance" ? vision::IbvsParams::Joints::Wrist : vision::IbvsParams::Joints::Arm;
   script.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
                                                                                : arm::WristMode::Cartesian;
-  p.shelbow.kp = vec3(c, "arm.shelbow_kp");
-  p.shelbow.kd = vec3(c, "arm.shelbow_kd");
-  p.shelbow.null_kp = c.getNonNegative("arm.nullspace_kp");
-  p.shelbow.null_kd = c.getNonNegative("arm.nullspace_kd");
+  p.shelbow.kp = vec3(c, "arm.shelbow_kp", kGain);
+  p.shelbow.kd = vec3(c, "arm.shelbow_kd", kGain);
+  p.shelbow.null_kp = c.getInRange("arm.nullspace_kp", kGain);
+  p.shelbow.null_kd = c.getInRange("arm.nullspace_kd", kGain);
   p.shelbow.q_null = s.sim.q_init.segment<kNumShelbowJoints>(kArmJoint);
   p.shelbow_stiff = p.shelbow;
-  p.shelbow_stiff.kp = vec3(c, "arm.shelbow_stiff_kp");
-  p.shelbow_stiff.kd = vec3(c, "arm.shelbow_stiff_kd");
-  p.wrist_joint.kpj = vec3(c, "arm.wrist_kpj");
-  p.wrist_joint.kdj = vec3(c, "arm.wrist_kdj");
-  const Eigen::VectorXd fkp = vec(c, "arm.full_arm_kpj", kNumArmJoints), fkd = vec(c, "arm.full_arm_kdj", kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) {
-    if (!(fkp[j] >= 0) || !(fkd[j] >= 0)) {
-      throw InputError(c.origin("arm.full_arm_kpj") + ": keys 'arm.full_arm_kpj'/'arm.full_arm_kdj': expected " +
-                       "seven gains >= 0");
-    }
-  }
-  p.full_arm.kp = fkp;
-  p.full_arm.kd = fkd;
-  p.wrist_cartesian.kpc = vec3(c, "arm.wrist_kpc");
-  p.wrist_cartesian.kdc = vec3(c, "arm.wrist_kdc");
-  p.wrist_cartesian.k_roll = c.getNonNegative("arm.wrist_k_roll");
-  p.wrist_cartesian.d_roll = c.getNonNegative("arm.wrist_d_roll");
-  p.velocity.k_pos = p.velocity.k_rot = c.getPositive("arm.velocity_task_gain");
+  p.shelbow_stiff.kp = vec3(c, "arm.shelbow_stiff_kp", kGain);
+  p.shelbow_stiff.kd = vec3(c, "arm.shelbow_stiff_kd", kGain);
+  p.wrist_joint.kpj = vec3(c, "arm.wrist_kpj", kGain);
+  p.wrist_joint.kdj = vec3(c, "arm.wrist_kdj", kGain);
+  p.full_arm.kp = vec(c, "arm.full_arm_kpj", kNumArmJoints, kGain);
+  p.full_arm.kd = vec(c, "arm.full_arm_kdj", kNumArmJoints, kGain);
+  p.wrist_cartesian.kpc = vec3(c, "arm.wrist_kpc", kGain);
+  p.wrist_cartesian.kdc = vec3(c, "arm.wrist_kdc", kGain);
+  p.wrist_cartesian.k_roll = c.getInRange("arm.wrist_k_roll", kGain);
+  p.wrist_cartesian.d_roll = c.getInRange("arm.wrist_d_roll", kGain);
+  p.velocity.k_pos = p.velocity.k_rot = c.getInRange("arm.velocity_task_gain", Range::leftOpen(0, 100));
   p.gripper.open_force_n = posture.gripper_force_n;
-  p.gripper.grip_force_n = c.getPositive("arm.grip_force_n");
+  p.gripper.grip_force_n = c.getInRange("arm.grip_force_n", Range::leftOpen(0, 235));
   script.gripper_close = oneOf(c, "arm.gripper", {"open", "close"}) == "close";
   p.hold_q = posture.q_des;
   const std::string hold = oneOf(c, "arm.hold_posture", {"initial", "home", "retract"});
@@ -153,28 +144,28 @@ void loadArm(const Config& c, Scenario& s) {
   p.hold_kd = posture.kd;
   script.arm_task = oneOf(c, "arm.task", {"hold", "circle"}) == "circle" ? behavior::ArmTask::Circle
                                                                          : behavior::ArmTask::Hold;
-  script.circle_radius_m = c.getPositive("arm.circle_radius_m");
-  script.circle_period_s = c.getPositive("arm.circle_period_s");
-  s.behaviour.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf");
+  script.circle_radius_m = c.getInRange("arm.circle_radius_m", Range::leftOpen(0, 1));
+  script.circle_period_s = c.getInRange("arm.circle_period_s", kDuration);
+  s.behaviour.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf", Range::closed(-1, 1));
 }
 
 void loadVision(const Config& c, Scenario& s) {
   vision::IbvsParams& ibvs = s.control.wbc.ibvs;
   vision::SegmentationParams& seg = s.control.segmentation;
   s.behaviour.script.visual_servo = c.getBool("vision.enabled");
-  s.behaviour.script.visual_servo_start_s = c.getNonNegative("vision.start_s");
-  s.success.vision_metrics_start_s = c.getNonNegative("vision.metrics_start_s");
+  s.behaviour.script.visual_servo_start_s = c.getInRange("vision.start_s", kTime);
+  s.success.vision_metrics_start_s = c.getInRange("vision.metrics_start_s", kTime);
   ibvs.law = oneOf(c, "vision.law", {"paper", "joint_space"}) == "paper" ? vision::IbvsParams::Law::Paper
                                                                           : vision::IbvsParams::Law::JointSpace;
-  ibvs.lambda = c.getPositive("vision.lambda");
-  ibvs.max_qd = c.getPositive("vision.max_qd");
-  ibvs.lost_timeout_s = c.getPositive("vision.lost_timeout_s");
+  ibvs.lambda = c.getInRange("vision.lambda", Range::leftOpen(0, 100));
+  ibvs.max_qd = c.getInRange("vision.max_qd", Range::leftOpen(0, 10));
+  ibvs.lost_timeout_s = c.getInRange("vision.lost_timeout_s", kDuration);
   ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
-  s.control.object_radius_m = c.getNonNegative("vision.object_radius_m");
+  s.control.object_radius_m = c.getInRange("vision.object_radius_m", Range::closed(0, 1));
   s.control.target_feedforward = c.getBool("vision.target_feedforward");
-  s.control.target_bridge_s = c.getNonNegative("vision.target_bridge_s");
-  s.control.target_meas_noise_m = c.getPositive("vision.target_meas_noise_m");
-  const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3), hi = vec(c, "vision.hsv_max", 3);
+  s.control.target_bridge_s = c.getInRange("vision.target_bridge_s", Range::closed(0, 10));
+  s.control.target_meas_noise_m = c.getInRange("vision.target_meas_noise_m", Range::leftOpen(0, 10));
+  const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3, Range::closed(0, 255)), hi = vec(c, "vision.hsv_max", 3, Range::closed(0, 255));
   const double top[3] = {180, 255, 255};
   for (int i = 0; i < 3; ++i) {
     if (lo[i] < 0 || hi[i] > top[i] || lo[i] > hi[i]) {
@@ -209,49 +200,49 @@ void loadBehaviour(const Config& c, Scenario& s) {
     throw InputError(c.origin("behaviour.tree") + ": key 'behaviour.tree': no such file " + t.file);
   }
   t.main_tree = c.getString("behaviour.main_tree");
-  t.tick_rate_hz = c.getPositive("behaviour.tick_rate_hz");
+  t.tick_rate_hz = c.getInRange("behaviour.tick_rate_hz", Range::leftOpen(0, 1000));
   behavior::SagParams& p = t.sag;
-  p.confirm_frames = positiveInt(c, "sag.confirm_frames", 100);
-  p.lost_after_s = c.getPositive("sag.lost_after_s");
-  p.stop_depth_m = c.getPositive("sag.stop_depth_m");
-  p.arm_move_s = c.getPositive("sag.arm_move_s");
-  p.turn_rate_radps = c.getPositive("sag.turn_rate_radps");
-  p.heading_gain = c.getPositive("sag.heading_gain");
-  p.aligned_rad = c.getPositive("sag.aligned_deg") * M_PI / 180.0;
-  p.approach_speed_mps = c.getPositive("sag.approach_speed_mps");
-  p.wrist_speed_mps = c.getPositive("sag.wrist_speed_mps");
-  p.attempts = positiveInt(c, "sag.attempts", 100);
-  p.approach_gain = c.getPositive("sag.approach_gain");
-  p.walk_stop_m = c.getPositive("sag.walk_stop_m");
-  p.grasp_distance_m = c.getPositive("sag.grasp_distance_m");
-  p.grasp_speed_mps = c.getPositive("sag.grasp_speed_mps");
-  p.wrist_pull_back_m = c.getNonNegative("sag.wrist_pull_back_m");
-  p.wrist_above_object_m = c.getDouble("sag.wrist_above_object_m");
-  p.estimate_s = c.getPositive("sag.estimate_s");
-  p.place_timeout_s = c.getPositive("sag.place_timeout_s");
-  p.settle_s = c.getNonNegative("sag.settle_s");
-  p.lean_s = c.getNonNegative("sag.lean_s");
-  p.descend_s = c.getPositive("sag.descend_s");
-  p.close_s = c.getPositive("sag.close_s");
-  p.pad_contact_n = c.getPositive("sag.pad_contact_n");
+  p.confirm_frames = c.getIntInRange("sag.confirm_frames", 1, 100);
+  p.lost_after_s = c.getInRange("sag.lost_after_s", kDuration);
+  p.stop_depth_m = c.getInRange("sag.stop_depth_m", Range::leftOpen(0, 10));
+  p.arm_move_s = c.getInRange("sag.arm_move_s", kDuration);
+  p.turn_rate_radps = c.getInRange("sag.turn_rate_radps", Range::leftOpen(0, 10));
+  p.heading_gain = c.getInRange("sag.heading_gain", Range::leftOpen(0, 100));
+  p.aligned_rad = c.getInRange("sag.aligned_deg", Range::leftOpen(0, 180)) * M_PI / 180.0;
+  p.approach_speed_mps = c.getInRange("sag.approach_speed_mps", Range::leftOpen(0, 5));
+  p.wrist_speed_mps = c.getInRange("sag.wrist_speed_mps", Range::leftOpen(0, 5));
+  p.attempts = c.getIntInRange("sag.attempts", 1, 100);
+  p.approach_gain = c.getInRange("sag.approach_gain", Range::leftOpen(0, 100));
+  p.walk_stop_m = c.getInRange("sag.walk_stop_m", Range::leftOpen(0, kFar));
+  p.grasp_distance_m = c.getInRange("sag.grasp_distance_m", Range::leftOpen(0, 2));
+  p.grasp_speed_mps = c.getInRange("sag.grasp_speed_mps", Range::leftOpen(0, 5));
+  p.wrist_pull_back_m = c.getInRange("sag.wrist_pull_back_m", Range::closed(0, 2));
+  p.wrist_above_object_m = c.getInRange("sag.wrist_above_object_m", Range::closed(-2, 2));
+  p.estimate_s = c.getInRange("sag.estimate_s", kDuration);
+  p.place_timeout_s = c.getInRange("sag.place_timeout_s", kDuration);
+  p.settle_s = c.getInRange("sag.settle_s", kTime);
+  p.lean_s = c.getInRange("sag.lean_s", kTime);
+  p.descend_s = c.getInRange("sag.descend_s", kDuration);
+  p.close_s = c.getInRange("sag.close_s", kDuration);
+  p.pad_contact_n = c.getInRange("sag.pad_contact_n", Range::leftOpen(0, 1000));
   behavior::SearchParams& sp = p.search;
-  sp.wrist_radius_m = c.getPositive("sag.search.wrist_radius_m");
-  sp.wrist_height_m = c.getDouble("sag.search.wrist_height_m");
-  sp.limit_a_rad = sp.limit_b_rad = c.getPositive("sag.search.limit_deg") * M_PI / 180.0;
-  sp.wrist_rate_rad_s = c.getPositive("sag.search.wrist_rate_radps");
-  sp.ee_pitch_rad = c.getDouble("sag.search.ee_pitch_deg") * M_PI / 180.0;
-  sp.ee_scan_end_rad = c.getPositive("sag.search.ee_scan_end_deg") * M_PI / 180.0;
-  sp.ee_scan_rate_rad_s = c.getPositive("sag.search.ee_scan_rate_radps");
+  sp.wrist_radius_m = c.getInRange("sag.search.wrist_radius_m", Range::leftOpen(0, 2));
+  sp.wrist_height_m = c.getInRange("sag.search.wrist_height_m", Range::closed(-2, 2));
+  sp.limit_a_rad = sp.limit_b_rad = c.getInRange("sag.search.limit_deg", Range::leftOpen(0, 180)) * M_PI / 180.0;
+  sp.wrist_rate_rad_s = c.getInRange("sag.search.wrist_rate_radps", Range::leftOpen(0, 10));
+  sp.ee_pitch_rad = c.getInRange("sag.search.ee_pitch_deg", Range::closed(-90, 90)) * M_PI / 180.0;
+  sp.ee_scan_end_rad = c.getInRange("sag.search.ee_scan_end_deg", Range::leftOpen(0, 360)) * M_PI / 180.0;
+  sp.ee_scan_rate_rad_s = c.getInRange("sag.search.ee_scan_rate_radps", Range::leftOpen(0, 10));
   if (!behavior::searchCircleReachable(sp)) {
     throw InputError(c.origin("sag.search.wrist_radius_m") +
                      ": keys 'sag.search.wrist_radius_m'/'wrist_height_m': the wrist circle is beyond the arm's "
                      "reach (Sec. III-A keeps it inside to avoid the singularity)");
   }
   behavior::GraspParams& gp = p.grasp;
-  gp.approach_pitch_rad = c.getDouble("sag.grasp.approach_pitch_deg") * M_PI / 180.0;
-  gp.grasp_height_m = c.getDouble("sag.grasp.grasp_height_m");
-  gp.pregrasp_back_m = c.getNonNegative("sag.grasp.pregrasp_back_m");
-  gp.lift_m = c.getPositive("sag.grasp.lift_m");
+  gp.approach_pitch_rad = c.getInRange("sag.grasp.approach_pitch_deg", Range::closed(-90, 90)) * M_PI / 180.0;
+  gp.grasp_height_m = c.getInRange("sag.grasp.grasp_height_m", Range::closed(-1, 1));
+  gp.pregrasp_back_m = c.getInRange("sag.grasp.pregrasp_back_m", Range::closed(0, 1));
+  gp.lift_m = c.getInRange("sag.grasp.lift_m", Range::leftOpen(0, 2));
   if (b.kind == BehaviourSetup::Kind::Tree && c.getString("arm.mode") == "hold") {
     throw InputError(c.origin("behaviour.kind") + ": key 'behaviour.kind': the SAG tree needs arm.mode: " +
                      "impedance, full_arm_ibvs or velocity, not hold");
@@ -278,12 +269,12 @@ std::vector<sim::Push> parsePushes(const Config& c) {
       if (has_site) push.site = p["site"].as<std::string>();
       const auto f = p["force"].as<std::vector<double>>();
       if (f.size() != 3) throw InputError(where + ": force: expected 3 numbers [N], world frame");
-      push.force = Eigen::Vector3d(f[0], f[1], f[2]);
-      push.start_s = p["start_s"].as<double>();
-      push.duration_s = p["duration_s"].as<double>();
-      if (push.start_s < 0 || push.duration_s <= 0 || !push.force.allFinite()) {
-        throw InputError(where + ": expected start_s >= 0, duration_s > 0 and a finite force");
+      for (int k = 0; k < 3; ++k) {
+        // A test instrument more than a person: up to forces that make MuJoCo reset the state (test_scenario_stand).
+        push.force[k] = inRange(f[k], Range::closed(-1e12, 1e12), where, "force[" + std::to_string(k) + "]");
       }
+      push.start_s = inRange(p["start_s"].as<double>(), kTime, where, "start_s");
+      push.duration_s = inRange(p["duration_s"].as<double>(), kDuration, where, "duration_s");
       out.push_back(push);
     } catch (const YAML::Exception&) {
       throw InputError(where + ": expected {body: name, force: [fx, fy, fz], start_s: s, duration_s: s}");
@@ -306,15 +297,12 @@ std::vector<sim::ObjectMove> parseObjectMoves(const Config& c) {
         throw InputError(where + ": expected exactly {start_s, duration_s, to: [x, y, z]} and optionally lift_m");
       }
       sim::ObjectMove mv;
-      mv.start_s = m["start_s"].as<double>();
-      mv.duration_s = m["duration_s"].as<double>();
+      mv.start_s = inRange(m["start_s"].as<double>(), kTime, where, "start_s");
+      mv.duration_s = inRange(m["duration_s"].as<double>(), kDuration, where, "duration_s");
       const auto to = m["to"].as<std::vector<double>>();
       if (to.size() != 3) throw InputError(where + ": to: expected 3 numbers [m], world frame");
-      mv.to = Eigen::Vector3d(to[0], to[1], to[2]);
-      if (m["lift_m"]) mv.lift_m = m["lift_m"].as<double>();
-      if (!(mv.start_s >= 0) || !(mv.duration_s > 0) || !mv.to.allFinite() || !(mv.lift_m >= 0)) {
-        throw InputError(where + ": expected start_s >= 0, duration_s > 0, lift_m >= 0 and a finite target");
-      }
+      for (int k = 0; k < 3; ++k) mv.to[k] = inRange(to[k], kPosition, where, "to[" + std::to_string(k) + "]");
+      if (m["lift_m"]) mv.lift_m = inRange(m["lift_m"].as<double>(), Range::closed(0, 10), where, "lift_m");
       out.push_back(mv);
     } catch (const YAML::Exception&) {
       throw InputError(where + ": expected {start_s: s, duration_s: s, to: [x, y, z]}");
@@ -340,30 +328,29 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   if (!fs::is_regular_file(sim.scene_path)) {
     throw InputError(c.origin("scenario.scene") + ": key 'scenario.scene': no such file " + sim.scene_path);
   }
-  sim.duration_s = c.getPositive("scenario.duration_s");
-  const int seed = c.getInt("scenario.seed");
-  if (seed < 0) throw InputError(c.origin("scenario.seed") + ": key 'scenario.seed': expected an integer >= 0");
+  sim.duration_s = c.getInRange("scenario.duration_s", kDuration);
+  const int seed = c.getIntInRange("scenario.seed", 0, INT_MAX);
   sim.seed = static_cast<unsigned>(seed);
   wbc.kind = oneOf(c, "scenario.controller", {"posture", "locomotion"}) == "posture"
                  ? control::WholeBodyParams::Kind::Posture
                  : control::WholeBodyParams::Kind::Locomotion;
 
-  sim.base_position = vec(c, "robot.base_position", 3);
-  sim.base_yaw_rad = c.getDouble("robot.base_yaw_deg") * M_PI / 180.0;
-  const Eigen::VectorXd leg = vec(c, "robot.leg_joints", 3);
-  const Eigen::VectorXd arm = vec(c, "robot.arm_joints", kNumArmJoints);
-  const double open = c.getNonNegative("robot.gripper_opening_m");
+  sim.base_position = vec(c, "robot.base_position", 3, kPosition);
+  sim.base_yaw_rad = c.getInRange("robot.base_yaw_deg", kAngleDeg) * M_PI / 180.0;
+  const Eigen::VectorXd leg = vec(c, "robot.leg_joints", 3, kJointRad);
+  const Eigen::VectorXd arm = vec(c, "robot.arm_joints", kNumArmJoints, kJointRad);
+  const double open = c.getInRange("robot.gripper_opening_m", Range::closed(0, 0.0425));
   for (int l = 0; l < kNumLegs; ++l) sim.q_init.segment<3>(kLegJoint + 3 * l) = leg;
   sim.q_init.segment<kNumArmJoints>(kArmJoint) = arm;
-  sim.q_init.segment<2>(kGripperJoint).setConstant(std::min(open, 0.0425));
+  sim.q_init.segment<2>(kGripperJoint).setConstant(open);
   wbc.q_home = sim.q_init;
-  sim.stool_xy = vec(c, "objects.stool_position", 2);
-  sim.bottle_position = vec(c, "objects.bottle_position", 3);
-  sim.stool2_xy = vec(c, "objects.stool2_position", 2);
+  sim.stool_xy = vec(c, "objects.stool_position", 2, kPosition);
+  sim.bottle_position = vec(c, "objects.bottle_position", 3, kPosition);
+  sim.stool2_xy = vec(c, "objects.stool2_position", 2, kPosition);
   sim.object_moves = parseObjectMoves(c);
 
-  const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3), lkd = vec(c, "posture.leg_kd", 3);
-  const Eigen::VectorXd akp = vec(c, "posture.arm_kp", kNumArmJoints), akd = vec(c, "posture.arm_kd", kNumArmJoints);
+  const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3, kGain), lkd = vec(c, "posture.leg_kd", 3, kGain);
+  const Eigen::VectorXd akp = vec(c, "posture.arm_kp", kNumArmJoints, kGain), akd = vec(c, "posture.arm_kd", kNumArmJoints, kGain);
   locomotion::PostureParams& posture = wbc.posture;
   posture.q_des = sim.q_init;
   for (int l = 0; l < kNumLegs; ++l) {
@@ -372,33 +359,30 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   }
   posture.kp.segment<kNumArmJoints>(kArmJoint) = akp;
   posture.kd.segment<kNumArmJoints>(kArmJoint) = akd;
-  posture.gripper_force_n = c.getDouble("posture.gripper_force_n");
+  posture.gripper_force_n = c.getInRange("posture.gripper_force_n", Range::closed(-235, 235));
 
   loadLocomotion(c, s);
   loadArm(c, s);
 
   sim.camera_enabled = c.getBool("camera.enabled");
-  sim.camera_width = positiveInt(c, "camera.width", 1280);
-  sim.camera_height = positiveInt(c, "camera.height", 720);
-  sim.camera_sensor.rate_hz = c.getPositive("camera.rate_hz");
-  sim.camera_sensor.latency_s = c.getNonNegative("camera.latency_s");
-  sim.camera_sensor.noise_scale = c.getNonNegative("camera.depth_noise_scale");
-  sim.camera_sensor.drop_probability = c.getNonNegative("camera.drop_probability");
-  if (sim.camera_sensor.drop_probability > 1.0) {
-    throw InputError(c.origin("camera.drop_probability") + ": key 'camera.drop_probability': expected 0..1");
-  }
+  sim.camera_width = c.getIntInRange("camera.width", 1, 1280);
+  sim.camera_height = c.getIntInRange("camera.height", 1, 720);
+  sim.camera_sensor.rate_hz = c.getInRange("camera.rate_hz", Range::leftOpen(0, 1000));
+  sim.camera_sensor.latency_s = c.getInRange("camera.latency_s", Range::closed(0, 10));
+  sim.camera_sensor.noise_scale = c.getInRange("camera.depth_noise_scale", Range::closed(0, 100));
+  sim.camera_sensor.drop_probability = c.getInRange("camera.drop_probability", Range::closed(0, 1));
   sim.camera_sensor.seed = sim.seed;
   loadVision(c, s);
   loadBehaviour(c, s);
   OutputSetup& out = s.outputs;
   out.video_enabled = c.getBool("video.enabled");
-  out.video_fps = c.getPositive("video.fps");
-  out.video_width = positiveInt(c, "video.width", 1280) / 2 * 2;  // H.264 wants even sizes
-  out.video_height = positiveInt(c, "video.height", 720) / 2 * 2;
-  out.view_distance_m = c.getPositive("video.distance_m");
-  out.view_azimuth_deg = c.getDouble("video.azimuth_deg");
-  out.view_elevation_deg = c.getDouble("video.elevation_deg");
-  out.log_rate_hz = c.getPositive("log.rate_hz");
+  out.video_fps = c.getInRange("video.fps", Range::leftOpen(0, 240));
+  out.video_width = c.getIntInRange("video.width", 1, 1280) / 2 * 2;  // H.264 wants even sizes
+  out.video_height = c.getIntInRange("video.height", 1, 720) / 2 * 2;
+  out.view_distance_m = c.getInRange("video.distance_m", Range::leftOpen(0, kFar));
+  out.view_azimuth_deg = c.getInRange("video.azimuth_deg", kAngleDeg);
+  out.view_elevation_deg = c.getInRange("video.elevation_deg", Range::closed(-90, 90));
+  out.log_rate_hz = c.getInRange("log.rate_hz", Range::leftOpen(0, 1000));
   Criteria& crit = s.success;
   crit.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
@@ -415,21 +399,21 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
     }
     crit.checks.push_back(name);
   }
-  crit.max_drift_m = c.getPositive("success.max_drift_m");
-  crit.speed_tolerance_rel = c.getPositive("success.speed_tolerance_rel");
-  crit.heading_tolerance_deg = c.getPositive("success.heading_tolerance_deg");
-  crit.stiffness_tolerance_rel = c.getPositive("success.stiffness_tolerance_rel");
-  crit.max_wrist_error_mm = c.getPositive("success.max_wrist_error_mm");
-  crit.max_time_to_center_s = c.getPositive("success.max_time_to_center_s");
-  crit.max_recenter_time_s = c.getPositive("success.max_recenter_time_s");
-  crit.max_feature_err = c.getPositive("success.max_feature_err");
-  crit.max_base_height_error_m = c.getPositive("success.max_base_height_error_m");
-  crit.max_tilt_deg = c.getPositive("success.max_tilt_deg");
-  crit.settle_s = c.getNonNegative("success.settle_s");
-  crit.min_lift_m = c.getPositive("success.min_lift_m");
-  crit.hold_s = c.getPositive("success.hold_s");
-  sim.fall_min_height_m = c.getNonNegative("fall.min_base_height_m");
-  sim.fall_max_tilt_deg = c.getPositive("fall.max_tilt_deg");
+  crit.max_drift_m = c.getInRange("success.max_drift_m", Range::leftOpen(0, kFar));
+  crit.speed_tolerance_rel = c.getInRange("success.speed_tolerance_rel", Range::leftOpen(0, 10));
+  crit.heading_tolerance_deg = c.getInRange("success.heading_tolerance_deg", Range::leftOpen(0, 360));
+  crit.stiffness_tolerance_rel = c.getInRange("success.stiffness_tolerance_rel", Range::leftOpen(0, 10));
+  crit.max_wrist_error_mm = c.getInRange("success.max_wrist_error_mm", Range::leftOpen(0, 1e5));
+  crit.max_time_to_center_s = c.getInRange("success.max_time_to_center_s", kDuration);
+  crit.max_recenter_time_s = c.getInRange("success.max_recenter_time_s", kDuration);
+  crit.max_feature_err = c.getInRange("success.max_feature_err", Range::leftOpen(0, 10));
+  crit.max_base_height_error_m = c.getInRange("success.max_base_height_error_m", Range::leftOpen(0, 10));
+  crit.max_tilt_deg = c.getInRange("success.max_tilt_deg", Range::leftOpen(0, 180));
+  crit.settle_s = c.getInRange("success.settle_s", kTime);
+  crit.min_lift_m = c.getInRange("success.min_lift_m", Range::leftOpen(0, kFar));
+  crit.hold_s = c.getInRange("success.hold_s", kDuration);
+  sim.fall_min_height_m = c.getInRange("fall.min_base_height_m", Range::closed(0, 10));
+  sim.fall_max_tilt_deg = c.getInRange("fall.max_tilt_deg", Range::leftOpen(0, 180));
   sim.pushes = parsePushes(c);
   loadPeople(c, sim);
   return s;

@@ -91,6 +91,25 @@ struct Scenario {
   Criteria success;
 };
 
+// The stated ranges of the numeric keys, shared by the loaders (scenario.cpp, scenario_people.cpp; the keys' own
+// ranges are next to their getters). config/defaults.yaml's header and comments write them; a value outside is an
+// error naming the key, its file and line (or the --set argument) and the range.
+namespace ranges {
+constexpr double kDay = 86400;      // durations and times: at most a day [s]
+constexpr double kFar = 100;        // positions and lengths: the arena, at most 100 m [m]
+constexpr double kMaxForce = 1e5;   // forces [N] (the robot weighs 1.4 kN)
+constexpr Range kTime = Range::closed(0, kDay);             // a time in the run [s]
+constexpr Range kTimeOrNever = Range::closed(-1, kDay);     // the same, -1: never
+constexpr Range kDuration = Range::leftOpen(0, kDay);       // [s]
+constexpr Range kPosition = Range::closed(-kFar, kFar);     // world [m]
+constexpr Range kGain = Range::closed(0, 1e6);              // PD gains [N/m, N s/m, N m/rad, N m s/rad]
+constexpr Range kForce = Range::closed(0, kMaxForce);       // [N]
+constexpr Range kSpeed = Range::closed(-5, 5);              // base velocity commands [m/s]
+constexpr Range kYawRate = Range::closed(-10, 10);          // [rad/s]
+constexpr Range kAngleDeg = Range::closed(-360, 360);       // headings, azimuths [deg]
+constexpr Range kJointRad = Range::closed(-6.3, 6.3);       // joint positions, |q| <= 2 pi [rad]
+}  // namespace ranges
+
 // Names of the scenarios shipped in config/scenarios/.
 std::vector<std::string> scenarioNames();
 // SCENARIO is a name from config/scenarios/ or a path to a YAML file. Throws InputError.

@@ -8,12 +8,13 @@
 namespace sag::app {
 
 namespace {
+using namespace ranges;
 
 [[noreturn]] void bad(const std::string& where, const std::string& expected) {
   throw InputError(where + ": expected " + expected);
 }
 
-double number(const YAML::Node& n, const std::string& where, const char* field) {
+double number(const YAML::Node& n, const std::string& where, const char* field, const Range& range) {
   if (!n[field]) bad(where, std::string("a field '") + field + "'");
   double v = 0;
   try {
@@ -22,10 +23,11 @@ double number(const YAML::Node& n, const std::string& where, const char* field) 
     bad(where + "." + field, "a number");
   }
   if (!std::isfinite(v)) bad(where + "." + field, "a finite number");
+  if (!range.contains(v)) bad(where + "." + field, "a number in " + range.text() + ", got " + numberText(v));
   return v;
 }
 
-Eigen::Vector3d vector3(const YAML::Node& n, const std::string& where, const char* field) {
+Eigen::Vector3d vector3(const YAML::Node& n, const std::string& where, const char* field, const Range& range) {
   if (!n[field]) bad(where, std::string("a field '") + field + "' [x, y, z]");
   std::vector<double> v;
   try {
@@ -36,6 +38,11 @@ Eigen::Vector3d vector3(const YAML::Node& n, const std::string& where, const cha
   if (v.size() != 3) bad(where + "." + field, "a list of 3 numbers");
   const Eigen::Vector3d out(v[0], v[1], v[2]);
   if (!out.allFinite()) bad(where + "." + field, "finite numbers");
+  for (int k = 0; k < 3; ++k) {
+    if (!range.contains(v[k])) {
+      bad(where + "." + field + "[" + std::to_string(k) + "]", "a number in " + range.text() + ", got " + numberText(v[k]));
+    }
+  }
   return out;
 }
 
@@ -63,11 +70,11 @@ void onlyFields(const YAML::Node& n, const std::string& where, const std::set<st
 sim::SpringPush pushDefaults(const Config& c) {
   sim::SpringPush p;
   p.site = c.getString("person_push.site");
-  p.move_s = c.getPositive("person_push.move_s");
-  p.hold_s = c.getNonNegative("person_push.hold_s");
-  p.reach_s = c.getPositive("person_push.reach_s");
-  p.stiffness = c.getPositive("person_push.stiffness");
-  p.damping = c.getNonNegative("person_push.damping");
+  p.move_s = c.getInRange("person_push.move_s", kDuration);
+  p.hold_s = c.getInRange("person_push.hold_s", kTime);
+  p.reach_s = c.getInRange("person_push.reach_s", kDuration);
+  p.stiffness = c.getInRange("person_push.stiffness", Range::leftOpen(0, 1e6));
+  p.damping = c.getInRange("person_push.damping", Range::closed(0, 1e5));
   return p;
 }
 
@@ -78,7 +85,7 @@ void loadPeople(const Config& c, SimSetup& sim) {
   const YAML::Node& node = c.getNode(key);
   if (!node.IsSequence()) bad(c.origin(key) + ": key 'people'", "a list of people (config/defaults.yaml)");
   const sim::SpringPush push0 = pushDefaults(c);
-  const double distance = c.getNonNegative("person_push.distance_m");
+  const double distance = c.getInRange("person_push.distance_m", Range::closed(0, 2));
   sim.people.clear();
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node& n = node[i];
@@ -93,10 +100,10 @@ void loadPeople(const Config& c, SimSetup& sim) {
       const std::string w = where + ".body[" + std::to_string(k) + "]";
       onlyFields(body[k], w, {"t_s", "x", "y", "yaw_deg"});
       sim::BodyWaypoint b;
-      b.t_s = number(body[k], w, "t_s");
-      b.x = number(body[k], w, "x");
-      b.y = number(body[k], w, "y");
-      b.yaw = number(body[k], w, "yaw_deg") * M_PI / 180.0;
+      b.t_s = number(body[k], w, "t_s", kTime);
+      b.x = number(body[k], w, "x", kPosition);
+      b.y = number(body[k], w, "y", kPosition);
+      b.yaw = number(body[k], w, "yaw_deg", Range::closed(-720, 720)) * M_PI / 180.0;
       p.body.push_back(b);
     }
     const YAML::Node& hand = n["hand"];
@@ -105,15 +112,14 @@ void loadPeople(const Config& c, SimSetup& sim) {
       const std::string w = where + ".hand[" + std::to_string(k) + "]";
       onlyFields(hand[k], w, {"t_s", "pos"});
       sim::HandWaypoint h;
-      h.t_s = number(hand[k], w, "t_s");
-      h.pos = vector3(hand[k], w, "pos");
+      h.t_s = number(hand[k], w, "t_s", kTime);
+      h.pos = vector3(hand[k], w, "pos", Range::closed(-3, 3));  // the person's frame
       p.hand.push_back(h);
     }
     p.holds_object = flag(n, where, "holds_object", false);
     p.release_on_grasp = flag(n, where, "release_on_grasp", true);
     if (n["catch_radius_m"]) {
-      p.catch_radius_m = number(n, where, "catch_radius_m");
-      if (p.catch_radius_m <= 0) bad(where + ".catch_radius_m", "a radius > 0 [m]");
+      p.catch_radius_m = number(n, where, "catch_radius_m", Range::leftOpen(0, 2));
     }
     if (const YAML::Node& pushes = n["pushes"]) {
       if (!pushes.IsSequence()) bad(where + ".pushes", "a list of {start_s, move: [dx, dy, dz]}");
@@ -121,8 +127,8 @@ void loadPeople(const Config& c, SimSetup& sim) {
         const std::string w = where + ".pushes[" + std::to_string(k) + "]";
         onlyFields(pushes[k], w, {"start_s", "move"});
         sim::SpringPush sp = push0;
-        sp.start_s = number(pushes[k], w, "start_s");
-        const Eigen::Vector3d move = vector3(pushes[k], w, "move");
+        sp.start_s = number(pushes[k], w, "start_s", kTime);
+        const Eigen::Vector3d move = vector3(pushes[k], w, "move", Range::closed(-2, 2));
         if (distance > 0) {
           if (move.norm() < 1e-9) bad(w + ".move", "a non-zero direction");
           sp.move_base = distance * move.normalized();
@@ -136,20 +142,16 @@ void loadPeople(const Config& c, SimSetup& sim) {
   }
 
   sim.throws.clear();
-  const int count = c.getInt("throws.count");
-  if (count < 0 || count > 100) {
-    throw InputError(c.origin("throws.count") + ": key 'throws.count': expected an integer in 0..100, got " +
-                     std::to_string(count));
-  }
+  const int count = c.getIntInRange("throws.count", 0, 100);
   if (count == 0) return;
   sim::Throw t0;
-  t0.start_s = c.getNonNegative("throws.start_s");
-  const double interval = c.getPositive("throws.interval_s");
+  t0.start_s = c.getInRange("throws.start_s", kTime);
+  const double interval = c.getInRange("throws.interval_s", kDuration);
   t0.from = c.getString("throws.from");
   t0.to = c.getString("throws.to");
-  t0.apex_m = c.getPositive("throws.apex_m");
-  t0.speed_scale = c.getPositive("throws.speed_scale");
-  t0.windup_s = c.getPositive("throws.windup_s");
+  t0.apex_m = c.getInRange("throws.apex_m", Range::leftOpen(0, 10));
+  t0.speed_scale = c.getInRange("throws.speed_scale", Range::leftOpen(0, 10));
+  t0.windup_s = c.getInRange("throws.windup_s", Range::leftOpen(0, 10));
   t0.caught = c.getBool("throws.caught");
   if (t0.from == t0.to) {
     throw InputError(c.origin("throws.to") + ": key 'throws.to': expected another person than throws.from");

@@ -1,10 +1,26 @@
 #include "common/config.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 namespace sag {
+
+std::string numberText(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string Range::text() const {
+  std::string t(lo_open ? "(" : "[");
+  t += numberText(lo);
+  t += ", ";
+  t += numberText(hi);
+  t += hi_open ? ")" : "]";
+  return t;
+}
 
 YAML::Node loadYamlFile(const std::string& path) {
   std::ifstream in(path);
@@ -106,6 +122,24 @@ double Config::getNonNegative(const std::string& key) const {
   return v;
 }
 
+double Config::getInRange(const std::string& key, const Range& range) const {
+  const double v = getDouble(key);
+  if (!range.contains(v)) {
+    throw InputError(leaf(key).origin + ": key '" + key + "': expected a number in " + range.text() + ", got " +
+                     numberText(v));
+  }
+  return v;
+}
+
+int Config::getIntInRange(const std::string& key, int lo, int hi) const {
+  const int v = getInt(key);
+  if (v < lo || v > hi) {
+    throw InputError(leaf(key).origin + ": key '" + key + "': expected an integer in " + std::to_string(lo) + ".." +
+                     std::to_string(hi) + ", got " + std::to_string(v));
+  }
+  return v;
+}
+
 int Config::getInt(const std::string& key) const {
   const Leaf& l = leaf(key);
   if (!l.value.IsScalar()) fail(key, "an integer");
@@ -148,6 +182,17 @@ std::vector<double> Config::getVector(const std::string& key, int expected_size)
     if (!std::isfinite(out.back())) fail(key, what);
   }
   return out;
+}
+
+std::vector<double> Config::getVectorInRange(const std::string& key, int expected_size, const Range& range) const {
+  const std::vector<double> v = getVector(key, expected_size);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!range.contains(v[i])) {
+      throw InputError(leaf(key).origin + ": key '" + key + "': element " + std::to_string(i) +
+                       ": expected a number in " + range.text() + ", got " + numberText(v[i]));
+    }
+  }
+  return v;
 }
 
 const YAML::Node& Config::getNode(const std::string& key) const { return leaf(key).value; }

@@ -18,6 +18,22 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The stated range of a numeric key: [lo, hi], or open at either end. text() is how messages and
+// config/defaults.yaml write it: "[0, 1]", "(0, 100]", "(0.5, 1)".
+struct Range {
+  double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+  static constexpr Range closed(double lo, double hi) { return {lo, hi, false, false}; }    // [lo, hi]
+  static constexpr Range leftOpen(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
+  static constexpr Range open(double lo, double hi) { return {lo, hi, true, true}; }       // (lo, hi)
+  bool contains(double v) const {  // false for NaN
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string text() const;
+};
+// The shortest text that reads back as v (1e+308, 0.5, 86400, nan, inf), for messages.
+std::string numberText(double v);
+
 class Config {
  public:
   // Loads `defaults_path`, then overlays `path` (keys must exist in the defaults).
@@ -28,13 +44,20 @@ class Config {
   // Whether `key` is one of the documented keys (for tools that name keys, e.g. `sag campaign --randomize`).
   bool has(const std::string& key) const { return leaves_.count(key) > 0; }
 
+  // Numbers are finite everywhere: NaN and infinities (.nan, .inf) are errors naming the key.
   double getDouble(const std::string& key) const;
   double getPositive(const std::string& key) const;  // > 0
   double getNonNegative(const std::string& key) const;
+  // A number in its stated range, else "<file:line>: key 'vision.lambda': expected a number in (0, 100], got
+  // 1e+308" (the origin is the file and line, or the --set argument).
+  double getInRange(const std::string& key, const Range& range) const;
   int getInt(const std::string& key) const;
+  int getIntInRange(const std::string& key, int lo, int hi) const;  // lo..hi
   bool getBool(const std::string& key) const;
   std::string getString(const std::string& key) const;
   std::vector<double> getVector(const std::string& key, int expected_size = -1) const;
+  // Every element in the range ("key 'k': element 2: expected a number in [0, 1e+06], got 2e+06").
+  std::vector<double> getVectorInRange(const std::string& key, int expected_size, const Range& range) const;
   // A raw node (e.g. a list of maps) and the place it came from, for structured values.
   const YAML::Node& getNode(const std::string& key) const;
   std::string origin(const std::string& key) const;
