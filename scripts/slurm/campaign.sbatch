@@ -20,7 +20,8 @@
 # each shard's campaign.json; the trials' run folders stay in OUT/shard-I/trial-XXXX/, with --compare in
 # OUT/shard-I/KEY=V/trial-XXXX/).
 # Environment: SAG, the sag binary (default: $SLURM_SUBMIT_DIR/build/sag). Exit code: sag campaign's (0 the
-# shard's table is written, 2 bad input).
+# shard's table is written, 2 bad input, 143 stopped by SIGTERM, e.g. scancel: the shard's campaign.json marks
+# the stopped trials and campaign-merge refuses it).
 # Tested on a real one-node Slurm by tests/slurm_campaign.sh (CTest SlurmCampaign).
 #SBATCH --job-name=sag-campaign
 #SBATCH --cpus-per-task=1

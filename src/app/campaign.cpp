@@ -1,6 +1,7 @@
 #include "app/campaign.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/interrupt.h"
 #include "app/scenario.h"
 
 extern char** environ;
@@ -30,14 +32,6 @@ namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
 
 namespace {
-
-// Shortest text that reads back as the same double (std::to_chars), so a value passed as --set is exactly
-// the value recorded.
-std::string numberText(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 bool parseNumber(const std::string& s, double& out) {
   if (s.empty()) return false;
@@ -174,6 +168,7 @@ ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, c
     const int sig = WTERMSIG(status);
     r["signal"] = sig;
     failure = "crashed: signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+    if (sig == SIGINT || sig == SIGTERM) r["interrupted"] = true;  // stopped before its handler was installed
   } else if (WIFEXITED(status)) {
     exited = true;
     code = WEXITSTATUS(status);
@@ -214,7 +209,13 @@ ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, c
           if (v.is_boolean() && !v.get<bool>()) failed_checks += (failed_checks.empty() ? "" : ", ") + k;
         }
       }
-      if (!fall.empty()) failure = fall;
+      if (summary.value("interrupted", false)) {  // SIGINT/SIGTERM: `sag run` stopped and wrote its folder
+        r["interrupted"] = true;
+        failure = "interrupted: " + summary.value("signal", std::string("signal")) + " at t = " +
+                  fmt("%.2f", summary.value("sim_time_s", 0.0)) + " s";
+      } else if (summary.contains("error") && summary["error"].is_string()) {  // exit 3: an exception in the run
+        failure = "internal error: " + summary["error"].get<std::string>();
+      } else if (!fall.empty()) failure = fall;
       else if (!behaviour.empty()) failure = behaviour;
       else if (!failed_checks.empty()) failure = "checks failed: " + failed_checks;
       else if (summary.value("mujoco_warnings", 0) > 0) failure = "MuJoCo warnings";
@@ -880,10 +881,8 @@ std::string compareMarkdown(const ojson& c) {
   return md.str();
 }
 
-}  // namespace
-
-std::string campaignMarkdown(const ojson& c) {
-  if (c.contains("compare")) return compareMarkdown(c);
+// campaign.md of a campaign without --compare.
+std::string singleMarkdown(const ojson& c) {
   std::ostringstream md;
   auto num = [](const ojson& v) { return v.is_number() ? fmt("%.4g", v.get<double>()) : std::string("-"); };
   const auto& trials = c["trials"];
@@ -941,6 +940,25 @@ std::string campaignMarkdown(const ojson& c) {
      << num(c["parallel_efficiency"]) << ".\n";
   md << "\nRerun a trial exactly: its `rerun` command in campaign.json.\n";
   return md.str();
+}
+
+}  // namespace
+
+std::string campaignMarkdown(const ojson& c) {
+  std::string md = c.contains("compare") ? compareMarkdown(c) : singleMarkdown(c);
+  if (c.contains("interrupted")) {  // after the title and the command line
+    const ojson& in = c["interrupted"];
+    std::string stopped;
+    for (const auto& t : in["stopped_trials"]) stopped += (stopped.empty() ? "" : ", ") + t["dir"].get<std::string>();
+    const std::string note = "**Interrupted by " + in["signal"].get<std::string>() + "**: " +
+                             std::to_string(in["finished_trials"].get<int>()) + " trial(s) finished (the tables), " +
+                             std::to_string(in["stopped_trials"].size()) + " stopped" +
+                             (stopped.empty() ? "" : " (" + stopped + ")") + ", " +
+                             std::to_string(in["not_started_trials"].get<int>()) + " not started.\n\n";
+    const auto at = md.find("\n\n", md.find("`"));
+    md.insert(at == std::string::npos ? md.size() : at + 2, note);
+  }
+  return md;
 }
 
 ojson runCampaign(const CampaignOptions& o) {
@@ -1001,8 +1019,19 @@ ojson runCampaign(const CampaignOptions& o) {
     report();
   };
   report();
+  // SIGINT/SIGTERM (main's StopSignals): forwarded to the running trials, which stop at the end of a tick and write
+  // their folders; no new trial starts; campaign.json holds the finished trials and marks the stopped ones.
+  int stop = 0;
+  std::vector<size_t> stopped;  // the slots running when the signal came
   while (done < mine.size()) {
-    while (next < mine.size() && static_cast<int>(running.size()) < jobs) {
+    if (!stop && (stop = stopSignal()) != 0) {
+      for (const auto& [pid, r] : running) {
+        kill(pid, stop);
+        stopped.push_back(r.slot);
+      }
+    }
+    if (stop && running.empty()) break;
+    while (!stop && next < mine.size() && static_cast<int>(running.size()) < jobs) {
       const size_t slot = next++;
       const TrialPlan& t = *mine[slot];
       const fs::path dir = out / t.dir;
@@ -1035,10 +1064,14 @@ ojson runCampaign(const CampaignOptions& o) {
     }
     if (running.empty()) continue;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
+    const pid_t pid = waitpid(-1, &status, WNOHANG);  // polled, so that a signal is seen within 50 ms
     if (pid < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("sag campaign: waitpid: ") + std::strerror(errno));
+    }
+    if (pid == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
@@ -1073,9 +1106,22 @@ ojson runCampaign(const CampaignOptions& o) {
   if (!plan.configs.empty()) c["compare"] = compareJson(plan);
   c["sag"] = sag;
   c["jobs"] = jobs;
+  // Stopped by a signal: the statistics are those of the trials that finished; the stopped ones (their folders
+  // hold what they reached) and the number never started are listed apart.
+  std::vector<ojson> finished;
+  ojson stopped_records = ojson::array();
+  for (size_t slot = 0; slot < next; ++slot) {
+    const bool was_stopped = std::find(stopped.begin(), stopped.end(), slot) != stopped.end();
+    if (was_stopped && records[slot].value("interrupted", false)) stopped_records.push_back(std::move(records[slot]));
+    else finished.push_back(std::move(records[slot]));
+  }
+  if (stop) {
+    c["interrupted"] = {{"signal", signalName(stop)}, {"finished_trials", finished.size()},
+                        {"stopped_trials", stopped_records}, {"not_started_trials", mine.size() - next}};
+  }
   // Efficiency over the job slots that could be busy (a shard of 3 trials on 8 cores keeps at most 3).
   const int slots = std::max<int>(1, std::min<int>(jobs, static_cast<int>(mine.size())));
-  addResults(c, std::move(records), total, slots * total);
+  addResults(c, std::move(finished), total, slots * total);
   writeOutputs(out, c);
   return c;
 }
@@ -1091,6 +1137,11 @@ ojson mergeCampaigns(const std::vector<std::string>& dirs, const std::string& ou
     ojson j = loadCampaignJson(d);
     if (!j["shard"].is_object()) {
       throw InputError(d + ": a merged campaign, not a shard (merge the shards' own folders)");
+    }
+    if (j.contains("interrupted")) {
+      throw InputError(d + ": a shard stopped by " + j["interrupted"].value("signal", std::string("a signal")) +
+                       " (" + std::to_string(j["interrupted"].value("finished_trials", 0)) +
+                       " trials finished): run it again before merging");
     }
     const int idx = j["shard"]["index"].get<int>(), k = j["shard"]["count"].get<int>();
     const std::string jid = j["campaign_id"].get<std::string>();

@@ -6,15 +6,21 @@
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
 //                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
-// Exit codes: 0 the run completed and met its success criteria; 1 it completed but failed them;
-// 2 bad input (unknown scenario, malformed YAML, unknown key, a model that fails to load, ...).
-// campaign and campaign-merge: 0 when the table is written (whatever the trials' outcome), 2 bad input.
+// Exit codes (app/interrupt.h, README): 0 the run completed and met its success criteria; 1 it completed (or fell,
+// or the supervisor tripped) and failed them; 2 bad input (command line, unknown scenario, malformed YAML, unknown
+// key, a value out of its range, a model that fails to load, ...), nothing ran; 3 an internal error (an exception
+// during the run: summary.json holds "error"); 130 / 143: stopped by SIGINT / SIGTERM, the folder written.
+// campaign and campaign-merge: 0 when the table is written (whatever the trials' outcome), 2 bad input, 130 / 143
+// when the campaign was stopped by SIGINT / SIGTERM (forwarded to the running trials; campaign.json written).
+#include <climits>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "app/campaign.h"
+#include "app/interrupt.h"
 #include "app/runner.h"
 #include "app/scenario.h"
 #include "behavior/tree_behaviour.h"
@@ -52,6 +58,14 @@ void printInfo(const nlohmann::json& j) {
               c["frame"].get<std::string>().c_str());
 }
 
+// --duration S: a number of seconds in (0, 1 day], the range of scenario.duration_s.
+std::string durationSet(double s) {
+  if (!(s > 0 && s <= 86400)) {
+    throw sag::InputError("--duration: expected a number of seconds in (0, 86400], got " + sag::numberText(s));
+  }
+  return "scenario.duration_s=" + sag::numberText(s);
+}
+
 void printCampaign(const nlohmann::ordered_json& c, const std::string& out) {
   if (c.contains("compare")) {  // one line per configuration
     std::printf("%s: %d trials x %zu configurations of %s, %.1f s, parallel efficiency %.2f -> %s/campaign.json, "
@@ -87,8 +101,8 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "Run a scenario and write its run folder");
   std::string scenario = "sag-bottle", out;
-  double duration = -1;
-  long seed = -1;
+  double duration = 0;
+  long long seed = 0;
   std::vector<std::string> sets;
   bool no_video = false;
   run->add_option("SCENARIO", scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
@@ -111,7 +125,7 @@ int main(int argc, char** argv) {
 
   auto* campaign = app.add_subcommand("campaign", "Run N seeded trials of a scenario, J at a time, and tabulate them");
   sag::app::CampaignOptions co;
-  double c_duration = -1;
+  double c_duration = 0;
   campaign->add_option("SCENARIO", co.scenario, "Scenario name (config/scenarios/) or YAML path")->required();
   campaign->add_option("--trials", co.trials, "Number of trials N (trial i: seed S + i)")->required();
   campaign->add_option("--jobs", co.jobs, "Trials at a time (default: the number of cores)");
@@ -157,24 +171,30 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run) {
-      if (duration > 0) sets.push_back("scenario.duration_s=" + std::to_string(duration));
-      if (duration == 0 || (duration < 0 && duration != -1)) {
-        throw sag::InputError("--duration: expected a number of seconds > 0");
+      // The flags' values are checked here, so that the message names the flag (not the --set it becomes).
+      if (run->count("--duration")) sets.push_back(durationSet(duration));
+      if (run->count("--seed")) {
+        if (seed < 0 || seed > INT_MAX) {
+          throw sag::InputError("--seed: expected an integer in 0.." + std::to_string(INT_MAX) + ", got " +
+                                std::to_string(seed));
+        }
+        sets.push_back("scenario.seed=" + std::to_string(seed));
       }
-      if (seed >= 0) sets.push_back("scenario.seed=" + std::to_string(seed));
-      if (seed < -1) throw sag::InputError("--seed: expected an integer >= 0");
       const auto s = sag::app::loadScenario(scenario, sets);
       sag::app::RunOptions opts;
       opts.out_dir = out;
       opts.video = !no_video;
+      const sag::app::StopSignals stop;  // SIGINT/SIGTERM: the run ends at the end of the tick, the folder written
       const auto r = sag::app::runScenario(s, opts);
       const auto& j = r.summary;
+      const std::string outcome = r.signal ? std::string("INTERRUPTED (") + sag::app::signalName(r.signal) + ")"
+                                           : r.success ? "SUCCESS" : "FAILED";
       std::printf("%s: %s in %.2f s simulated (%.2fx real time), warnings %d%s -> %s\n", s.name.c_str(),
-                  r.success ? "SUCCESS" : "FAILED", j["sim_time_s"].get<double>(),
-                  j["real_time_factor"].get<double>(), j["mujoco_warnings"].get<int>(),
-                  j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
+                  outcome.c_str(), j["sim_time_s"].get<double>(), j["real_time_factor"].get<double>(),
+                  j["mujoco_warnings"].get<int>(), j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
       std::printf("metrics: %s\n", j["metrics"].dump().c_str());
-      return r.success ? 0 : 1;
+      if (r.signal) return sag::app::exitCodeForSignal(r.signal);
+      return r.success ? sag::app::kExitSuccess : sag::app::kExitFailed;
     }
     if (*tree) {
       sag::behavior::Factory f;
@@ -196,16 +216,16 @@ int main(int argc, char** argv) {
       if (campaign->count("--seed") && co.seed < 0) {
         throw sag::InputError("--seed: expected an integer >= 0, got " + std::to_string(co.seed));
       }
-      if (campaign->count("--duration")) {
-        if (!(c_duration > 0)) throw sag::InputError("--duration: expected a number of seconds > 0");
-        co.sets.push_back("scenario.duration_s=" + std::to_string(c_duration));
-      }
+      if (campaign->count("--duration")) co.sets.push_back(durationSet(c_duration));
       if (campaign->count("--compare") && co.compare.empty()) {
         throw sag::InputError("--compare: expected KEY=V1,V2,... (one documented key, at least 2 distinct values)");
       }
       co.command_line = command_line;
+      // SIGINT/SIGTERM: forwarded to the running trials, no new one starts, campaign.json written with those so far.
+      const sag::app::StopSignals stop;
       const auto c = sag::app::runCampaign(co);
       printCampaign(c, co.out_dir);
+      if (const int sig = sag::app::stopSignal()) return sag::app::exitCodeForSignal(sig);
       return 0;
     }
     if (*merge) {
@@ -219,12 +239,10 @@ int main(int argc, char** argv) {
       std::printf("wrote %s/scene.png, camera_rgb.png, camera_depth.png\n", render_out.c_str());
       return 0;
     }
-  } catch (const sag::InputError& e) {
-    std::fprintf(stderr, "sag: error: %s\n", e.what());
-    return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sag: error: %s\n", e.what());
-    return 2;
+    const int code = sag::app::exitCodeFor(e);
+    std::fprintf(stderr, "sag: %s: %s\n", code == sag::app::kExitBadInput ? "error" : "internal error", e.what());
+    return code;
   }
-  return 2;
+  return sag::app::kExitBadInput;
 }

@@ -425,7 +425,11 @@ std::vector<std::string> writePlots(const std::string& run_dir, const PlotOption
     written.push_back(p.file);
   }
   gp.close();
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot plots.gp > plots.log 2>&1";
+  // gnuplot in a session of its own (setsid, util-linux): a second Ctrl-C on the terminal while a stopped run writes
+  // its folder (app/interrupt.h) does not reach it.
+  const std::string cmd = "cd '" + dir.string() +
+                          "' && if command -v setsid >/dev/null; then exec setsid gnuplot plots.gp > plots.log 2>&1; "
+                          "else exec gnuplot plots.gp > plots.log 2>&1; fi";
   if (std::system(cmd.c_str()) != 0) {
     if (error) *error = "gnuplot failed, see " + (dir / "plots.log").string();
     written.clear();

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/experiment_metrics.h"
+#include "app/interrupt.h"
 #include "app/metrics.h"
 #include "app/stages.h"
 #include "app/setup.h"
@@ -145,26 +146,24 @@ class Progress {
   Clock::time_point start_, last_{};
 };
 
-}  // namespace
+// summary.json whole or not at all (a reader, e.g. a campaign, never sees half of it): a temporary file, renamed.
+void writeSummary(const fs::path& out, const nlohmann::json& j) {
+  const fs::path tmp = out / "summary.json.tmp";
+  std::ofstream(tmp) << j.dump(2) << "\n";
+  std::error_code ec;
+  fs::rename(tmp, out / "summary.json", ec);
+  if (ec) std::fprintf(stderr, "warning: cannot write %s: %s\n", (out / "summary.json").c_str(), ec.message().c_str());
+}
 
-RunResult runScenario(const Scenario& s, const RunOptions& o) {
-  // One OpenCV thread: the segmentation then makes one small allocation per frame (cv::connectedComponents'
-  // table) instead of a load-dependent number, and leaves the second core to the simulation.
-  cv::setNumThreads(1);
+// The run, once its folder exists. t_end: the simulated time reached, kept up to date for runScenario's summary of
+// an exception.
+RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world, RobotModel& model,
+                      RobotStages& robot, RunResult result, double& t_end) {
   const SimSetup& sim = s.sim;
   const OutputSetup& outs = s.outputs;
-  // Everything that can fail on bad input happens before the run folder exists.
-  sim::World world(sim.scene_path);
-  setUpWorld(s, world);
-  RobotModel model(robotModelPath());
   const int cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
-  RobotStages robot(s, model);  // perception, behaviour, whole-body controller
   const int bottle = world.bodyId("bottle");
   EventQueue& events = robot.events();
-
-  RunResult result;
-  result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
-  fs::create_directories(result.out_dir);
   const fs::path out(result.out_dir);
   {
     std::ofstream cfg(out / "config.yaml");
@@ -229,8 +228,9 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   TickRecord rec;
 
   long tick = 0;
-  double t_end = 0;  // simulated time reached (a MuJoCo reset would rewind world.time())
+  t_end = 0;  // simulated time reached (a MuJoCo reset would rewind world.time())
   bool mujoco_reset = false;
+  int stopped_by = 0;  // the SIGINT/SIGTERM that ended the run (main's StopSignals), 0: none
   for (; tick < n_ticks; ++tick) {
     const sim::Measurements meas = world.measure();
     const RobotState& st = meas.state;
@@ -348,8 +348,18 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
       ++tick;
       break;
     }
+    if (stopSignal() != 0) {  // SIGINT/SIGTERM: the run ends with this tick, the folder is written as always
+      stopped_by = stopSignal();
+      ++tick;
+      break;
+    }
   }
   progress.done();
+  if (stopped_by) {
+    std::fprintf(stderr, "sag: %s: stopped at t = %.3f s simulated, writing %s\n", signalName(stopped_by), t_end,
+                 result.out_dir.c_str());
+    event(t_end, "interrupted", {{"signal", signalName(stopped_by)}});
+  }
   const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
   const bool video_ok = video_open ? video.close() : false;
   {
@@ -362,7 +372,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   const sim::WarningReport warn = world.warnings();
   const Eigen::Vector3d p_end = world.measure().state.base_pos;
   const bool finished = robot.behaviour().finished();
-  const bool completed = !fell && !mujoco_reset && (tick == n_ticks || finished);
+  const bool completed = !fell && !mujoco_reset && !stopped_by && (tick == n_ticks || finished);
   const control::Supervisor& sup = robot.wbc().supervisor();
   const bool damping = sup.tripped();
   if (damping && fall_reason.empty()) fall_reason = std::string(control::toString(sup.reason()));
@@ -425,6 +435,8 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
   j["wall_time_s"] = wall;
   j["real_time_factor"] = wall > 0 ? t_end / wall : 0.0;
   j["completed"] = completed;
+  j["interrupted"] = stopped_by != 0;
+  if (stopped_by) j["signal"] = signalName(stopped_by);
   j["success"] = success;
   j["fell"] = fell;
   j["fall_reason"] = fall_reason;
@@ -483,10 +495,51 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     const Eigen::Vector3d truth(world.data()->xpos[3 * b], world.data()->xpos[3 * b + 1], world.data()->xpos[3 * b + 2]);
     j["metrics"]["object_position_error_m"] = (rec.perception.object_world - truth).norm();
   }
-  std::ofstream(out / "summary.json") << j.dump(2) << "\n";
+  writeSummary(out, j);
   result.success = success;
+  result.signal = stopped_by;
   result.summary = j;
   return result;
+}
+
+}  // namespace
+
+RunResult runScenario(const Scenario& s, const RunOptions& o) {
+  // One OpenCV thread: the segmentation then makes one small allocation per frame (cv::connectedComponents'
+  // table) instead of a load-dependent number, and leaves the second core to the simulation.
+  cv::setNumThreads(1);
+  // Everything that can fail on bad input happens before the run folder exists.
+  sim::World world(s.sim.scene_path);
+  setUpWorld(s, world);
+  RobotModel model(robotModelPath());
+  RobotStages robot(s, model);  // perception, behaviour, whole-body controller
+
+  RunResult result;
+  result.out_dir = o.out_dir.empty() ? defaultOutDir(s.name) : o.out_dir;
+  const std::string out_dir = result.out_dir;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError("--out " + out_dir + ": cannot create the run folder: " + ec.message());
+  double t_end = 0;
+  const auto wall_start = Clock::now();
+  try {
+    return runInFolder(s, o, world, model, robot, std::move(result), t_end);
+  } catch (const std::exception& e) {
+    // An exception inside the run (the objects of runInFolder are gone: the log flushed, ffmpeg waited for): the
+    // folder still says what happened. The caller maps the exception to the exit code (exitCodeFor).
+    nlohmann::json j;
+    j["scenario"] = s.name;
+    j["scenario_file"] = s.file;
+    j["seed"] = s.sim.seed;
+    j["sim_time_s"] = t_end;
+    j["wall_time_s"] = elapsedUs(wall_start, Clock::now()) * 1e-6;
+    j["completed"] = false;
+    j["interrupted"] = false;
+    j["success"] = false;
+    j["error"] = e.what();
+    writeSummary(out_dir, j);
+    throw;
+  }
 }
 
 void renderScenario(const Scenario& s, const std::string& out_dir) {

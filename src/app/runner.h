@@ -18,10 +18,15 @@ struct RunOptions {
 
 struct RunResult {
   bool success = false;
+  int signal = 0;  // the SIGINT or SIGTERM that stopped the run at the end of a tick (0: none), see app/interrupt.h
   std::string out_dir;
   nlohmann::json summary;
 };
 
+// Throws InputError for bad input, before the run folder exists (or when it cannot be created). An exception inside
+// the run is rethrown after summary.json was written with "error" (and what the run reached). When a StopSignals
+// is installed (app/interrupt.h) and SIGINT or SIGTERM arrives, the run ends at the end of that tick and writes the
+// whole folder (summary.json: "interrupted": true, "signal"); RunResult::signal says which.
 RunResult runScenario(const Scenario& scenario, const RunOptions& options);
 
 // Writes scene.png, camera_rgb.png and camera_depth.png (16-bit mm) of the scenario's initial state.

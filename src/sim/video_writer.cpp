@@ -1,7 +1,9 @@
 #include "sim/video_writer.h"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,22 +11,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
+
+extern char** environ;
 
 namespace sag::sim {
 
 namespace {
-
-// Single-quote for /bin/sh: ' -> '\''.
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
 
 bool ffmpegOnPath() {
   const char* path = std::getenv("PATH");
@@ -44,7 +37,7 @@ bool ffmpegOnPath() {
 }  // namespace
 
 VideoWriter::~VideoWriter() {
-  if (pipe_) close();
+  if (fd_ >= 0) close();
 }
 
 bool VideoWriter::open(const std::string& path, int width, int height, double fps, std::string* error) {
@@ -52,7 +45,7 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
     if (error) *error = "VideoWriter: " + msg;
     return false;
   };
-  if (pipe_) return fail("already open");
+  if (fd_ >= 0) return fail("already open");
   if (width <= 0 || height <= 0 || (width % 2) || (height % 2))
     return fail("size " + std::to_string(width) + "x" + std::to_string(height) +
                 " must be positive and even (yuv420p)");
@@ -62,12 +55,43 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
   log_path_ = path + ".log";
   char fps_s[32];
   std::snprintf(fps_s, sizeof(fps_s), "%.6g", fps);
-  const std::string cmd = "ffmpeg -hide_banner -loglevel warning -f rawvideo -pix_fmt rgb24 -s " +
-                          std::to_string(width) + "x" + std::to_string(height) + " -r " + fps_s +
-                          " -i - -c:v libx264 -pix_fmt yuv420p -preset veryfast -y " + shellQuote(path) +
-                          " >/dev/null 2>" + shellQuote(log_path_);
-  pipe_ = ::popen(cmd.c_str(), "w");
-  if (!pipe_) return fail("popen(ffmpeg) failed: " + std::string(std::strerror(errno)));
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "warning", "-f", "rawvideo",
+                                   "-pix_fmt", "rgb24", "-s", size, "-r", fps_s, "-i", "-", "-c:v", "libx264",
+                                   "-pix_fmt", "yuv420p", "-preset", "veryfast", "-y", path};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return fail("pipe failed: " + std::string(std::strerror(errno)));
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);  // dup2 clears FD_CLOEXEC on the copy
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  posix_spawnattr_setpgroup(&attr, 0);  // its own group (see the header)
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(fds[0]);
+  if (rc != 0) {
+    ::close(fds[1]);
+    return fail("cannot start ffmpeg: " + std::string(std::strerror(rc)));
+  }
+  fd_ = fds[1];
+  pid_ = pid;
   width_ = width;
   height_ = height;
   frames_ = 0;
@@ -76,7 +100,7 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
 }
 
 void VideoWriter::write(const std::vector<uint8_t>& rgb) {
-  if (!pipe_ || failed_) return;
+  if (fd_ < 0 || failed_) return;
   const size_t n = 3 * static_cast<size_t>(width_) * height_;
   if (rgb.size() != n) {
     failed_ = true;
@@ -88,8 +112,7 @@ void VideoWriter::write(const std::vector<uint8_t>& rgb) {
   sigemptyset(&pipe_set);
   sigaddset(&pipe_set, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_set, &old_set);
-  // Frames are ~1 MB: bypass stdio buffering and write the descriptor directly.
-  const int fd = fileno(pipe_);
+  const int fd = fd_;
   const uint8_t* p = rgb.data();
   size_t left = n;
   while (left > 0) {
@@ -111,10 +134,15 @@ void VideoWriter::write(const std::vector<uint8_t>& rgb) {
 }
 
 bool VideoWriter::close() {
-  if (!pipe_) return false;
-  const int status = ::pclose(pipe_);  // closes stdin of ffmpeg, which then finishes the file
-  pipe_ = nullptr;
-  const bool exited_ok = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (fd_ < 0) return false;
+  ::close(fd_);  // ffmpeg reads the end of its input and finishes the file
+  fd_ = -1;
+  int status = 0;
+  pid_t r;
+  while ((r = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+  const bool exited_ok = r > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return exited_ok && !failed_;
 }
 

@@ -1,8 +1,12 @@
 // H.264 mp4 writer that pipes raw RGB frames into an ffmpeg process (no libav* link dependency).
+// ffmpeg runs in its own process group: a Ctrl-C on the terminal (SIGINT to the foreground group) reaches sag,
+// which ends the run and then closes the pipe, and not ffmpeg, which would end the file on its own and exit 255.
+// If sag dies, ffmpeg reads the end of its input and finishes the file.
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -15,7 +19,8 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Start `ffmpeg ... -i - -c:v libx264 -pix_fmt yuv420p path`; ffmpeg's messages go to path + ".log".
+  // Start `ffmpeg ... -i - -c:v libx264 -pix_fmt yuv420p path` (posix_spawnp, its own process group); ffmpeg's
+  // messages go to path + ".log".
   // width and height must be even (yuv420p). Returns false with *error set (if given) when ffmpeg is not on
   // PATH or cannot be started; the caller can go on without video.
   bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr);
@@ -24,15 +29,17 @@ class VideoWriter {
   // dropped and make close() report failure.
   void write(const std::vector<uint8_t>& rgb);
 
-  // Finish the file; true if every frame was accepted and ffmpeg exited with status 0.
+  // Finish the file (close the pipe, wait for ffmpeg); true if every frame was accepted and ffmpeg exited with
+  // status 0.
   bool close();
 
-  bool isOpen() const { return pipe_ != nullptr; }
+  bool isOpen() const { return fd_ >= 0; }
   long framesWritten() const { return frames_; }
   const std::string& logPath() const { return log_path_; }
 
  private:
-  FILE* pipe_ = nullptr;
+  int fd_ = -1;     // the write end of ffmpeg's stdin
+  pid_t pid_ = -1;  // ffmpeg
   int width_ = 0, height_ = 0;
   long frames_ = 0;
   bool failed_ = false;
