@@ -91,7 +91,8 @@ TEST(Cli, WrongTypeNamesKeyAndExpectation) {
   EXPECT_NE(r.output.find("expected a list of 3 numbers"), std::string::npos) << r.output;
   r = sag("run stand --no-video --set scenario.duration_s=-1");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("expected a number > 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("key 'scenario.duration_s': expected a number in (0, 86400], got -1"), std::string::npos)
+      << r.output;
 }
 
 TEST(Cli, ModelThatFailsToLoadNamesTheFile) {
@@ -214,4 +215,109 @@ TEST(Cli, ABadTreeFileIsExitCode2BeforeTheRunFolderExists) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("NoSuchTree"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// --- Exit codes and stated ranges (issue 11) ----------------------------------------------------------------
+
+// The flags of `sag run` take numbers with a range: an error naming the flag, exit 2, nothing run.
+TEST(Cli, RunFlagsOutOfRangeNameTheFlag) {
+  const fs::path out = fs::temp_directory_path() / "sag_test_cli" / "bad_flag_run";
+  fs::remove_all(out);
+  for (const char* d : {"-1", "nan", "inf", "0", "1e6"}) {
+    const Result r = sag(std::string("run stand --no-video --duration ") + d + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << d << ": " << r.output;
+    EXPECT_NE(r.output.find("--duration: expected a number of seconds in (0, 86400], got"), std::string::npos)
+        << d << ": " << r.output;
+  }
+  Result r = sag("run stand --no-video --seed -3 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed: expected an integer in 0..2147483647, got -3"), std::string::npos) << r.output;
+  r = sag("run stand --no-video --seed 99999999999 --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed: expected an integer in 0..2147483647"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = sag("campaign stand --trials 1 --duration nan --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--duration: expected a number of seconds in (0, 86400], got nan"), std::string::npos)
+      << r.output;
+}
+
+// A key's value outside its stated range names the key, the range and where the value came from.
+TEST(Cli, KeyOutOfRangeNamesTheKeyAndWhere) {
+  Result r = sag("run stand --no-video --set vision.lambda=1e308");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--set vision.lambda=1e308: key 'vision.lambda': expected a number in (0, 100], got 1e+308"),
+            std::string::npos)
+      << r.output;
+  r = sag("run stand --no-video --set vision.lambda=nan");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'vision.lambda': expected a number, got 'nan'"), std::string::npos) << r.output;
+  r = sag("run stand --no-video --set camera.drop_probability=1.5");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'camera.drop_probability': expected a number in [0, 1], got 1.5"), std::string::npos)
+      << r.output;
+  r = sag("run stand --no-video --set posture.leg_kp=[400,400,-1]");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'posture.leg_kp': element 2: expected a number in [0, 1e+06], got -1"),
+            std::string::npos)
+      << r.output;
+  r = sag("run stand --no-video --set sag.attempts=1000");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("key 'sag.attempts': expected an integer in 1..100, got 1000"), std::string::npos)
+      << r.output;
+
+  // In a file: the file and the line of the value.
+  const auto p = tempFile("range.yaml", "scenario:\n  duration_s: 1.0\nvision:\n  lambda: 1e308\n");
+  r = sag("run " + p.string() + " --no-video");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(p.string() + ":4: key 'vision.lambda': expected a number in (0, 100], got 1e+308"),
+            std::string::npos)
+      << r.output;
+  // YAML's .nan and .inf are numbers to yaml-cpp: not finite, so an error all the same (scalars and lists).
+  const auto q = tempFile("nan.yaml", "camera:\n  rate_hz: .nan\n");
+  r = sag("run " + q.string() + " --no-video");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(q.string() + ":2: key 'camera.rate_hz': expected a finite number, got '.nan'"),
+            std::string::npos)
+      << r.output;
+  const auto v = tempFile("inf.yaml", "robot:\n  base_position: [0, .inf, 0.5]\n");
+  r = sag("run " + v.string() + " --no-video");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(v.string() + ":2: key 'robot.base_position'"), std::string::npos) << r.output;
+  // The items of a list key (pushes, people) have ranges too.
+  const auto w = tempFile("push_range.yaml", "pushes:\n  - {body: trunk, force: [0, 1e13, 0], start_s: 1, duration_s: 0.1}\n");
+  r = sag("run " + w.string() + " --no-video");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("pushes[0]': force[1]: expected a number in [-1e+12, 1e+12], got 1e+13"),
+            std::string::npos)
+      << r.output;
+}
+
+// An exception inside the loop: exit code 3, and the run folder still has a summary.json that says so. The trigger
+// is a tree that reads a blackboard entry nothing wrote (BT.CPP's RuntimeError, found when the node ticks).
+TEST(Cli, AnErrorInsideTheRunIsExitCode3WithTheErrorInTheSummary) {
+  const fs::path tree = tempFile("unset_port_tree.xml",
+                                 "<root BTCPP_format=\"4\" main_tree_to_execute=\"T\">\n"
+                                 "  <BehaviorTree ID=\"T\">\n"
+                                 "    <RetryUntilSuccessful num_attempts=\"{never_written}\">\n"
+                                 "      <AlwaysSuccess/>\n"
+                                 "    </RetryUntilSuccessful>\n"
+                                 "  </BehaviorTree>\n"
+                                 "</root>\n");
+  const fs::path out = fs::temp_directory_path() / "sag_test_cli" / "internal_error_run";
+  fs::remove_all(out);
+  const Result r = sag("run sag-bottle --no-video --duration 2 --set behaviour.tree=" + tree.string() + " --out " +
+                       out.string());
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("sag: internal error: "), std::string::npos) << r.output;
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in) << r.output;
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NE(j["error"].get<std::string>().find("port 'num_attempts' is not set"), std::string::npos) << j.dump(2);
+  EXPECT_FALSE(j["completed"].get<bool>());
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_EQ(j["scenario"], "sag-bottle");
+  EXPECT_GE(j["sim_time_s"].get<double>(), 0.0);
+  EXPECT_LT(j["sim_time_s"].get<double>(), 2.0);
+  EXPECT_TRUE(fs::exists(out / "log.csv"));
 }
