@@ -43,3 +43,8 @@ endif()
 # slurm-wlm/munge missing, a daemon that does not come up).
 add_test(NAME SlurmCampaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign.sh $<TARGET_FILE:sag>)
 set_tests_properties(SlurmCampaign PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The fuzz targets' corpus replays (FuzzReplay.*; the libFuzzer build: scripts/fuzz.sh).
+if(NOT SAG_FUZZ)
+  add_subdirectory(fuzz)
+endif()

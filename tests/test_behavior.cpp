@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "behavior/bt.h"
+#include "behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "support/alloc_counter.h"
 
@@ -821,6 +822,55 @@ TEST(BadFiles, FromFileNamesThePath) {
   }
   std::remove(path.c_str());
   EXPECT_THROW(Tree::fromFile("/nonexistent/tree.xml", x.f), sag::InputError);
+}
+
+// Found while fuzzing (tests/fuzz/corpus/tree_xml/regress-*): a file that expands to millions of nodes (it took
+// 30 s and 4.6 GB before), nesting beyond the loader's bound, tunings that the tree types otherwise.
+TEST(BadFiles, ExpansionAndNestingAreBounded) {
+  Fixture x;
+  std::string trees;
+  for (int i = 0; i < 10; ++i) {  // each tree uses the next one 6 times: 6^9 nodes
+    std::string body = "<AlwaysSuccess/>";
+    if (i < 9) {
+      body = "<Sequence>";
+      for (int k = 0; k < 6; ++k) body += "<SubTree ID=\"T" + std::to_string(i + 1) + "\"/>";
+      body += "</Sequence>";
+    }
+    trees += "<BehaviorTree ID=\"T" + std::to_string(i) + "\">" + body + "</BehaviorTree>\n";
+  }
+  const std::string m = message(x.f, "<root BTCPP_format=\"4\" main_tree_to_execute=\"T0\">\n" + trees + "</root>");
+  EXPECT_NE(m.find("more than 10000 nodes with every SubTree expanded"), std::string::npos) << m;
+  std::string chain;
+  for (int i = 0; i < 300; ++i) {
+    chain += "<BehaviorTree ID=\"C" + std::to_string(i) + "\">" +
+             (i == 299 ? std::string("<AlwaysSuccess/>") : "<SubTree ID=\"C" + std::to_string(i + 1) + "\"/>") +
+             "</BehaviorTree>\n";
+  }
+  const std::string n = message(x.f, "<root BTCPP_format=\"4\" main_tree_to_execute=\"C0\">\n" + chain + "</root>");
+  EXPECT_NE(n.find("bad.xml:258: nodes nested more than 256 deep"), std::string::npos) << n;
+}
+
+TEST(BadFiles, SagTuningsOfAnotherTypeNameTheNode) {
+  Factory f;
+  sag::behavior::registerSagNodesForTools(f);
+  auto tuningError = [&](const std::string& body) {
+    try {
+      Tree t = f.createTreeFromText(v4(body), "bad.xml");
+      sag::behavior::setSagTunings(t, sag::behavior::SagParams{}, "bad.xml");
+    } catch (const sag::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(tuningError("<WristCircle to=\"{attempts}\"/>"),
+            "bad.xml:3: node 'WristCircle' (WristCircle): port 'to' makes {attempts} std::string, but the scenario's "
+            "sag.attempts sets it as int");
+  EXPECT_EQ(tuningError("<RetryUntilSuccessful num_attempts=\"{stop_depth_m}\"><AlwaysSuccess/></RetryUntilSuccessful>"),
+            "bad.xml:3: node 'RetryUntilSuccessful' (RetryUntilSuccessful): port 'num_attempts' makes {stop_depth_m} "
+            "int, but the scenario's sag.stop_depth_m sets it as double");
+  EXPECT_EQ(tuningError("<Sequence><ObjectConfirmed frames=\"{confirm_frames}\"/>"
+                        "<RetryUntilSuccessful num_attempts=\"{attempts}\"><AlwaysSuccess/></RetryUntilSuccessful></Sequence>"),
+            "no error");
 }
 
 // ---- Tools ------------------------------------------------------------------------------------------------

@@ -11,6 +11,15 @@ namespace fs = std::filesystem;
 
 namespace sag::app {
 
+namespace {
+// Whether `path` names a regular file. A path the system refuses (a name too long, a NUL character) is none;
+// fs::is_regular_file(path) would throw std::filesystem::filesystem_error for it.
+bool isFile(const std::string& path) {
+  std::error_code ec;
+  return path.find('\0') == std::string::npos && fs::is_regular_file(path, ec);
+}
+}  // namespace
+
 std::vector<std::string> scenarioNames() {
   std::vector<std::string> names;
   const fs::path dir = fs::path(sagRoot()) / "config" / "scenarios";
@@ -25,9 +34,9 @@ std::vector<std::string> scenarioNames() {
 
 std::string resolveScenario(const std::string& s) {
   const fs::path asPath(s);
-  if (fs::is_regular_file(asPath)) return asPath.string();
+  if (isFile(s)) return asPath.string();
   const fs::path named = fs::path(sagRoot()) / "config" / "scenarios" / (s + ".yaml");
-  if (fs::is_regular_file(named)) return named.string();
+  if (isFile(named.string())) return named.string();
   std::string list;
   for (const auto& n : scenarioNames()) list += (list.empty() ? "" : ", ") + n;
   throw InputError("unknown scenario '" + s + "': not a YAML file and not one of: " + list);
@@ -205,7 +214,7 @@ void loadBehaviour(const Config& c, Scenario& s) {
   behavior::TreeParams& t = b.tree;
   t.file = c.getString("behaviour.tree");
   if (fs::path(t.file).is_relative()) t.file = sagRoot() + "/" + t.file;
-  if (b.kind == BehaviourSetup::Kind::Tree && !fs::is_regular_file(t.file)) {
+  if (b.kind == BehaviourSetup::Kind::Tree && !isFile(t.file)) {
     throw InputError(c.origin("behaviour.tree") + ": key 'behaviour.tree': no such file " + t.file);
   }
   t.main_tree = c.getString("behaviour.main_tree");
@@ -281,8 +290,9 @@ std::vector<sim::Push> parsePushes(const Config& c) {
       push.force = Eigen::Vector3d(f[0], f[1], f[2]);
       push.start_s = p["start_s"].as<double>();
       push.duration_s = p["duration_s"].as<double>();
-      if (push.start_s < 0 || push.duration_s <= 0 || !push.force.allFinite()) {
-        throw InputError(where + ": expected start_s >= 0, duration_s > 0 and a finite force");
+      if (!(push.start_s >= 0) || !(push.duration_s > 0) || !std::isfinite(push.start_s + push.duration_s) ||
+          !push.force.allFinite()) {
+        throw InputError(where + ": expected finite start_s >= 0 and duration_s > 0, and a finite force");
       }
       out.push_back(push);
     } catch (const YAML::Exception&) {
@@ -325,10 +335,17 @@ std::vector<sim::ObjectMove> parseObjectMoves(const Config& c) {
 }  // namespace
 
 Scenario loadScenario(const std::string& name_or_path, const std::vector<std::string>& sets) {
+  const std::string file = resolveScenario(name_or_path);
+  const Config defaults = Config::loadDefaults(sagRoot() + "/config/defaults.yaml");
+  return loadScenarioFromText(readTextFile(file), file, sets, defaults);
+}
+
+Scenario loadScenarioFromText(const std::string& text, const std::string& source, const std::vector<std::string>& sets,
+                              const Config& defaults) {
   Scenario s;
-  s.file = resolveScenario(name_or_path);
+  s.file = source;
   s.name = fs::path(s.file).stem().string();
-  s.config = Config::load(s.file, sagRoot() + "/config/defaults.yaml");
+  s.config = Config::fromText(text, source, defaults);
   for (const auto& a : sets) s.config.set(a);
   const Config& c = s.config;
 
@@ -337,7 +354,7 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
   control::WholeBodyParams& wbc = s.control.wbc;
   sim.scene_path = c.getString("scenario.scene");
   if (fs::path(sim.scene_path).is_relative()) sim.scene_path = sagRoot() + "/" + sim.scene_path;
-  if (!fs::is_regular_file(sim.scene_path)) {
+  if (!isFile(sim.scene_path)) {
     throw InputError(c.origin("scenario.scene") + ": key 'scenario.scene': no such file " + sim.scene_path);
   }
   sim.duration_s = c.getPositive("scenario.duration_s");

@@ -99,6 +99,10 @@ std::string resolveScenario(const std::string& name_or_path);
 void loadPeople(const Config& c, SimSetup& sim);
 
 // Loads, applies the --set overrides, validates. Throws InputError naming file, key and expectation.
+// = loadScenarioFromText(the file's text, its path, sets, Config::loadDefaults(config/defaults.yaml)).
 Scenario loadScenario(const std::string& name_or_path, const std::vector<std::string>& sets);
+// The same from the scenario YAML `text`; `source` is its path (named in the errors; its stem is the name).
+Scenario loadScenarioFromText(const std::string& text, const std::string& source, const std::vector<std::string>& sets,
+                              const Config& defaults);
 
 }  // namespace sag::app

@@ -51,7 +51,8 @@ bool flag(const YAML::Node& n, const std::string& where, const char* field, bool
 void onlyFields(const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed) {
   if (!n.IsMap()) bad(where, "a map");
   for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) bad(where, "plain field names (one is a list or a mapping)");
+    const std::string k = kv.first.Scalar();
     if (!allowed.count(k)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;

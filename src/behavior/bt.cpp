@@ -131,6 +131,24 @@ class TreeBuilder {
   std::map<std::string, std::map<std::string, std::optional<std::string>>, std::less<>> subtree_models_;
   std::vector<std::string> expanding_;  // SubTree IDs on the way down, for the recursion check
   std::set<std::string, std::less<>> used_;
+  // Bounds on what a file may expand to (SubTrees that each use another one several times grow exponentially)
+  // and on the nesting (the loader recurses): errors, not an exhausted memory or stack.
+  static constexpr size_t kMaxNodes = 10000;
+  static constexpr int kMaxDepth = 256;
+  size_t built_ = 0;  // nodes instantiated so far, the unused trees' included
+  int depth_ = 0;
+  struct Nested {
+    Nested(TreeBuilder& b, const El* e) : b_(b) {
+      if (++b_.built_ > kMaxNodes) {
+        b_.fail(e, "more than " + std::to_string(kMaxNodes) + " nodes with every SubTree expanded");
+      }
+      if (++b_.depth_ > kMaxDepth) {
+        b_.fail(e, "nodes nested more than " + std::to_string(kMaxDepth) + " deep with every SubTree expanded");
+      }
+    }
+    ~Nested() { --b_.depth_; }
+    TreeBuilder& b_;
+  };
 };
 
 namespace {
@@ -309,6 +327,7 @@ NodeConfig TreeBuilder::config(Tree& t, const El* e, const std::string& id, cons
 }
 
 TreeNode* TreeBuilder::buildNode(Tree& t, const El* e, Blackboard& bb, const std::string& prefix) {
+  const Nested nested(*this, e);
   const std::string tag = e->Name();
   if (tag == "SubTree" || (v3_ && tag == "SubTreePlus")) return buildSubTree(t, e, bb, prefix);
   const bool explicit_form = tag == "Action" || tag == "Condition" || tag == "Control" || tag == "Decorator";

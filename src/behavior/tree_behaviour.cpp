@@ -1,6 +1,7 @@
 #include "behavior/tree_behaviour.h"
 
 #include "behavior/sag_nodes.h"
+#include "common/config.h"
 
 namespace sag::behavior {
 
@@ -16,6 +17,41 @@ void registerSagNodesForTools(Factory& f) {
   registerSagNodes(f, &unused);
 }
 
+namespace {
+// The first node whose port reads or writes `e`, for the error.
+std::string userOf(const Tree& t, const Entry* e, const std::string& source) {
+  for (const auto& n : t.nodes()) {
+    for (const PortBinding& b : n->config().ports) {
+      if (b.entry == e) {
+        return source + ":" + std::to_string(n->config().line) + ": node '" + n->name() + "' (" +
+               n->registrationID() + "): port '" + b.name + "'";
+      }
+    }
+  }
+  return source;  // not reached: only a port gives an entry of the main tree a type
+}
+
+template <class T>
+void setTuning(Tree& t, const char* key, const T& v, const std::string& source) {
+  Blackboard& bb = t.blackboard();
+  const Entry* e = bb.entry(key);
+  constexpr PortType type = portTypeOf<T>();
+  if (e && e->type != PortType::Untyped && e->type != type && !(type == PortType::Int && e->type == PortType::Double)) {
+    throw InputError(userOf(t, e, source) + " makes {" + key + "} " + typeName(e->type) + ", but the scenario's sag." +
+                     key + " sets it as " + typeName(type));
+  }
+  bb.set<T>(key, v);
+}
+}  // namespace
+
+void setSagTunings(Tree& t, const SagParams& p, const std::string& source) {
+  // Tunings the XML may remap ({key}); the YAML keys of sag.* set them.
+  setTuning<double>(t, "stop_depth_m", p.stop_depth_m, source);
+  setTuning<double>(t, "lost_after_s", p.lost_after_s, source);
+  setTuning<double>(t, "confirm_frames", p.confirm_frames, source);
+  setTuning<int>(t, "attempts", p.attempts, source);
+}
+
 TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
                              const locomotion::BaseCommand& base0, EventQueue& events)
     : p_(p), factory_(), tree_(loadTree(factory_, &ctx_, p)) {
@@ -25,12 +61,7 @@ TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
   ctx_.refs.arm = home;
   ctx_.refs.base = base0;
   ctx_.refs.base.vx = ctx_.refs.base.vy = ctx_.refs.base.yaw_rate = 0;
-  // Tunings the XML may remap ({key}); the YAML keys of sag.* set them.
-  Blackboard& bb = tree_.blackboard();
-  bb.set<double>("stop_depth_m", p.sag.stop_depth_m);
-  bb.set<double>("lost_after_s", p.sag.lost_after_s);
-  bb.set<double>("confirm_frames", p.sag.confirm_frames);
-  bb.set<int>("attempts", p.sag.attempts);
+  setSagTunings(tree_, p.sag, p.file);
   tree_.setObserver([this](const TreeNode& n, Status from, Status to) {
     ctx_.events->pushTransition(ctx_.t, n.fullPath().c_str(), toString(from), toString(to));
   });

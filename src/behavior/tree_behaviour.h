@@ -47,4 +47,9 @@ class TreeBehaviour : public Behaviour {
 // A factory with every SAG node registered (for `sag tree`: validation, outline, TreeNodesModel).
 void registerSagNodesForTools(Factory& f);
 
+// Writes the tunings the XML may remap ({stop_depth_m}, {lost_after_s}, {confirm_frames}: double, {attempts}: int)
+// into the main tree's blackboard, from the scenario's sag.* keys. Throws InputError "source:line: node ..." if
+// the tree gives one of these entries another type (e.g. a std::string port reads {attempts}).
+void setSagTunings(Tree& t, const SagParams& p, const std::string& source);
+
 }  // namespace sag::behavior

@@ -6,47 +6,97 @@
 
 namespace sag {
 
-YAML::Node loadYamlFile(const std::string& path) {
-  std::ifstream in(path);
+std::string readTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+namespace {
+// ":12" for a mark, "" where yaml-cpp has none.
+std::string lineOf(const YAML::Mark& m) {
+  std::string s;
+  if (!m.is_null()) s.append(":").append(std::to_string(m.line + 1));
+  return s;
+}
+const char* kindOf(const YAML::Node& n) {
+  return n.IsSequence() ? "a list" : n.IsMap() ? "a mapping" : n.IsNull() ? "a null value" : "a scalar";
+}
+// The defaults nest keys 4 deep; a document nested far deeper has no documented key there (and an alias may
+// make a mapping contain itself: `a: &x {b: *x}`).
+constexpr int kMaxKeyDepth = 16;
+}  // namespace
+
+YAML::Node parseYaml(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(in);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    throw InputError(source + lineOf(e.mark) + ": malformed YAML: " + e.msg);
   }
 }
 
+YAML::Node loadYamlFile(const std::string& path) { return parseYaml(readTextFile(path), path); }
+
 void Config::flatten(const YAML::Node& node, const std::string& prefix, const std::string& file,
-                     std::map<std::string, Leaf>& out) {
+                     std::map<std::string, Leaf>& out, int depth) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
-      const std::string key = prefix.empty() ? kv.first.as<std::string>()
-                                             : prefix + "." + kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {
+        throw InputError(file + lineOf(kv.first.Mark()) + ": expected a key name" +
+                         (prefix.empty() ? "" : " in '" + prefix + "'") + ", got " + kindOf(kv.first));
+      }
+      const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
+      const YAML::Mark mark = kv.second.Mark().is_null() ? kv.first.Mark() : kv.second.Mark();
       if (kv.second.IsMap() && kv.second.size() > 0) {
-        flatten(kv.second, key, file, out);
+        if (depth >= kMaxKeyDepth) {
+          throw InputError(file + lineOf(mark) + ": unknown key '" + key + "...' (nested deeper than any key)");
+        }
+        flatten(kv.second, key, file, out, depth + 1);
       } else {
-        out[key] = Leaf{kv.second, file + ":" + std::to_string(kv.second.Mark().line + 1)};
+        const auto [it, fresh] = out.emplace(key, Leaf{kv.second, file + lineOf(mark)});
+        if (!fresh) throw InputError(file + lineOf(mark) + ": key '" + key + "' given twice (also at " + it->second.origin + ")");
       }
     }
   } else if (!node.IsNull()) {
-    throw InputError(file + ": expected a mapping of keys at the top level");
+    throw InputError(file + lineOf(node.Mark()) + ": expected a mapping of keys at the top level, got " +
+                     kindOf(node));
   }
 }
 
-Config Config::load(const std::string& path, const std::string& defaults_path) {
+// Never `leaves_[key] = leaf`: YAML::Node's assignment writes through to the node it refers to, which the
+// copy of a Config this one came from (or another key, through a YAML alias) shares.
+void Config::put(const std::string& key, const Leaf& l) {
+  Leaf& mine = leaves_.at(key);
+  mine.value.reset(l.value);
+  mine.origin = l.origin;
+}
+
+Config Config::loadDefaults(const std::string& defaults_path) {
   Config c;
-  c.path_ = path;
+  c.path_ = defaults_path;
   flatten(loadYamlFile(defaults_path), "", defaults_path, c.leaves_);
+  return c;
+}
+
+Config Config::fromText(const std::string& text, const std::string& source, const Config& defaults) {
+  Config c = defaults;
+  c.path_ = source;
   std::map<std::string, Leaf> overlay;
-  flatten(loadYamlFile(path), "", path, overlay);
-  for (auto& [key, leaf] : overlay) {
+  flatten(parseYaml(text, source), "", source, overlay);
+  for (const auto& [key, leaf] : overlay) {
     if (!c.leaves_.count(key)) {
-      throw InputError(leaf.origin + ": unknown key '" + key + "' (every key is listed in " +
-                       defaults_path + ")");
+      throw InputError(leaf.origin + ": unknown key '" + key + "' (every key is listed in " + defaults.path_ + ")");
     }
-    c.leaves_[key] = leaf;
+    c.put(key, leaf);
   }
   return c;
+}
+
+Config Config::load(const std::string& path, const std::string& defaults_path) {
+  const Config defaults = loadDefaults(defaults_path);
+  return fromText(readTextFile(path), path, defaults);
 }
 
 void Config::set(const std::string& assignment) {
@@ -65,7 +115,7 @@ void Config::set(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + assignment + ": malformed value: " + e.msg);
   }
-  leaves_[key] = Leaf{node, "--set " + assignment};
+  put(key, Leaf{node, "--set " + assignment});
 }
 
 const Config::Leaf& Config::leaf(const std::string& key) const {

@@ -20,8 +20,14 @@ class InputError : public std::runtime_error {
 
 class Config {
  public:
-  // Loads `defaults_path`, then overlays `path` (keys must exist in the defaults).
+  // Loads `defaults_path`, then overlays `path` (keys must exist in the defaults):
+  // fromText(readTextFile(path), path, loadDefaults(defaults_path)).
   static Config load(const std::string& path, const std::string& defaults_path);
+  // The defaults file alone: every documented key with its default value.
+  static Config loadDefaults(const std::string& defaults_path);
+  // `defaults` overlaid with the YAML `text`; `source` (its path) is what the errors name. `defaults` is
+  // not modified (neither is any other copy: a Config never writes into a node another one shares).
+  static Config fromText(const std::string& text, const std::string& source, const Config& defaults);
 
   // Applies "a.b.c=value"; value is parsed as YAML (numbers, booleans, [lists]).
   void set(const std::string& assignment);
@@ -51,12 +57,17 @@ class Config {
   const Leaf& leaf(const std::string& key) const;
   [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
   static void flatten(const YAML::Node& node, const std::string& prefix, const std::string& file,
-                      std::map<std::string, Leaf>& out);
+                      std::map<std::string, Leaf>& out, int depth = 0);
+  void put(const std::string& key, const Leaf& l);  // replaces an existing leaf
 
   std::string path_;
   std::map<std::string, Leaf> leaves_;
 };
 
+// A whole file as text. Throws InputError "path: cannot open file".
+std::string readTextFile(const std::string& path);
+// Parses YAML text with an error that names `source` (the file) and the line.
+YAML::Node parseYaml(const std::string& text, const std::string& source);
 // Parses a YAML file with an error that names the file and line.
 YAML::Node loadYamlFile(const std::string& path);
 

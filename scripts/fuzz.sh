@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Fuzzes the three input parsers with libFuzzer (Debian's clang): scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]
+#   TARGET: scenario_yaml, set, tree_xml (default: all three, one after the other); SECONDS_PER_TARGET: 60.
+# Builds tests/fuzz in build-fuzz/ (clang, -fsanitize=fuzzer,address,undefined; SAG_FUZZ_BUILD to change it),
+# runs each target from its committed seed corpus (tests/fuzz/corpus/TARGET, read only) plus the inputs it found
+# before (build-fuzz/corpus/TARGET), with a per-input timeout (a hang: SAG_FUZZ_TIMEOUT, 5 s) and a memory
+# limit (SAG_FUZZ_RSS_MB, 2048), niced; SAG_FUZZ_RUNS=N stops a target after N executions (within the time). Crashes, hangs, leaks and unclear rejections go to
+# build-fuzz/artifacts/TARGET/ (replay one: build-fuzz/tests/fuzz/fuzz_TARGET FILE). Prints the executions,
+# exec/s and new artifacts per target; exit code 1 if any target crashed, 2 on a usage or build error.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ALL=(scenario_yaml set tree_xml)
+SECS=${1:-60}
+[ $# -gt 0 ] && shift
+TARGETS=("$@")
+[ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
+if ! [[ "$SECS" =~ ^[0-9]+$ ]] || [ "$SECS" -lt 1 ]; then
+  echo "usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [${ALL[*]}]" >&2
+  exit 2
+fi
+for t in "${TARGETS[@]}"; do
+  [[ " ${ALL[*]} " == *" $t "* ]] || { echo "fuzz: unknown target '$t' (expected: ${ALL[*]})" >&2; exit 2; }
+done
+command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (apt-get install clang)" >&2; exit 2; }
+
+BUILD=${SAG_FUZZ_BUILD:-build-fuzz}
+JOBS=${SAG_FUZZ_JOBS:-2}
+TIMEOUT=${SAG_FUZZ_TIMEOUT:-5}
+RSS=${SAG_FUZZ_RSS_MB:-2048}
+RUNS=${SAG_FUZZ_RUNS:--1}
+cmake -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSAG_FUZZ=ON -DSAG_BUILD_TESTS=OFF -DSAG_BUILD_BENCH=OFF >/dev/null
+build_targets=()
+for t in "${TARGETS[@]}"; do build_targets+=(--target "fuzz_$t"); done
+nice -n 10 cmake --build "$BUILD" -j"$JOBS" "${build_targets[@]}" || exit 2
+
+failed=0
+summary=()
+for t in "${TARGETS[@]}"; do
+  work="$BUILD/corpus/$t" art="$BUILD/artifacts/$t" log="$BUILD/logs/$t.log"
+  mkdir -p "$work" "$art" "$(dirname "$log")"
+  before=$(find "$art" -type f | wc -l)
+  args=(-max_total_time="$SECS" -timeout="$TIMEOUT" -rss_limit_mb="$RSS" -artifact_prefix="$art/" -print_final_stats=1 -runs="$RUNS")
+  [ -f "tests/fuzz/$t.dict" ] && args+=(-dict="tests/fuzz/$t.dict")
+  echo "== fuzz_$t: ${SECS} s (log: $log)"
+  set +e
+  # ASan/UBSan: abort on the first error, so that libFuzzer writes the input; 4 frames of allocation stack
+  # (instead of 30) make an execution 1.6x faster.
+  ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:malloc_context_size=4} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1} \
+    nice -n 10 "$BUILD/tests/fuzz/fuzz_$t" "${args[@]}" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
+  rc=$?
+  set -e
+  after=$(find "$art" -type f | wc -l)
+  execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
+  rate=$(grep -oE 'stat::average_exec_per_sec: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
+  added=$(grep -oE 'stat::new_units_added: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
+  new=$((after - before))
+  status=ok
+  if [ "$rc" -ne 0 ] || [ "$new" -gt 0 ]; then
+    status="CRASH (exit $rc, $new new artifact(s) in $art)"
+    failed=1
+    grep -m3 -E '^(==[0-9]+==ERROR|fuzz: |SUMMARY|.*runtime error)' "$log" || tail -n 20 "$log"
+  fi
+  summary+=("$(printf '%-14s %10s execs %7s exec/s %5s new corpus inputs  %s' "$t" "${execs:-?}" "${rate:-?}" "${added:-?}" "$status")")
+done
+echo "== summary (${SECS} s per target)"
+printf '%s\n' "${summary[@]}"
+exit $failed

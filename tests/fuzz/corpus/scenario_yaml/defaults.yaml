@@ -1,0 +1,235 @@
+# sag scenario defaults: every key a scenario may set, with its unit and frame.
+# A scenario file (config/scenarios/*.yaml) overrides some of them; `sag run --set key=value` overrides any.
+# A key that is not listed here is an error.
+scenario:
+  description: ""
+  scene: models/scene_arena.xml   # MJCF world, relative to the repository root or absolute
+  duration_s: 5.0                 # simulated time [s]
+  seed: 0                         # seeds every random draw of the run
+  controller: posture             # posture: joint PD + floating-base gravity compensation (foundation)
+                                  # locomotion: trunk controller (QP) + leg controller + trot gait
+
+robot:
+  base_position: [0.0, 0.0, 0.50]  # initial trunk origin, world [m]
+  base_yaw_deg: 0.0                # initial heading [deg]
+  leg_joints: [0.0, 0.9, -1.8]     # HAA, HFE, KFE of every leg [rad] (HyQReal "home", facts 1.7)
+  arm_joints: [0.0, 0.2618, 3.1416, -2.2689, 0.0, 0.9599, 1.5708]  # J1..J7 [rad] (Gen3 "home", facts 2.7)
+  gripper_opening_m: 0.0425        # per finger, 0 closed .. 0.0425 open [m]
+
+objects:
+  stool_position: [1.6, 0.3]        # stool centre on the floor, world [m]
+  bottle_position: [1.6, 0.3, 0.60] # bottle centre, world [m] (0.50 m seat + 0.10 m half height)
+  stool2_position: [5.0, -5.0]      # a second stool, world [m] (parked in a corner unless a scenario uses it)
+  moves: []                         # the bottle carried by an invisible mocap hand welded to it (physics, not
+                                    # teleporting): [{start_s: 12, duration_s: 3, to: [x, y, z], lift_m: 0.15}]
+
+posture:                          # stand controller gains (per joint group)
+  leg_kp: [400.0, 400.0, 400.0]   # HAA, HFE, KFE [N m/rad]
+  leg_kd: [15.0, 15.0, 15.0]      # [N m s/rad]
+  arm_kp: [100.0, 100.0, 100.0, 100.0, 30.0, 30.0, 30.0]  # J1..J7 [N m/rad]
+  arm_kd: [5.0, 5.0, 5.0, 5.0, 1.0, 1.0, 1.0]             # [N m s/rad]
+  gripper_force_n: 20.0           # tendon force holding the gripper open [N]
+
+locomotion:
+  gait:
+    step_frequency_hz: 1.3        # walking trot (paper, Sec. IV)
+    duty_factor: 0.6
+    swing_height_m: 0.10
+    start_s: 0.5                  # the trot starts here (-1: never, the robot stands)
+    stop_s: -1.0                  # and stops here (-1: never)
+  trunk:                          # eq. 3-4 gains (x, y, z / roll, pitch, yaw, horizontal-frame axes)
+    kp_lin: [2000.0, 2000.0, 6000.0]  # [N/m]
+    kd_lin: [700.0, 700.0, 900.0]     # [N s/m]
+    kp_ang: [2000.0, 3000.0, 1500.0]  # [N m/rad]
+    kd_ang: [200.0, 300.0, 250.0]     # [N m s/rad]
+    mu: 0.6                       # friction coefficient assumed by the QP (floor: 0.8)
+    f_min_n: 10.0                 # normal force bounds of a stance foot [N]
+    f_max_n: 1500.0
+    wrench_weights: [1.0, 1.0, 1.0, 20.0, 20.0, 20.0]  # Q of eq. 2 (force, moment)
+    force_regularisation: 0.005   # R of eq. 2 (penalises internal forces; smaller lets the optimum jump)
+  legs:
+    swing_kp: [2500.0, 2500.0, 2500.0]  # swing-foot Cartesian PD [N/m]
+    swing_kd: [80.0, 80.0, 80.0]        # [N s/m]
+    stance_kd: 5.0                # stance joint damping [N m s/rad]
+  foothold:
+    capture_gain: 1.0             # capture-point feedback gain
+    max_step_m: 0.35              # [m]
+  supervisor:
+    max_tilt_deg: 40.0            # roll or pitch beyond this: fall, damping mode
+    min_height_m: 0.25            # trunk origin above the ground [m]
+
+arm:                              # the arm controller (paper, Sec. II-D), horizontal-frame (HF) references
+  mode: hold                      # hold: joint PD + gravity compensation (posture.arm_* gains)
+  hold_posture: initial           # what hold mode holds: initial (robot.arm_joints), home or retract (facts 2.7)
+                                  # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
+                                  #   (with vision: IBVS through all seven joints, stiff joint loops);
+                                  # full_arm_ibvs: IBVS through all seven joints, each in joint impedance
+                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (README, Ablation)
+  wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
+  shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
+  shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
+  shelbow_stiff_kp: [600.0, 600.0, 600.0]  # the SAG tree's open-loop motions (Search paths, Grasp) [N/m]
+  shelbow_stiff_kd: [40.0, 40.0, 40.0]     # [N s/m]
+  nullspace_kp: 5.0               # elbow self-motion posture term [N m/rad]
+  nullspace_kd: 1.0               # [N m s/rad]
+  wrist_kpj: [100.0, 100.0, 100.0]  # K_pj^wr [N m/rad] (paper: 100)
+  wrist_kdj: [5.0, 5.0, 5.0]        # K_dj^wr [N m s/rad] (paper: 5)
+  full_arm_kpj: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]  # full_arm_ibvs: eq. 8 on J1-J7 [N m/rad]
+  full_arm_kdj: [20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0]           #   [N m s/rad] (J1-J4: 20, README deviations)
+  wrist_kpc: [300.0, 300.0, 300.0]  # K_pc^wr, end-effector [N/m]
+  wrist_kdc: [10.0, 10.0, 10.0]     # K_dc^wr [N s/m]
+  wrist_k_roll: 5.0               # camera roll about the tool axis [N m/rad]
+  wrist_d_roll: 0.3               # [N m s/rad]
+  velocity_task_gain: 5.0         # baseline: task-space gain [1/s]
+  gripper: open                   # open | close
+  grip_force_n: 100.0             # closing force [N] (2F-85: 20-235 N)
+  task: hold                      # hold: home wrist/end-effector; circle: the end-effector circles the wrist
+  circle_radius_m: 0.05           # [m]
+  circle_period_s: 4.0            # [s]
+  wrist_offset_hf: [0.0, 0.0, 0.0]  # added to the home wrist position [m]
+
+behaviour:                        # what decides the references (the Behaviour stage)
+  kind: script                    # script: the time script of the locomotion.gait, command, arm.task and
+                                  #   vision keys; tree: the behaviour tree of behaviour.tree (SAG)
+  tree: config/trees/sag.xml      # BT.CPP v4 (or v3) XML, relative to the repository root or absolute
+  main_tree: ""                   # the <BehaviorTree ID> to run ("": the file's main_tree_to_execute), e.g.
+                                  #   Search, FindAndApproach or Grasp to run one phase of sag.xml
+  tick_rate_hz: 100.0             # tree ticks per simulated second [Hz]
+
+sag:                              # the SAG nodes' tuning (paper, Sec. III); the tree XML holds the order
+  confirm_frames: 3               # a detection is confirmed after this many frames in a row
+  attempts: 8                     # Search-Approach-Grasp attempts (a loss or a missed grasp uses one)
+  lost_after_s: 1.0               # not seen for this long during Approach/Grasp: lost [s]
+  stop_depth_m: 0.7               # Approach ends at this camera depth (paper: 0.7 m) [m]
+  arm_move_s: 2.5                 # duration of a point-to-point arm motion (min-jerk) [s]
+  turn_rate_radps: 0.5            # base yaw rate bound while turning [rad/s]
+  heading_gain: 1.5               # yaw rate per rad of heading error [1/s]
+  aligned_deg: 7.0                # Approach: the base faces the object below this heading error [deg]
+  approach_speed_mps: 0.3         # Approach: forward speed bound [m/s]
+  wrist_speed_mps: 0.04           # the Shelbow reference's speed while the wrist servoes [m/s]
+  approach_gain: 0.6              # forward speed per metre still to go [1/s]
+  walk_stop_m: 1.5                # Grasp: the servoed walk ends with the object this far ahead (HF) [m]
+  grasp_distance_m: 0.90          # Grasp: the base then places the object this far ahead, centred [m]
+  grasp_speed_mps: 0.15           # Grasp: walking speed bound [m/s]
+  wrist_pull_back_m: 0.15         # Grasp: the wrist's longitudinal distance reduced by this [m]
+  wrist_above_object_m: 0.15      # Grasp: the wrist this far above the object's height (paper: 0; at 0 the
+                                  #   forearm points down so steeply that J6 runs into its limit) [m]
+  estimate_s: 1.0                 # Grasp: the object's 3-D position averaged over this [s]
+  place_timeout_s: 20.0           # Grasp: the base placement fails after this [s]
+  settle_s: 1.5                   # Grasp: after the trot stops, before the open-loop motion [s]
+  lean_s: 1.0                     # Grasp: time for the pitch of eq. 11 [s]
+  descend_s: 1.5                  # Grasp: pre-grasp to grasp [s]
+  close_s: 1.0                    # Grasp: gripper closing time [s]
+  pad_contact_n: 1.0              # a pad touches the object above this normal force [N]
+  search:                         # Sec. III-A, horizontal frame
+    wrist_radius_m: 0.40          # wrist circle about the arm base (J1 axis) [m]
+    wrist_height_m: 0.40          # its height [m]
+    limit_deg: 120.0              # A and B: this far left and right of forward [deg]
+    wrist_rate_radps: 0.4         # angular speed of the wrist on the circle [rad/s]
+    ee_pitch_deg: 11.5            # tool axis below the horizontal during the search [deg]
+    ee_scan_end_deg: 180.0        # the backward scan turns the tool up to this yaw [deg]
+    ee_scan_rate_radps: 0.5       # its yaw rate [rad/s]
+  grasp:                          # Sec. III-C
+    approach_pitch_deg: 90.0      # tool axis below the horizontal at the grasp (90: from above) [deg]
+    grasp_height_m: 0.07          # TCP above the object centre at the grasp [m]
+    pregrasp_back_m: 0.10         # pre-grasp: backed off along the tool axis [m]
+    lift_m: 0.15                  # lift height [m]
+
+command:                          # base commands, horizontal frame, rate-limited
+  start_s: 1.5                    # velocity commands apply from here [s]
+  vx: 0.0                         # forward [m/s]
+  vy: 0.0                         # lateral [m/s]
+  yaw_rate: 0.0                   # [rad/s]
+  yaw_delta_deg: 0.0              # turn task: change the heading by this much (0: off) [deg]
+  height_m: 0.49                  # trunk origin above the ground [m]
+  pitch_deg: 0.0                  # base pitch [deg], positive nose down
+
+camera:                           # eye-in-hand RGB-D (D435i-like, colour and depth aligned)
+  enabled: true
+  width: 640                      # [px]
+  height: 480                     # [px]
+  rate_hz: 30.0                   # frames per simulated second
+  latency_s: 0.0333               # capture -> delivery to the vision pipeline [s] (one frame)
+  depth_noise_scale: 1.0          # x the D435i RMS law Z^2 * 0.08 / (390 px * 0.05 m); 0: noiseless
+  drop_probability: 0.0           # each frame is lost with this probability
+
+vision:                           # colour segmentation + IBVS on the wrist (paper, Sec. III-B)
+  enabled: false                  # true: the wrist follows the visual servo (eq. 8 references, eq. 10)
+  start_s: 0.5                    # visual servoing starts here [s]
+  law: paper                      # paper: xi_c = -lambda L^+ e, qd = J_wr^+ xi_c; joint_space: qd = -lambda (L V J_wr)^+ e
+  lambda: 3.0                     # IBVS gain [1/s] (paper: 3.0)
+  max_qd: 2.0                     # wrist joint velocity bound [rad/s]
+  lost_timeout_s: 0.5             # no detection for this long: the object is lost [s]
+  compensate_ego_motion: false    # also cancel the image motion caused by base, legs and Shelbow (not in the paper)
+  hsv_min: [100, 120, 40]         # colour segmentation thresholds, OpenCV HSV (H 0-180, S, V 0-255)
+  hsv_max: [130, 255, 255]
+  metrics_start_s: 0.5            # feature error statistics from here [s]
+  object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
+                                  #   0: the visible surface's centre is the position [m]
+  target_feedforward: false       # beyond the paper: a Kalman filter on the 3-D detections (constant velocity, or
+                                  #   ballistic once the object flies) predicts the target's image motion, fed
+                                  #   forward in the IBVS (xi_c = -lambda L^+ e - L^+ de/dt) and bridging lost frames
+  target_bridge_s: 0.2            # feedforward on: a frame without the object is replaced by the prediction for
+                                  #   up to this long after the last sighting [s]
+  target_meas_noise_m: 0.01       # the filter's 3-D measurement noise, 1 sigma [m]
+
+video:                            # scene view with the camera inset (needs ffmpeg)
+  enabled: true
+  fps: 30.0
+  width: 960
+  height: 540
+  distance_m: 3.2                 # external view: distance to the trunk [m]
+  azimuth_deg: 135.0
+  elevation_deg: -20.0
+
+log:
+  rate_hz: 100.0                  # rows of log.csv per simulated second
+
+success:                          # criteria checked at the end of the run
+  checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist,
+                                  #         centred, in_view, grasped, behaviour
+  min_lift_m: 0.10                # grasped: the object this far above its start, both pads on it, for the last
+  hold_s: 2.0                     #   hold_s seconds of the run [m, s]
+  max_drift_m: 0.3                # drift: horizontal distance from the start [m]
+  speed_tolerance_rel: 0.15       # speed: |mean forward speed / command.vx - 1|
+  heading_tolerance_deg: 15.0     # heading: |heading change - command.yaw_delta_deg|
+  stiffness_tolerance_rel: 0.15   # stiffness: |measured / arm.shelbow_kp - 1| on every pushed axis
+  max_wrist_error_mm: 20.0        # wrist: largest wrist-point error from its reference, HF [mm]
+  max_time_to_center_s: 1.5       # centred: |(x, y)| < 0.01 within this time of the visual servo start [s]
+  max_recenter_time_s: 1.5        # recentred: after each person's push, |(x, y)| < 0.02 again within this [s]
+  max_feature_err: 0.15           # in_view: the object seen in every frame, |(x, y)| below this
+  max_base_height_error_m: 0.02   # |z - z(0.5 s)| over the run after settling [m]
+  max_tilt_deg: 5.0               # trunk tilt [deg]
+  settle_s: 0.5                   # time allowed to settle after the start [s]
+
+fall:                             # a fall ends the run
+  min_base_height_m: 0.25         # [m]
+  max_tilt_deg: 60.0              # [deg]
+
+pushes: []                        # [{body: trunk, force: [0, 200, 0], start_s: 2.0, duration_s: 0.2}] world [N]
+
+# People in the scene (sim/people.h): scripted mocap bodies (the scene has person1 and person2, parked in
+# corners). Each: {name: person1, body: [{t_s, x, y, yaw_deg}], hand: [{t_s, pos: [x, y, z]}] (hand in the
+# person's frame: x forward, y left, z up from the floor), holds_object: false, catch_radius_m: 0.05,
+# release_on_grasp: true, pushes: [{start_s, move: [dx, dy, dz]}]}. A push: the hand grabs the robot point
+# through a spring-damper and moves by `move` (the robot's trunk frame at the grab, as a unit direction scaled by
+# person_push.distance_m, or metres when person_push.distance_m is 0).
+people: []
+person_push:                      # the springs of the people's pushes (issue defaults: 2000 N/m, 50 N s/m)
+  site: forearm                   # the robot point the hand grabs (forearm: the link between J4 and J5)
+  distance_m: 0.10                # how far the hand moves along each push's direction [m]
+  move_s: 1.0                     # the hand moves in [s] (minimum jerk) ...
+  hold_s: 1.0                     # ... holds [s], then lets go
+  reach_s: 1.0                    # the hand reaches the point before, and returns after [s]
+  stiffness: 2000.0               # [N/m]
+  damping: 50.0                   # [N s/m]
+throws:                           # the bottle thrown from one person to another along a ballistic arc
+  count: 0                        # throws; they alternate between `from` and `to`
+  start_s: 8.0                    # the first wind-up starts [s]
+  interval_s: 4.0                 # between throws [s]
+  from: person1
+  to: person2
+  apex_m: 0.44                    # apex above the release at speed_scale 1: flight sqrt(8 apex / g) = 0.60 s
+  speed_scale: 1.0                # horizontal speed x this (flight time / this, apex / this^2)
+  windup_s: 0.25                  # the hand accelerates the bottle from rest to the release speed in [s]
+  caught: true                    # false: the catcher misses, the bottle falls

@@ -1,0 +1,2 @@
+scenario:
+  duration_s: [1, 2

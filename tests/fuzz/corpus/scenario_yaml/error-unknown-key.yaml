@@ -1,0 +1,3 @@
+scenario:
+  duration_s: 2
+  nosuch: 1

@@ -1,0 +1,2 @@
+robot:
+  base_position: [0, 0]

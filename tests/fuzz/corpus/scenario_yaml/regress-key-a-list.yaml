@@ -1,0 +1,3 @@
+scenario:
+  ? [duration_s, seed]
+  : 1

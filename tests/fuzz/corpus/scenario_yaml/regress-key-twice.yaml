@@ -1,0 +1,3 @@
+scenario:
+  seed: 1
+scenario.seed: 2

@@ -1,0 +1,90 @@
+<?xml version="1.0"?>
+<!-- Search, Approach and Grasp (paper, Sec. III), in the BehaviorTree.CPP v4 format: it opens in Groot2 (load
+     the node palette from `sag tree --nodes`). The nodes are in src/behavior/sag_nodes.cpp; {key} ports read the
+     sag.* keys of the scenario (stop_depth_m, lost_after_s, confirm_frames, attempts). Every <BehaviorTree>
+     below can run on its own: `sag run SCENARIO --set behaviour.main_tree=Search` runs only the Search. -->
+<root BTCPP_format="4" main_tree_to_execute="SAG">
+
+  <BehaviorTree ID="SAG">
+    <Sequence name="SAG">
+      <!-- A lost object or a grasp that closes on nothing sends the tree back here: search (locally first),
+           approach and grasp again. -->
+      <RetryUntilSuccessful name="Attempts" num_attempts="{attempts}">
+        <Sequence name="SearchApproachGrasp">
+          <SubTree ID="FindAndApproach" name="FindAndApproach" _autoremap="true"/>
+          <SubTree ID="Grasp" name="Grasp" _autoremap="true"/>
+        </Sequence>
+      </RetryUntilSuccessful>
+      <ReactiveSequence name="Hold">
+        <ObjectInGripper/>
+        <HoldObject duration_s="2.0"/>
+      </ReactiveSequence>
+    </Sequence>
+  </BehaviorTree>
+
+  <BehaviorTree ID="FindAndApproach">
+    <Sequence name="FindThenApproach">
+      <SubTree ID="Search" name="Search" _autoremap="true"/>
+      <SubTree ID="Approach" name="Approach" _autoremap="true"/>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- Sec. III-A: the arm's search path, then a half turn of the base and again. Ends as soon as a detection
+       is confirmed; an object seen before is looked for where it was last seen first. -->
+  <BehaviorTree ID="Search">
+    <Fallback name="FindObject">
+      <ObjectConfirmed frames="{confirm_frames}"/>
+      <ReactiveFallback name="LocalSearch">
+        <ObjectConfirmed frames="{confirm_frames}"/>
+        <LookAtLastSeen sweep_deg="35"/>
+      </ReactiveFallback>
+      <ReactiveFallback name="FullSearch">
+        <ObjectConfirmed frames="{confirm_frames}"/>
+        <RetryUntilSuccessful name="Turns" num_attempts="3">
+          <Sequence name="ScanThenTurn">
+            <ArmToSearchHome/>
+            <WristCircle name="ToA" to="A"/>
+            <EndEffectorScan name="ScanA" side="A"/>
+            <WristCircle name="ToB" to="B"/>
+            <EndEffectorScan name="ScanB" side="B"/>
+            <WristCircle name="ToFront" to="front"/>
+            <TurnBase angle_deg="180"/>
+            <AlwaysFailure name="SearchAgain"/>
+          </Sequence>
+        </RetryUntilSuccessful>
+      </ReactiveFallback>
+    </Fallback>
+  </BehaviorTree>
+
+  <!-- Sec. III-B: align with the object while the wrist servoes, then walk to stop_depth_m. -->
+  <BehaviorTree ID="Approach">
+    <Sequence name="ApproachSeen">
+      <WaitForObject timeout_s="3"/>
+      <ReactiveSequence name="ApproachWhileInSight">
+        <ObjectInSight lost_after_s="{lost_after_s}"/>
+        <ApproachObject stop_depth_m="{stop_depth_m}" timeout_s="60"/>
+      </ReactiveSequence>
+    </Sequence>
+  </BehaviorTree>
+
+  <!-- Sec. III-C: the servoed walk, then the open-loop grasp from the 3-D position; a grasp on nothing
+       re-opens, backs off and fails (the SAG tree then tries again). -->
+  <BehaviorTree ID="Grasp">
+    <Sequence name="GraspSequence">
+      <WaitForObject timeout_s="3"/>
+      <ReactiveSequence name="WalkWhileServoing">
+        <ObjectInSight lost_after_s="{lost_after_s}"/>
+        <WalkIntoReach timeout_s="40"/>
+      </ReactiveSequence>
+      <GraspObject/>
+      <Fallback name="CheckGrasp">
+        <ObjectInGripper/>
+        <ForceFailure>
+          <ReleaseAndBackOff/>
+        </ForceFailure>
+      </Fallback>
+      <LiftObject/>
+    </Sequence>
+  </BehaviorTree>
+
+</root>

@@ -1,0 +1,103 @@
+// Config: YAML over the documented defaults, --set overrides, errors that name the file, line and key; the
+// regressions the fuzz targets (tests/fuzz) found.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "app/scenario.h"
+#include "common/config.h"
+#include "model/robot_model.h"
+
+namespace {
+
+using sag::Config;
+using sag::InputError;
+
+const Config& defaults() {
+  static const Config d = Config::loadDefaults(sag::sagRoot() + "/config/defaults.yaml");
+  return d;
+}
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    (void)Config::fromText(yaml, "x.yaml", defaults());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Config, FromTextIsWhatLoadReads) {
+  const std::string file = sag::sagRoot() + "/config/scenarios/sag-bottle.yaml";
+  const Config a = Config::load(file, sag::sagRoot() + "/config/defaults.yaml");
+  const Config b = Config::fromText(sag::readTextFile(file), file, defaults());
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(a.origin("behaviour.kind"), b.origin("behaviour.kind"));
+  EXPECT_EQ(b.path(), file);
+}
+
+TEST(Config, ACopyIsIndependentOfWhatItWasCopiedFrom) {
+  // YAML::Node's assignment writes into the node it refers to, which the copies share: a --set on a copy (or
+  // an overlay on the defaults) must not change the original.
+  const std::string before = defaults().dump();
+  Config c = Config::fromText("scenario: {duration_s: 2}\n", "x.yaml", defaults());
+  c.set("scenario.seed=7");
+  Config d = c;
+  d.set("scenario.duration_s=9");
+  EXPECT_EQ(defaults().dump(), before);
+  EXPECT_EQ(defaults().getDouble("scenario.duration_s"), 5.0);
+  EXPECT_EQ(c.getDouble("scenario.duration_s"), 2.0);
+  EXPECT_EQ(d.getDouble("scenario.duration_s"), 9.0);
+  EXPECT_EQ(c.getInt("scenario.seed"), 7);
+}
+
+TEST(Config, ASetOfOneAliasedKeyLeavesTheOtherAlone) {
+  Config c = Config::fromText("arm:\n  shelbow_kp: &kp [200, 50, 50]\n  shelbow_stiff_kp: *kp\n", "x.yaml", defaults());
+  c.set("arm.shelbow_kp=[1, 2, 3]");
+  EXPECT_EQ(c.getVector("arm.shelbow_kp"), (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(c.getVector("arm.shelbow_stiff_kp"), (std::vector<double>{200, 50, 50}));
+}
+
+TEST(Config, ErrorsNameTheFileAndLine) {
+  EXPECT_EQ(errorOf("scenario:\n  nosuch: 1\n"),
+            "x.yaml:2: unknown key 'scenario.nosuch' (every key is listed in " + sag::sagRoot() +
+                "/config/defaults.yaml)");
+  EXPECT_EQ(errorOf("scenario:\n  ? [a, b]\n  : 1\n"), "x.yaml:2: expected a key name in 'scenario', got a list");
+  EXPECT_EQ(errorOf("{a: 1}: 2\n"), "x.yaml:1: expected a key name, got a mapping");
+  EXPECT_EQ(errorOf("~: 2\n"), "x.yaml:1: expected a key name, got a null value");
+  EXPECT_EQ(errorOf("- 1\n"), "x.yaml:1: expected a mapping of keys at the top level, got a list");
+  EXPECT_EQ(errorOf("scenario:\n  seed: 1\nscenario.seed: 2\n"),
+            "x.yaml:3: key 'scenario.seed' given twice (also at x.yaml:2)");
+  EXPECT_NE(errorOf("scenario: [1\n").find("x.yaml:2: malformed YAML"), std::string::npos) << errorOf("scenario: [1\n");
+}
+
+TEST(Config, AMappingThatContainsItselfIsAnError) {
+  // An alias inside its own anchor: yaml-cpp builds a cycle; the key nesting is bounded.
+  const std::string e = errorOf("scenario: &a {x: *a}\n");
+  EXPECT_NE(e.find("x.yaml:1: unknown key 'scenario.x.x.x"), std::string::npos) << e;
+}
+
+namespace {
+std::string scenarioError(const std::string& yaml) {
+  try {
+    (void)sag::app::loadScenarioFromText(yaml, "x.yaml", {}, defaults());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Found while fuzzing (tests/fuzz/corpus/*/regress-*): exceptions that were not InputError, a value accepted
+// that should not be.
+TEST(Scenario, FuzzFindingsAreClearErrors) {
+  EXPECT_EQ(scenarioError("people:\n  - name: person1\n    ? [pushes]\n"),
+            "x.yaml:2: key 'people[0]': expected plain field names (one is a list or a mapping)");
+  const std::string long_name = scenarioError("scenario:\n  scene: " + std::string(300, 'a') + ".xml\n");
+  EXPECT_EQ(long_name.rfind("x.yaml:2: key 'scenario.scene': no such file ", 0), 0u) << long_name;
+  EXPECT_EQ(scenarioError("pushes: [{body: trunk, force: [0, 1, 0], start_s: .nan, duration_s: 0.2}]\n"),
+            "x.yaml:1: key 'pushes[0]': expected finite start_s >= 0 and duration_s > 0, and a finite force");
+  EXPECT_EQ(scenarioError("scenario: {description: it works}\n"), "");
+}
