@@ -3,10 +3,13 @@
 #   TARGET: scenario_yaml, set, tree_xml (default: all three, one after the other); SECONDS_PER_TARGET: 60.
 # Builds tests/fuzz in build-fuzz/ (clang, -fsanitize=fuzzer,address,undefined; SAG_FUZZ_BUILD to change it),
 # runs each target from its committed seed corpus (tests/fuzz/corpus/TARGET, read only) plus the inputs it found
-# before (build-fuzz/corpus/TARGET), with a per-input timeout (a hang: SAG_FUZZ_TIMEOUT, 5 s) and a memory
-# limit (SAG_FUZZ_RSS_MB, 2048), niced; SAG_FUZZ_RUNS=N stops a target after N executions (within the time). Crashes, hangs, leaks and unclear rejections go to
-# build-fuzz/artifacts/TARGET/ (replay one: build-fuzz/tests/fuzz/fuzz_TARGET FILE). Prints the executions,
-# exec/s and new artifacts per target; exit code 1 if any target crashed, 2 on a usage or build error.
+# before (build-fuzz/corpus/TARGET), with its dictionary (tests/fuzz/TARGET.dict), a per-input timeout (a hang:
+# SAG_FUZZ_TIMEOUT, 5 s) and a memory limit (SAG_FUZZ_RSS_MB, 2048), niced; SAG_FUZZ_RUNS=N stops a target after
+# N executions (within the time). Crashes, hangs, out-of-memory, leaks and unclear rejections are written to
+# build-fuzz/artifacts/TARGET/ (crash-*, timeout-*, oom-*, leak-*; replay one: build-fuzz/tests/fuzz/fuzz_TARGET
+# FILE). Prints the executions, exec/s and new findings per target; exit code 1 if any target found one, 2 on a
+# usage or build error. (slow-unit-* files, inputs that took over 10 s, are listed but are no finding: on a
+# loaded machine a stalled process makes them; a real hang is a timeout-*.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ALL=(scenario_yaml set tree_xml)
@@ -39,7 +42,9 @@ summary=()
 for t in "${TARGETS[@]}"; do
   work="$BUILD/corpus/$t" art="$BUILD/artifacts/$t" log="$BUILD/logs/$t.log"
   mkdir -p "$work" "$art" "$(dirname "$log")"
-  before=$(find "$art" -type f | wc -l)
+  findings() { find "$art" -type f \( -name 'crash-*' -o -name 'timeout-*' -o -name 'oom-*' -o -name 'leak-*' \) | wc -l; }
+  before=$(findings)
+  slow_before=$(find "$art" -type f -name 'slow-unit-*' | wc -l)
   args=(-max_total_time="$SECS" -timeout="$TIMEOUT" -rss_limit_mb="$RSS" -artifact_prefix="$art/" -print_final_stats=1 -runs="$RUNS")
   [ -f "tests/fuzz/$t.dict" ] && args+=(-dict="tests/fuzz/$t.dict")
   echo "== fuzz_$t: ${SECS} s (log: $log)"
@@ -50,17 +55,19 @@ for t in "${TARGETS[@]}"; do
     nice -n 10 "$BUILD/tests/fuzz/fuzz_$t" "${args[@]}" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1
   rc=$?
   set -e
-  after=$(find "$art" -type f | wc -l)
+  after=$(findings)
+  slow=$(($(find "$art" -type f -name 'slow-unit-*' | wc -l) - slow_before))
   execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
   rate=$(grep -oE 'stat::average_exec_per_sec: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
   added=$(grep -oE 'stat::new_units_added: *[0-9]+' "$log" | tail -1 | grep -o '[0-9]*$' || true)
   new=$((after - before))
   status=ok
   if [ "$rc" -ne 0 ] || [ "$new" -gt 0 ]; then
-    status="CRASH (exit $rc, $new new artifact(s) in $art)"
+    status="FOUND (exit $rc, $new new finding(s) in $art)"
     failed=1
     grep -m3 -E '^(==[0-9]+==ERROR|fuzz: |SUMMARY|.*runtime error)' "$log" || tail -n 20 "$log"
   fi
+  [ "$slow" -gt 0 ] && status="$status ($slow slow-unit file(s): replay them)"
   summary+=("$(printf '%-14s %10s execs %7s exec/s %5s new corpus inputs  %s' "$t" "${execs:-?}" "${rate:-?}" "${added:-?}" "$status")")
 done
 echo "== summary (${SECS} s per target)"

@@ -100,4 +100,16 @@ TEST(Scenario, FuzzFindingsAreClearErrors) {
   EXPECT_EQ(scenarioError("pushes: [{body: trunk, force: [0, 1, 0], start_s: .nan, duration_s: 0.2}]\n"),
             "x.yaml:1: key 'pushes[0]': expected finite start_s >= 0 and duration_s > 0, and a finite force");
   EXPECT_EQ(scenarioError("scenario: {description: it works}\n"), "");
+  // throws.* were read only when throws.count > 0: a wrong type passed, a mapping was dumped into a config.yaml
+  // that did not load again.
+  EXPECT_EQ(scenarioError("throws: {start_s: abc}\n"), "x.yaml:1: key 'throws.start_s': expected a number, got 'abc'");
+  Config c = defaults();
+  try {
+    c.set("throws.start_s=a: 1");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--set throws.start_s=a: 1: key 'throws.start_s': expected a value, got a mapping (no key is "
+                           "documented under it)");
+  }
+  c.set("throws.start_s={}");  // an empty mapping stays one: the scenario rejects it, with its key
 }

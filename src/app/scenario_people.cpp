@@ -142,7 +142,7 @@ void loadPeople(const Config& c, SimSetup& sim) {
     throw InputError(c.origin("throws.count") + ": key 'throws.count': expected an integer in 0..100, got " +
                      std::to_string(count));
   }
-  if (count == 0) return;
+  // Every throws.* key is checked, thrown or not (a wrong type is an error, whatever the count).
   sim::Throw t0;
   t0.start_s = c.getNonNegative("throws.start_s");
   const double interval = c.getPositive("throws.interval_s");

@@ -115,6 +115,11 @@ void Config::set(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + assignment + ": malformed value: " + e.msg);
   }
+  // In a file, `key: {a: 1}` is the key `key.a`; a mapping is never the value of a documented key (the run
+  // folder's config.yaml would not load again).
+  if (node.IsMap() && node.size() > 0) {
+    throw InputError("--set " + assignment + ": key '" + key + "': expected a value, got a mapping (no key is documented under it)");
+  }
   put(key, Leaf{node, "--set " + assignment});
 }
 
