@@ -865,11 +865,13 @@ TEST(BadFiles, SagTuningsOfAnotherTypeNameTheNode) {
   EXPECT_EQ(tuningError("<WristCircle to=\"{attempts}\"/>"),
             "bad.xml:3: node 'WristCircle' (WristCircle): port 'to' makes {attempts} std::string, but the scenario's "
             "sag.attempts sets it as int");
-  EXPECT_EQ(tuningError("<RetryUntilSuccessful num_attempts=\"{stop_depth_m}\"><AlwaysSuccess/></RetryUntilSuccessful>"),
+  EXPECT_EQ(tuningError("<RetryUntilSuccessful num_attempts=\"{stop_depth_m}\">"
+                        "<AlwaysSuccess/></RetryUntilSuccessful>"),
             "bad.xml:3: node 'RetryUntilSuccessful' (RetryUntilSuccessful): port 'num_attempts' makes {stop_depth_m} "
             "int, but the scenario's sag.stop_depth_m sets it as double");
   EXPECT_EQ(tuningError("<Sequence><ObjectConfirmed frames=\"{confirm_frames}\"/>"
-                        "<RetryUntilSuccessful num_attempts=\"{attempts}\"><AlwaysSuccess/></RetryUntilSuccessful></Sequence>"),
+                        "<RetryUntilSuccessful num_attempts=\"{attempts}\"><AlwaysSuccess/></RetryUntilSuccessful>"
+                        "</Sequence>"),
             "no error");
 }
 

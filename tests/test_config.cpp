@@ -108,8 +108,9 @@ TEST(Scenario, FuzzFindingsAreClearErrors) {
     c.set("throws.start_s=a: 1");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--set throws.start_s=a: 1: key 'throws.start_s': expected a value, got a mapping (no key is "
-                           "documented under it)");
+    EXPECT_STREQ(e.what(),
+                 "--set throws.start_s=a: 1: key 'throws.start_s': expected a value, got a mapping (no key is "
+                 "documented under it)");
   }
   c.set("throws.start_s={}");  // an empty mapping stays one: the scenario rejects it, with its key
 }

@@ -56,7 +56,9 @@ void Config::flatten(const YAML::Node& node, const std::string& prefix, const st
         flatten(kv.second, key, file, out, depth + 1);
       } else {
         const auto [it, fresh] = out.emplace(key, Leaf{kv.second, file + lineOf(mark)});
-        if (!fresh) throw InputError(file + lineOf(mark) + ": key '" + key + "' given twice (also at " + it->second.origin + ")");
+        if (!fresh) {
+          throw InputError(file + lineOf(mark) + ": key '" + key + "' given twice (also at " + it->second.origin + ")");
+        }
       }
     }
   } else if (!node.IsNull()) {
@@ -118,7 +120,8 @@ void Config::set(const std::string& assignment) {
   // In a file, `key: {a: 1}` is the key `key.a`; a mapping is never the value of a documented key (the run
   // folder's config.yaml would not load again).
   if (node.IsMap() && node.size() > 0) {
-    throw InputError("--set " + assignment + ": key '" + key + "': expected a value, got a mapping (no key is documented under it)");
+    throw InputError("--set " + assignment + ": key '" + key +
+                     "': expected a value, got a mapping (no key is documented under it)");
   }
   put(key, Leaf{node, "--set " + assignment});
 }

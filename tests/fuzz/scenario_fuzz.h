@@ -35,8 +35,12 @@ inline void checkReplays(const app::Scenario& s, const std::string& input) {
   const std::string source = "config.yaml";
   std::string again;
   guarded([&] { again = app::loadScenarioFromText(dump, source, {}, defaults()).config.dump(); },
-          [&](const std::string& m) { report("the dumped configuration of an accepted scenario does not load", m + "\n" + dump); });
-  if (again != dump) report("the dumped configuration does not load to the same configuration", dump + "\n---\n" + again);
+          [&](const std::string& m) {
+            report("the dumped configuration of an accepted scenario does not load", m + "\n" + dump);
+          });
+  if (again != dump) {
+    report("the dumped configuration does not load to the same configuration", dump + "\n---\n" + again);
+  }
 }
 
 }  // namespace sag::fuzz
