@@ -58,7 +58,8 @@ bool flag(const YAML::Node& n, const std::string& where, const char* field, bool
 void onlyFields(const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed) {
   if (!n.IsMap()) bad(where, "a map");
   for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) bad(where, "plain field names (one is a list or a mapping)");
+    const std::string k = kv.first.Scalar();
     if (!allowed.count(k)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -143,7 +144,7 @@ void loadPeople(const Config& c, SimSetup& sim) {
 
   sim.throws.clear();
   const int count = c.getIntInRange("throws.count", 0, 100);
-  if (count == 0) return;
+  // Every throws.* key is checked, thrown or not (a wrong type is an error, whatever the count).
   sim::Throw t0;
   t0.start_s = c.getInRange("throws.start_s", kTime);
   const double interval = c.getInRange("throws.interval_s", kDuration);
