@@ -22,6 +22,15 @@ if(SAG_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The AddressSanitizer + UndefinedBehaviorSanitizer build of everything (scripts/sanitize.sh configures it in its
+# own folder): any report aborts the process, so a test that triggers one fails.
+option(SAG_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+if(SAG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(mujoco REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

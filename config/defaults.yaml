@@ -64,6 +64,41 @@ locomotion:
     max_tilt_deg: 40.0            # roll or pitch beyond this: fall, damping mode [deg], (0, 90]
     min_height_m: 0.25            # trunk origin above the ground [m], [0, 2]
 
+supervisor:                       # the robot-level monitors in the 1 kHz tick (control/supervisor.h), each counted in
+                                  # summary.json's supervisor.monitors (ticks, episodes, first_s, worst) and an event;
+                                  # fail: true makes a violation fail the run (its check monitor_<name>)
+  joint_position:                 # q beyond the model's joint range (MuJoCo's limits are soft)
+    enabled: true
+    fail: false
+    margin_rad: 0.02              # tolerated penetration [rad], [0, 1]
+  joint_velocity:                 # |qd| beyond the model's user velocity limit (facts 1.6, 2.6), enforced by a brake
+    enabled: true
+    fail: false
+    margin_rad_s: 0.0             # [rad/s], [0, 100]
+    brake_gain: 5.0               # brake torque per rad/s of excess speed [N m s/rad], [0, 1e4]
+  torque_rate:                    # |d tau/dt| of a joint torque command
+    enabled: true
+    fail: false
+    arm_limit_nm_s: 1000.0        # arm joints (libfranka's kMaxTorqueRate) [N m/s], (0, 1e7]
+    leg_limit_nm_s: 0.0           # legs (hydraulic: not limited by default; 0 = not monitored) [N m/s], [0, 1e7]
+    enforce: true                 # rate-limit the command as libfranka's limitRate does by default (the limited
+                                  # ticks are counted as acted_ticks); false: a faster command is a violation
+  foot_force:                     # a foot's contact force (its load cell)
+    enabled: true
+    fail: false
+    limit_n: 4000.0               # [N], (0, 1e6]
+  arm_following:                  # joint-space arm reference vs the joints (Kinova's following-error bound); past it
+    enabled: true                 # the arm holds the last reference within it, at rest, the IBVS paused there
+    fail: false
+    limit_deg: 5.0                # [deg], (0, 180]
+    min_hold_s: 0.2               # the shortest hold; then follow again once within half the bound [s], [0, 10]
+  qp_infeasible:                  # ticks where the trunk QP was infeasible (or its data invalid)
+    enabled: true
+    fail: false
+  qp_iterations:                  # ticks where the trunk QP hit its iteration cap
+    enabled: true
+    fail: false
+
 arm:                              # the arm controller (paper, Sec. II-D), horizontal-frame (HF) references
   mode: hold                      # hold: joint PD + gravity compensation (posture.arm_* gains)
   hold_posture: initial           # what hold mode holds: initial (robot.arm_joints), home or retract (facts 2.7)

@@ -166,6 +166,7 @@ TEST(Arm, TorquesStayWithinTheActuatorLimitsEvenForAnUnreachableReference) {
 
 TEST(Arm, TracksACircleWhileTrotting) {
   const auto j = runSummary("arm-track", {});
+  EXPECT_EQ(test::monitorViolations(j), "");
   EXPECT_LT(j["metrics"]["wrist_rms_mm"].get<double>(), 15.0);
   EXPECT_LT(j["metrics"]["wrist_max_mm"].get<double>(), 30.0);
   EXPECT_LT(j["metrics"]["ee_rms_mm"].get<double>(), 20.0);

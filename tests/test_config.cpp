@@ -107,7 +107,7 @@ TEST(Scenario, FuzzFindingsAreClearErrors) {
   const std::string long_name = scenarioError("scenario:\n  scene: " + std::string(300, 'a') + ".xml\n");
   EXPECT_EQ(long_name.rfind("x.yaml:2: key 'scenario.scene': no such file ", 0), 0u) << long_name;
   EXPECT_EQ(scenarioError("pushes: [{body: trunk, force: [0, 1, 0], start_s: .nan, duration_s: 0.2}]\n"),
-            "x.yaml:1: key 'pushes[0]': expected finite start_s >= 0 and duration_s > 0, and a finite force");
+            "x.yaml:1: key 'pushes[0]': start_s: expected a number in [0, 86400], got nan");
   EXPECT_EQ(scenarioError("scenario: {description: it works}\n"), "");
   // throws.* were read only when throws.count > 0: a wrong type passed, a mapping was dumped into a config.yaml
   // that did not load again.

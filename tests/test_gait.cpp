@@ -197,7 +197,7 @@ TEST(Supervisor, FallAndNonFiniteStateTripTheDampingMode) {
   RobotState s;
   s.base_pos = Eigen::Vector3d(0, 0, 0.49);
   model.update(s);
-  Supervisor sup(SupervisorParams{});
+  Supervisor sup(SupervisorParams{}, model);
   EXPECT_FALSE(sup.check(s, model, 0.0));
   s.base_quat = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitX()));  // 57 deg roll
   model.update(s);
@@ -209,7 +209,7 @@ TEST(Supervisor, FallAndNonFiniteStateTripTheDampingMode) {
   EXPECT_DOUBLE_EQ(tau[0], -SupervisorParams{}.leg_damping * 2.0);
   EXPECT_DOUBLE_EQ(tau[kGripperActuator], 0.0);
 
-  Supervisor sup2(SupervisorParams{});
+  Supervisor sup2(SupervisorParams{}, model);
   RobotState bad;
   bad.base_pos = Eigen::Vector3d(0, 0, 0.49);
   bad.qd[3] = std::nan("");

@@ -25,6 +25,7 @@ TEST(Disturbance, BestLawKeepsTheBottleInViewAndRecentres) {
   const auto j = test::runSummary("disturbance", {}, &ok);
   const auto& m = j["metrics"];
   EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_EQ(test::monitorViolations(j), "");
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
   EXPECT_DOUBLE_EQ(m["in_view_fraction"].get<double>(), 1.0);
   ASSERT_EQ(m["pushes"].size(), 4u);
@@ -110,6 +111,7 @@ TEST(Throw, EndToEndTheRobotTakesTheCaughtBottleFromTheHand) {
   const auto& m = j["metrics"];
   EXPECT_TRUE(ok) << j["people_outcome"] << "\n" << m.dump(2);
   EXPECT_TRUE(j["checks"]["grasped"].get<bool>());
+  EXPECT_EQ(test::monitorViolations(j), "");
   EXPECT_GE(m["in_view_fraction_flight"].get<double>(), 0.95);
   EXPECT_EQ(m["people"]["catches"].get<int>(), 1);
   EXPECT_EQ(m["people"]["handovers"].get<int>(), 1);

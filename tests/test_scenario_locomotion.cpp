@@ -19,6 +19,7 @@ nlohmann::json run(const std::string& name, std::vector<std::string> sets = {}) 
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
   EXPECT_EQ(j["metrics"]["supervisor"].get<std::string>(), "none");
+  EXPECT_EQ(test::monitorViolations(j), "") << name;  // every monitor silent on the shipped scenarios
   EXPECT_TRUE(success) << j.dump(2);
   return j;
 }
@@ -51,6 +52,15 @@ TEST(ScenarioLocomotion, TurnsInPlace180degWithin15deg) {
 TEST(ScenarioLocomotion, RecoversFromA200NSidePushWhileTrotting) {
   const auto j = run("push");
   EXPECT_TRUE(j["metrics"]["recovered"].get<bool>());
+}
+
+// "Recovered" is back to the commanded motion: walking at 0.3 m/s, the base velocity is compared with the command
+// (against zero, the walk itself would be 0.3 m/s of "error", at the 0.3 m/s bound).
+TEST(ScenarioLocomotion, RecoversFromA200NSidePushWhileWalking) {
+  const auto j = run("push", {"command.vx=0.3"});
+  EXPECT_TRUE(j["metrics"]["recovered"].get<bool>());
+  EXPECT_LT(j["metrics"]["speed_error_after_push_mps"].get<double>(), 0.3);
+  EXPECT_GT(j["metrics"]["drift_m"].get<double>(), 0.3 * 5.0);  // it did walk: about 0.3 m/s for the last 6+ s
 }
 
 TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {

@@ -17,6 +17,7 @@ nlohmann::json run(const std::string& name, const std::vector<std::string>& sets
 
 TEST(ScenarioVision, StandingTheFeatureErrorDecaysAtLambdaAndCentresWithin1p5s) {
   const auto j = run("visual-servo");
+  EXPECT_EQ(test::monitorViolations(j), "");
   const auto& m = j["metrics"];
   EXPECT_GT(m["feature_err_initial"].get<double>(), 0.3);  // it did start off-centre
   // |e| ~ exp(-lambda t): the fitted rate within 25% of lambda = 3 (camera rate and latency included).
@@ -49,6 +50,7 @@ TEST(ScenarioVision, FullArmServosCentreLikeTheWristOnlyLaw) {
 
 TEST(ScenarioVision, TrottingTheBottleStaysInViewWithErrorBelow0p15) {
   const auto j = run("visual-servo-trot");
+  EXPECT_EQ(test::monitorViolations(j), "");
   EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);
   EXPECT_LT(j["metrics"]["feature_err_max"].get<double>(), 0.15);
   EXPECT_FALSE(j["fell"].get<bool>());

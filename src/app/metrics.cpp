@@ -54,7 +54,10 @@ void RunMetrics::onTick(const TickRecord& r) {
   }
   if (!s_.sim.pushes.empty() && t >= push_end_ + 2.0) {
     tilt_after_push_ = std::max(tilt_after_push_, tilt_);
-    speed_after_push_ = std::max(speed_after_push_, st.base_linvel_world.head<2>().norm());
+    // Back to the commanded motion: the base velocity against the trunk's reference (the rate-limited command),
+    // not against zero, so that a push while walking can count as recovered.
+    const Eigen::Vector2d v_cmd = r.wbc.has_qp ? Eigen::Vector2d(r.wbc.base_ref.vel.head<2>()) : Eigen::Vector2d::Zero();
+    speed_after_push_ = std::max(speed_after_push_, (st.base_linvel_world.head<2>() - v_cmd).norm());
   }
 
   // Arm.
@@ -137,7 +140,10 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
   m["mean_forward_speed"] = mean_speed;
   const bool recovered = !fell && !s_.sim.pushes.empty() && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
                          speed_after_push_ < 0.3;
-  if (!s_.sim.pushes.empty()) m["recovered"] = recovered;
+  if (!s_.sim.pushes.empty()) {
+    m["recovered"] = recovered;
+    m["speed_error_after_push_mps"] = speed_after_push_;  // the largest |v - v_cmd| from 2 s after the last push
+  }
 
   // Arm: stiffness K = |F| / (displacement along F), per axis of the pushes at the wrist.
   double k_sum[3] = {0, 0, 0};

@@ -419,6 +419,35 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   m["torque_saturations"] = saturated;
   if (rec.wbc.has_qp) m["command_clamped_ticks"] = rec.wbc.clamped_commands;
   m["supervisor"] = std::string(control::toString(sup.reason()));
+  // The monitors (control/supervisor.h): each one's counts; one configured to fail the run adds its check.
+  nlohmann::json mon = nlohmann::json::object();
+  long violation_ticks = 0;
+  for (int i = 0; i < control::kNumMonitors; ++i) {
+    const auto id = static_cast<control::Monitor>(i);
+    const control::MonitorStats& ms = sup.stats(id);
+    const control::MonitorParams& mp = sup.params(id);
+    const std::string name(control::toString(id));
+    nlohmann::json e = {{"enabled", mp.enabled}, {"fail", mp.fail}, {"ticks", ms.ticks}, {"episodes", ms.episodes},
+                        {"acted_ticks", ms.acted}};
+    if (!control::unitOf(id).empty()) {
+      e["limit"] = mp.limit;
+      e["unit"] = std::string(control::unitOf(id));
+    }
+    if (ms.ticks > 0) {
+      e["first_s"] = ms.first_s;
+      if (!control::unitOf(id).empty()) e["worst_excess"] = ms.worst;
+      if (ms.worst_index >= 0) {
+        e["worst_at"] = std::string(id == control::Monitor::FootForce ? kLegNames[ms.worst_index]
+                                                                         : kJointNames[ms.worst_index]);
+      }
+    }
+    mon[name] = e;
+    violation_ticks += mp.enabled ? ms.ticks : 0;
+    if (mp.enabled && mp.fail) checks["monitor_" + name] = ms.ticks == 0;
+  }
+  m["monitor_violation_ticks"] = violation_ticks;
+  const long qp_failed = sup.stats(control::Monitor::QpInfeasible).ticks + sup.stats(control::Monitor::QpIterations).ticks;
+  if (rec.wbc.has_qp) m["qp_failed_ticks"] = qp_failed;
   if (events.overflowed() > 0) m["events_dropped"] = events.overflowed();
   bool all_checks = true;
   for (const auto& [k, v] : checks.items()) all_checks &= v.get<bool>();
@@ -456,6 +485,14 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     if (!success && fall_reason.empty()) fall_reason = tb.failure();
   }
   if (people) j["people_outcome"] = j_people_outcome;
+  j["supervisor"] = {{"state", damping ? "damping" : "ok"},
+                     {"reason", std::string(control::toString(sup.reason()))},
+                     {"trip_s", damping ? nlohmann::json(sup.tripTime()) : nlohmann::json(nullptr)},
+                     {"monitors", mon}};
+  if (qp_failed > 0) {
+    j["supervisor"]["qp_note"] = "the trunk QP failed in " + std::to_string(qp_failed) +
+                                 " ticks (infeasible or iteration cap): its best effort was applied";
+  }
   j["mujoco_warnings"] = warn.total;
   j["mujoco_warnings_detail"] = warn.text;
   j["metrics"] = m;

@@ -89,6 +89,27 @@ void loadLocomotion(const Config& c, Scenario& s) {
   control::SupervisorParams& sup = s.control.wbc.supervisor;
   sup.max_tilt_rad = c.getInRange("locomotion.supervisor.max_tilt_deg", Range::leftOpen(0, 90)) * M_PI / 180.0;
   sup.min_height_m = c.getInRange("locomotion.supervisor.min_height_m", Range::closed(0, 2));
+  auto monitor = [&](control::Monitor m) -> control::MonitorParams& {
+    control::MonitorParams& mp = sup.monitors[static_cast<int>(m)];
+    const std::string key = "supervisor." + std::string(control::toString(m));
+    mp.enabled = c.getBool(key + ".enabled");
+    mp.fail = c.getBool(key + ".fail");
+    return mp;
+  };
+  monitor(control::Monitor::JointPosition).limit = c.getInRange("supervisor.joint_position.margin_rad", Range::closed(0, 1));
+  monitor(control::Monitor::JointVelocity).limit =
+      c.getInRange("supervisor.joint_velocity.margin_rad_s", Range::closed(0, 100));
+  sup.velocity_brake_gain = c.getInRange("supervisor.joint_velocity.brake_gain", Range::closed(0, 1e4));
+  monitor(control::Monitor::TorqueRate).limit =
+      c.getInRange("supervisor.torque_rate.arm_limit_nm_s", Range::leftOpen(0, 1e7));
+  sup.leg_torque_rate_limit = c.getInRange("supervisor.torque_rate.leg_limit_nm_s", Range::closed(0, 1e7));
+  sup.enforce_torque_rate = c.getBool("supervisor.torque_rate.enforce");
+  monitor(control::Monitor::FootForce).limit = c.getInRange("supervisor.foot_force.limit_n", Range::leftOpen(0, 1e6));
+  monitor(control::Monitor::ArmFollowing).limit =
+      c.getInRange("supervisor.arm_following.limit_deg", Range::leftOpen(0, 180)) * M_PI / 180.0;
+  sup.min_hold_s = c.getInRange("supervisor.arm_following.min_hold_s", Range::closed(0, 10));
+  monitor(control::Monitor::QpInfeasible);
+  monitor(control::Monitor::QpIterations);
 
   script.command_start_s = c.getInRange("command.start_s", kTime);
   script.command.vx = c.getInRange("command.vx", kSpeed);

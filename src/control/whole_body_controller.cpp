@@ -3,7 +3,7 @@
 namespace sag::control {
 
 WholeBodyController::WholeBodyController(const WholeBodyParams& p, const RobotModel& model, EventQueue& events)
-    : p_(p), events_(events), ibvs_(p.ibvs), supervisor_(p.supervisor) {
+    : p_(p), events_(events), ibvs_(p.ibvs), supervisor_(p.supervisor, model) {
   if (p_.kind == WholeBodyParams::Kind::Posture) {
     posture_ = std::make_unique<locomotion::PostureController>(p_.posture);
     return;
@@ -35,6 +35,7 @@ const ActuatorVector& WholeBodyController::update(const RobotModel& model, const
       else loco_->stopGait();
     }
     tau_ = loco_->update(model, st, ref.base, dt);
+    supervisor_.observeQp(loco_->telemetry().forces.status, t);
     out_.arm_ref = ref.arm;
     if (ref.visual_servo && !servoing_) {
       ibvs_.resetArm(st.q.segment<kNumArmJoints>(kArmJoint));  // q^d(0) of eq. 10 (the wrist's: J5..J7)
@@ -54,12 +55,29 @@ const ActuatorVector& WholeBodyController::update(const RobotModel& model, const
         lost_reported_ = lost;
       }
     }
+    // The arm-following monitor: past its bound the arm holds the last reference within it, the IBVS paused
+    // there (eq. 10's q^d pinned), so that it resumes from where the arm is.
+    const bool was_holding = supervisor_.holdingArm();
+    out_.arm_ref = supervisor_.guardArm(out_.arm_ref, st);
+    if (supervisor_.holdingArm()) {
+      vision::ArmJointVector q_pin = st.q.segment<kNumArmJoints>(kArmJoint);
+      if (out_.arm_ref.full_arm) q_pin = out_.arm_ref.q_arm;
+      else q_pin.tail<kNumWristJoints>() = out_.arm_ref.q_wr;
+      ibvs_.pinDesired(q_pin);
+    }
+    if (supervisor_.holdingArm() != was_holding) {
+      events_.push(t, supervisor_.holdingArm() ? "arm_hold" : "arm_follow",
+                   supervisor_.holdingArm() ? "following error beyond the bound" : "");
+    }
     arm_->update(model, st, out_.arm_ref, dt, tau_);
   }
-  if (supervisor_.checkCommand(tau_)) supervisor_.damping(st, tau_);
+  if (supervisor_.checkCommand(tau_, st, dt)) supervisor_.damping(st, tau_);
   if (supervisor_.tripped() && !trip_reported_) {
     trip_reported_ = true;
     events_.push(t, "supervisor_damping", toString(supervisor_.reason()).data());
+  }
+  for (int m = supervisor_.takeNewViolation(); m >= 0; m = supervisor_.takeNewViolation()) {
+    events_.push(t, "monitor", toString(static_cast<Monitor>(m)).data());
   }
   record();
   return tau_;

@@ -26,6 +26,8 @@ struct RobotState {
   JointVector qd = JointVector::Zero();  // [rad/s, m/s]
   // Foot contact sensors (kLegNames order): true when the foot carries load.
   std::array<bool, kNumLegs> foot_contact{};
+  // Foot load cells: the magnitude of the contact force on each foot [N] (the supervisor's foot_force monitor).
+  std::array<double, kNumLegs> foot_force_n{};
   // Gripper pad contact sensors: normal force on the left and right pad [N].
   std::array<double, kNumGripperJoints> pad_force_n{};
 };

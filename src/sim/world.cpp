@@ -224,6 +224,7 @@ Measurements World::measure() const {
   for (int l = 0; l < kNumLegs; ++l) {
     out.foot_contact[l] = out.foot_force[l].z() > kContactThresholdN;
     s.foot_contact[l] = out.foot_contact[l];
+    s.foot_force_n[l] = out.foot_force[l].norm();
   }
   return out;
 }

@@ -25,6 +25,12 @@ void Ibvs::resetArm(const ArmJointVector& q_arm_now) {
   last_detection_s_ = -std::numeric_limits<double>::infinity();
 }
 
+void Ibvs::pinDesired(const ArmJointVector& q_arm) {
+  q_ = q_arm;
+  if (p_.joints == IbvsParams::Joints::Wrist) q_.head<kNumShelbowJoints>().setZero();
+  qd_.setZero();
+}
+
 void Ibvs::hold(IbvsStatus s) {
   qd_.setZero();
   xi_c_.setZero();

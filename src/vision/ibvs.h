@@ -79,6 +79,9 @@ class Ibvs {
   void reset(const Eigen::Vector3d& q_wr_now);
   // The same from all seven arm joints (J1..J7), for the full-arm servo (Joints::Arm).
   void resetArm(const ArmJointVector& q_arm_now);
+  // Pins eq. 10's q^d at q_arm with qd^d = 0 until the next detection, keeping what was seen and when (so no
+  // object loss follows): the supervisor's arm hold pauses the servo here.
+  void pinDesired(const ArmJointVector& q_arm);
 
   // A new detection (camera rate). `model` must be updated with the state at (or near) the capture time.
   // Computes e_s, L and the new qd_wr^d, which is then held until the next detection. Invalid detection or no

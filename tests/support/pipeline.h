@@ -65,6 +65,20 @@ inline nlohmann::json runSummary(const std::string& scenario, const std::vector<
   return j;
 }
 
+// The supervisor's monitors that saw a violation in a run (summary.json's supervisor.monitors), as
+// "name: ticks at first_s, worst_excess unit at joint; ...", or "" when every monitor stayed silent.
+inline std::string monitorViolations(const nlohmann::json& summary) {
+  std::string out;
+  for (const auto& [name, m] : summary["supervisor"]["monitors"].items()) {
+    if (m["ticks"].get<long>() == 0) continue;
+    out += name + ": " + std::to_string(m["ticks"].get<long>()) + " ticks from " + m["first_s"].dump();
+    if (m.contains("worst_excess")) out += ", worst excess " + m["worst_excess"].dump() + " " + m["unit"].get<std::string>();
+    if (m.contains("worst_at")) out += " at " + m["worst_at"].get<std::string>();
+    out += "; ";
+  }
+  return out;
+}
+
 // How many events of this name a run wrote to its events.jsonl (summary["out_dir"] from runSummary).
 inline int countEvents(const nlohmann::json& summary, const std::string& what) {
   std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
