@@ -241,3 +241,52 @@ throws:                           # the bottle thrown from one person to another
   speed_scale: 1.0                # horizontal speed x this (flight time / this, apex / this^2), (0, 10]
   windup_s: 0.25                  # the hand accelerates the bottle from rest to the release speed in [s], (0, 10]
   caught: true                    # false: the catcher misses, the bottle falls
+
+# Fault injection (sim/faults.h): everything off by default, every draw seeded from scenario.seed. The summary's
+# "faults" block lists what a run injected ({} when nothing).
+faults:
+  state:                          # the controllers get an estimate, not the truth (metrics and log: the truth)
+    noise: false                  # true: white Gaussian noise per tick (1 kHz) at the sigmas below
+    orientation_sigma_rad: 1.0e-3 # base attitude, a small rotation per trunk axis [rad], [0, 0.1] (tactical-grade
+                                  #   IMU/AHRS, ~0.05 deg RMS roll/pitch)
+    angvel_sigma_radps: 1.0e-3    # gyro, trunk frame [rad/s], [0, 1] (ARW 0.1 deg/sqrt(h) over a 500 Hz bandwidth)
+    linvel_sigma_mps: 0.02        # base linear velocity, world [m/s], [0, 1] (leg odometry + IMU filters: cm/s)
+    q_sigma_rad: 1.4e-5           # leg and arm encoders [rad], [0, 0.1] (17-bit: LSB 4.8e-5 rad, / sqrt(12))
+    qd_sigma_radps: 0.02          # joint velocities [rad/s], [0, 1] (that encoder differenced at 1 kHz)
+    orientation_bias_rad: [0.0, 0.0, 0.0]  # constant attitude error, rotation vector in the trunk frame [rad],
+                                           #   each [-0.2, 0.2]
+    angvel_bias_radps: [0.0, 0.0, 0.0]     # gyro bias, trunk frame [rad/s], each [-1, 1]
+    linvel_bias_mps: [0.0, 0.0, 0.0]       # velocity bias, world [m/s], each [-1, 1]
+    q_bias_rad: 0.0               # the same offset on every leg and arm encoder [rad], [-0.1, 0.1]
+    qd_bias_radps: 0.0            # [rad/s], [-1, 1]
+    stuck_channel: none           # a sensor that holds its value: none, all, base_orientation,
+                                  #   base_angular_velocity, base_linear_velocity or a joint (LF_KFE, J4: q and qd)
+    stuck_start_s: 0.0            # from here [s] ...
+    stuck_ticks: 0                # ... for this many ticks (0: off), 0..86400000
+    dropout_channel: none         # a sensor that reads NaN (the same channels): the Supervisor damps within a tick
+    dropout_start_s: 0.0          # from here [s] ...
+    dropout_ticks: 0              # ... for this many ticks (0: off), 0..86400000
+  model:                          # the simulated robot differs from the controller's model (which stays nominal)
+    trunk_mass_scale: 1.0         # trunk body mass x this (issue level: 0.9, 1.1), [0.5, 2]
+    trunk_inertia_scale: 1.0      # trunk principal inertia x this, [0.5, 2]
+    com_offset_m: [0.0, 0.0, 0.0] # trunk COM moved by this, trunk frame [m] (issue level: 2 cm), each [-0.1, 0.1]
+    arm_payload_kg: 0.0           # unmodelled point mass at the TCP [kg] (issue: 0-2), [0, 4] (Gen3 payload 4 kg)
+    leg_mass_scale: 1.0           # every hip, thigh and calf: mass and inertia x this (issue: 0.9, 1.1), [0.5, 2]
+  actuator:                       # between the controllers' command and the motors
+    delay_ticks: 0                # the motors apply the command of this many ticks (1 ms) ago, 0..5
+    scale_joint: none             # a weak actuator (kActuatorNames: LF_HAA .. RH_KFE, J1 .. J7, gripper) ...
+    scale: 1.0                    # ... its torque x this, [0, 2]
+    limp_joint: none              # a limp actuator (the same names): no torque ...
+    limp_start_s: 0.0             # ... from here on [s]
+  world:
+    kicks: []                     # velocity kicks of the trunk: [{start_s: 3.0, delta_v_mps: [0, 1.0, 0], window_s:
+                                  #   0.05}], world frame: a force m_total dv / window_s on the trunk's COM (an
+                                  #   impulse of 140 kg x dv: 1 m/s = 140 N s); dv each [-5, 5] m/s, window_s
+                                  #   (0, 1] s (default 0.05)
+    floor_friction: 0.0           # the floor's sliding friction for every contact with it (0: the scene's 0.8),
+                                  #   0 or [0.1, 2] (issue levels 0.4-1.2)
+  camera:                         # on top of camera.drop_probability and camera.latency_s
+    drop_probability: 0.0         # each frame also lost with this probability (an independent draw), [0, 0.5]
+    latency_s: 0.0                # extra delivery latency [s], [0, 0.15]
+    depth_hole_fraction: 0.0      # this fraction of the valid depth pixels reads 0 (invalid), [0, 0.5]
+    depth_hole_radius_px: 0       # in discs of this radius (0: single pixels) [px], 0..50

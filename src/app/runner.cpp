@@ -231,20 +231,28 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   t_end = 0;  // simulated time reached (a MuJoCo reset would rewind world.time())
   bool mujoco_reset = false;
   int stopped_by = 0;  // the SIGINT/SIGTERM that ended the run (main's StopSignals), 0: none
+  // Faults (sim/faults.h): the controllers get an estimate of the state and their command reaches the motors
+  // through the actuator faults; both are skipped when off (the nominal run, bit for bit). The metrics and the
+  // log keep the truth: with an estimate, a second model follows the true state for the record.
+  sim::StateFaults state_faults(sim.faults.state);
+  sim::ActuatorFaults actuator_faults(sim.faults.actuator);
+  std::unique_ptr<RobotModel> truth_model;
+  if (state_faults.active()) truth_model = std::make_unique<RobotModel>(model.path());
   for (; tick < n_ticks; ++tick) {
     const sim::Measurements meas = world.measure();
-    const RobotState& st = meas.state;
+    const RobotState& st = meas.state;  // the truth
     const double t = st.time_s;
+    const RobotState& est = state_faults.active() ? state_faults.estimate(st) : st;
 
-    // The robot's computer: state => perception (frames arrive after the camera's latency) => behaviour =>
-    // whole-body controller.
+    // The robot's computer: state estimate => perception (frames arrive after the camera's latency) =>
+    // behaviour => whole-body controller.
     const sim::CameraFrame* frame = renderer && sim.camera_enabled ? camera.deliver(t) : nullptr;
     const auto c0 = Clock::now();
-    model.update(st);
-    const ActuatorVector& tau = robot.tick(model, st, frame, dt);
+    model.update(est);
+    const ActuatorVector& tau = robot.tick(model, est, frame, dt);
     const auto c1 = Clock::now();
     (frame ? t_detect : t_control).push_back(elapsedUs(c0, c1) * (frame ? 1e-3 : 1.0));
-    saturated += world.setCommand(tau);
+    saturated += world.setCommand(actuator_faults.active() ? actuator_faults.apply(t, tau) : tau);
 
     // The record of the tick, for the metrics and the log.
     rec.t_s = t;
@@ -252,7 +260,8 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     rec.state = st;
     rec.foot_force = meas.foot_force;
     rec.applied = world.appliedCommand();
-    deriveFromModel(model, rec);
+    if (truth_model) truth_model->update(st);
+    deriveFromModel(truth_model ? *truth_model : model, rec);
     for (int i = 0; i < 3; ++i) rec.object_truth_world[i] = world.data()->xpos[3 * bottle + i];
     if (people) recordPeople(*people, t, rec.people, push_attach);
     robot.record(rec);
@@ -441,6 +450,12 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   j["fell"] = fell;
   j["fall_reason"] = fall_reason;
   j["mujoco_reset"] = mujoco_reset;
+  j["faults"] = faultsSummary(sim);
+  if (!sim.faults.kicks.empty()) {  // the impulse each kick gave: the world's robot mass x dv
+    for (size_t k = 0; k < sim.faults.kicks.size(); ++k) {
+      j["faults"]["world"]["kicks"][k]["impulse_ns"] = world.robotMass() * sim.faults.kicks[k].delta_v_mps.norm();
+    }
+  }
   if (s.behaviour.kind == BehaviourSetup::Kind::Tree) {
     const auto& tb = static_cast<const behavior::TreeBehaviour&>(robot.behaviour());
     const behavior::SagStats& st = tb.stats();
@@ -536,6 +551,7 @@ RunResult runScenario(const Scenario& s, const RunOptions& o) {
     j["completed"] = false;
     j["interrupted"] = false;
     j["success"] = false;
+    j["faults"] = faultsSummary(s.sim);
     j["error"] = e.what();
     writeSummary(out_dir, j);
     throw;

@@ -388,6 +388,7 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   sim.camera_sensor.noise_scale = c.getInRange("camera.depth_noise_scale", Range::closed(0, 100));
   sim.camera_sensor.drop_probability = c.getInRange("camera.drop_probability", Range::closed(0, 1));
   sim.camera_sensor.seed = sim.seed;
+  loadFaults(c, sim);
   loadVision(c, s);
   loadBehaviour(c, s);
   OutputSetup& out = s.outputs;

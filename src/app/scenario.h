@@ -7,18 +7,30 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include "behavior/script_behaviour.h"
 #include "behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "control/whole_body_controller.h"
 #include "sim/camera_sensor.h"
+#include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
 #include "sim/world.h"
 #include "vision/perception.h"
 
 namespace sag::app {
+
+// Injected faults (keys faults.*, sim/faults.h): all off by default.
+struct FaultSetup {
+  sim::StateFaultParams state;        // the estimate the controllers get
+  sim::ActuatorFaultParams actuator;  // between the command and the motors
+  sim::ModelMismatch model;           // the world's robot against the controller's model
+  std::vector<sim::Kick> kicks;       // velocity kicks of the trunk
+  double floor_friction = 0;          // the floor's sliding friction, 0: the scene's
+  // The camera's faults are in SimSetup::camera_sensor (fault_drop_probability, fault_latency_s, hole_*).
+};
 
 // The simulated world at t = 0 and what the simulator does during the run.
 struct SimSetup {
@@ -39,6 +51,7 @@ struct SimSetup {
   int camera_width = 640, camera_height = 480;
   sim::CameraSensorParams camera_sensor;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;  // a fall ends the run
+  FaultSetup faults;
 };
 
 // The robot's controllers: perception and the whole-body controller (intrinsics are filled by the runner
@@ -116,6 +129,12 @@ std::vector<std::string> scenarioNames();
 std::string resolveScenario(const std::string& name_or_path);
 // The people and throws of a scenario (scenario_people.cpp). Throws InputError naming the key.
 void loadPeople(const Config& c, SimSetup& sim);
+
+// The faults of a scenario (scenario_faults.cpp, keys faults.*, after the camera keys). Throws InputError naming
+// the key.
+void loadFaults(const Config& c, SimSetup& sim);
+// The summary's "faults" block: each active fault with its level ({} when none is on).
+nlohmann::json faultsSummary(const SimSetup& sim);
 
 // Loads, applies the --set overrides, validates. Throws InputError naming file, key and expectation.
 // = loadScenarioFromText(the file's text, its path, sets, Config::loadDefaults(config/defaults.yaml)).

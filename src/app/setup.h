@@ -1,4 +1,5 @@
-// Shared set-up of a scenario's world: initial robot state, furniture, objects, pushes, object moves.
+// Shared set-up of a scenario's world: the world's faults (model mismatch, floor friction, kicks), initial robot
+// state, furniture, objects, pushes, object moves.
 #pragma once
 
 #include "app/scenario.h"
@@ -8,6 +9,10 @@ namespace sag::app {
 
 inline void setUpWorld(const Scenario& s, sim::World& world) {
   const SimSetup& sim = s.sim;
+  const FaultSetup& faults = sim.faults;
+  if (faults.model.active()) world.perturbModel(faults.model);  // first: the kicks' force needs the world's mass
+  if (faults.floor_friction > 0) world.setFloorFriction(faults.floor_friction);
+  for (const auto& k : faults.kicks) world.addKick(k);
   world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
   world.setStaticBodyPosition("stool2", Eigen::Vector3d(sim.stool2_xy.x(), sim.stool2_xy.y(), 0.0));
   world.setFreeBodyPosition("bottle", sim.bottle_position);

@@ -5,7 +5,11 @@
 //    (facts 4.1: subpixel 0.08, B = 50 mm, f_depth = 390 px for the 640x480 depth imager), times noise_scale
 //    (measured noise on walls is 3-5x this floor); depth outside [min_depth_m, max_depth_m] reads 0 (invalid);
 //  - dropped frames: each frame is lost with drop_probability.
-// Deterministic: the noise and the drops come from one generator seeded by the scenario seed.
+// Faults (faults.camera.*, off by default): extra drops (fault_drop_probability, an independent second draw), extra
+// latency (fault_latency_s, added to latency_s) and depth holes: a fraction of the valid depth pixels set to 0
+// (invalid, as a D435i reads on dark, shiny or thin surfaces), in discs of hole_radius_px (0: single pixels).
+// Deterministic: the noise and the drops come from one generator seeded by the scenario seed; the faults from a
+// second one (seed + kFaultSeedOffset), so turning a fault on leaves the nominal noise and drops as they were.
 // Frames are kept in a fixed ring of buffers: no allocation after the first frames.
 #pragma once
 
@@ -28,7 +32,12 @@ struct CameraSensorParams {
   double min_depth_m = 0.2;   // D435i min-Z: closer reads 0 (no depth)
   double max_depth_m = 10.0;  // beyond its range (and the background) reads 0
   double drop_probability = 0.0;
+  double fault_drop_probability = 0.0;  // faults.camera.drop_probability, [0, 0.5]
+  double fault_latency_s = 0.0;         // faults.camera.latency_s [s], [0, 0.15]
+  double hole_fraction = 0.0;           // faults.camera.depth_hole_fraction, [0, 0.5]
+  int hole_radius_px = 0;               // faults.camera.depth_hole_radius_px [px], 0..50
   unsigned seed = 0;
+  double totalLatency() const { return latency_s + fault_latency_s; }
 };
 
 // A delivered frame with the estimated camera and base poses at its capture time (as a robot's tf would give
@@ -55,6 +64,7 @@ class CameraSensor {
   const CameraFrame* deliver(double t);
   long captured() const { return captured_; }
   long dropped() const { return dropped_; }
+  static constexpr unsigned kFaultSeedOffset = 0xCA3E7A01;
   double depthRms(double z) const { return p_.noise_scale * z * z * p_.subpixel / (p_.depth_focal_px * p_.baseline_m); }
 
  private:
@@ -62,6 +72,8 @@ class CameraSensor {
   std::mt19937 rng_;
   std::normal_distribution<float> gauss_{0.0f, 1.0f};
   std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  void punchHoles(RgbdFrame& f);
+  std::mt19937 fault_rng_;
   std::vector<CameraFrame> ring_;
   int head_ = 0, count_ = 0;  // queued frames: ring_[head_ .. head_ + count_)
   double next_capture_ = 0;

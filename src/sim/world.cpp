@@ -1,5 +1,6 @@
 #include "sim/world.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/config.h"
@@ -114,6 +115,74 @@ void World::setStaticBodyPosition(const std::string& body, const Eigen::Vector3d
 }
 
 void World::forward() { mj_forward(m_, d_); }
+
+void World::perturbModel(const ModelMismatch& mm) {
+  const int trunk = base_body_;
+  m_->body_mass[trunk] *= mm.trunk_mass_scale;
+  for (int i = 0; i < 3; ++i) {
+    m_->body_inertia[3 * trunk + i] *= mm.trunk_inertia_scale;
+    m_->body_ipos[3 * trunk + i] += mm.com_offset_m[i];  // the principal inertia now about the moved COM
+  }
+  if (mm.leg_mass_scale != 1.0) {
+    for (int j = kLegJoint; j < kLegJoint + kNumLegJoints; ++j) {  // one body per leg joint: hip, thigh, calf
+      const int b = m_->jnt_bodyid[mj_name2id(m_, mjOBJ_JOINT, std::string(kJointNames[j]).c_str())];
+      m_->body_mass[b] *= mm.leg_mass_scale;
+      for (int i = 0; i < 3; ++i) m_->body_inertia[3 * b + i] *= mm.leg_mass_scale;
+    }
+  }
+  if (mm.arm_payload_kg > 0) {
+    // A point mass m at the TCP p joins the body (mass M, COM c, inertia I_c): COM c' = (M c + m p) / (M + m),
+    // inertia about c' by the parallel-axis theorem, then back to principal axes (body_inertia, body_iquat).
+    const int site = mj_name2id(m_, mjOBJ_SITE, kTcpSite);
+    if (site < 0) throw InputError(file_ + ": the model has no site '" + std::string(kTcpSite) + "' (the payload's place)");
+    const int b = m_->site_bodyid[site];
+    const double M = m_->body_mass[b], m = mm.arm_payload_kg;
+    const Eigen::Vector3d c(m_->body_ipos + 3 * b), p(m_->site_pos + 3 * site);
+    const mjtNum* iq = m_->body_iquat + 4 * b;
+    const Eigen::Matrix3d R = Eigen::Quaterniond(iq[0], iq[1], iq[2], iq[3]).toRotationMatrix();
+    const Eigen::Vector3d I0(m_->body_inertia + 3 * b);
+    const Eigen::Vector3d c2 = (M * c + m * p) / (M + m);
+    auto shift = [](double mass, const Eigen::Vector3d& d) {
+      return Eigen::Matrix3d(mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+    };
+    const Eigen::Matrix3d I = R * I0.asDiagonal() * R.transpose() + shift(M, c - c2) + shift(m, p - c2);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+    Eigen::Matrix3d V = eig.eigenvectors();
+    if (V.determinant() < 0) V.col(2) = -V.col(2);  // a rotation
+    const Eigen::Quaterniond q(V);
+    m_->body_mass[b] = M + m;
+    for (int i = 0; i < 3; ++i) {
+      m_->body_ipos[3 * b + i] = c2[i];
+      m_->body_inertia[3 * b + i] = eig.eigenvalues()[i];
+    }
+    m_->body_iquat[4 * b] = q.w();
+    m_->body_iquat[4 * b + 1] = q.x();
+    m_->body_iquat[4 * b + 2] = q.y();
+    m_->body_iquat[4 * b + 3] = q.z();
+  }
+  // Subtree masses (the robot's total mass for the kicks): children have larger ids than their parents.
+  for (int b = 0; b < m_->nbody; ++b) m_->body_subtreemass[b] = m_->body_mass[b];
+  for (int b = m_->nbody - 1; b > 0; --b) m_->body_subtreemass[m_->body_parentid[b]] += m_->body_subtreemass[b];
+  mj_forward(m_, d_);
+}
+
+void World::setFloorFriction(double mu) {
+  const int floor = mj_name2id(m_, mjOBJ_GEOM, "floor");
+  if (floor < 0) throw InputError(file_ + ": the scene has no geom 'floor' (faults.world.floor_friction)");
+  int top = 0;
+  for (int g = 0; g < m_->ngeom; ++g) top = std::max(top, m_->geom_priority[g]);
+  m_->geom_friction[3 * floor] = mu;
+  m_->geom_priority[floor] = top + 1;  // its friction, not max(floor, foot), for every contact with the floor
+}
+
+void World::addKick(const Kick& kick) {
+  Push p;
+  p.body = kBaseBody;
+  p.force = robotMass() * kick.delta_v_mps / kick.window_s;
+  p.start_s = kick.start_s;
+  p.duration_s = kick.window_s;
+  addPush(p);
+}
 
 void World::addPush(Push push) {
   if (!push.site.empty()) {

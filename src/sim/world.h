@@ -15,6 +15,7 @@
 
 #include "model/robot_layout.h"
 #include "model/robot_state.h"
+#include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
 
@@ -63,6 +64,20 @@ class World {
   void setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // objects with a free joint
   void setStaticBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // furniture
   void forward();  // recompute derived quantities after setting the state
+
+  // Model mismatch (sim/faults.h): perturbs this world's robot (masses, inertias, COM, a payload at the TCP), not
+  // the controller's model. Call once, after loading and before the first step (setUpWorld does). The payload and
+  // the leg masses change body_subtreemass too; mj_forward then recomputes every derived quantity.
+  void perturbModel(const ModelMismatch& mm);
+  // The floor geom's sliding friction (the scene's: 0.8), used for every contact with the floor: the floor gets
+  // a higher contact priority than the feet, so MuJoCo takes its friction instead of the larger of the two.
+  // Throws InputError when the scene has no geom "floor".
+  void setFloorFriction(double mu);
+  // A velocity kick of the trunk as a push of F = robotMass() dv / window on the trunk's COM (never a write
+  // of qvel).
+  void addKick(const Kick& kick);
+  // The robot's total mass in this world (the subtree of the trunk, perturbations included) [kg].
+  double robotMass() const { return m_->body_subtreemass[base_body_]; }
 
   void addPush(Push push);  // throws InputError for an unknown body
   // A person's hand moves the bottle (sim/object_mover.h: mocap "carrier", weld "carry_bottle"); applied in

@@ -1,0 +1,117 @@
+// Scenario tests of the fault injection (sim/faults.h) in the real pipeline: the fault path with nothing to inject
+// is the nominal run bit for bit, a NaN estimate puts the robot in damping within one tick, a velocity kick of the
+// standing robot changes the trunk's velocity by about dv.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/runner.h"
+#include "app/scenario.h"
+#include "sim/faults.h"
+#include "support/pipeline.h"
+
+using namespace sag;
+namespace fs = std::filesystem;
+
+namespace {
+app::RunResult runInto(const std::string& scenario, const std::vector<std::string>& sets, const std::string& tag) {
+  const auto s = app::loadScenario(scenario, sets);
+  app::RunOptions o;
+  o.out_dir = (fs::temp_directory_path() / ("sag_scenario_faults_" + tag)).string();
+  o.video = false;
+  o.progress = false;
+  return app::runScenario(s, o);
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(ScenarioFaults, TheFaultPathWithNothingToInjectIsTheNominalRunBitForBit) {
+  // A stuck encoder and a limp joint that start after the end: the estimate, the truth model of the record and the
+  // actuator stage all run, and change nothing.
+  const std::vector<std::string> base = {"camera.enabled=false", "scenario.duration_s=1.5"};
+  std::vector<std::string> idle = base;
+  idle.insert(idle.end(), {"faults.state.stuck_channel=LF_KFE", "faults.state.stuck_start_s=10",
+                           "faults.state.stuck_ticks=5", "faults.actuator.limp_joint=J7",
+                           "faults.actuator.limp_start_s=10", "faults.actuator.delay_ticks=0"});
+  const auto a = runInto("trot-in-place", base, "nominal");
+  const auto b = runInto("trot-in-place", idle, "idle");
+  EXPECT_TRUE(a.summary["faults"].empty());
+  EXPECT_EQ(b.summary["faults"]["state"]["stuck"]["channel"], "LF_KFE");
+  EXPECT_EQ(b.summary["faults"]["actuator"]["limp_joint"], "J7");
+  const std::string la = fileText(a.out_dir + "/log.csv"), lb = fileText(b.out_dir + "/log.csv");
+  ASSERT_GT(la.size(), 1000u);
+  EXPECT_TRUE(la == lb) << "the logs differ";
+  EXPECT_EQ(a.summary["metrics"].dump(), b.summary["metrics"].dump());
+}
+
+TEST(ScenarioFaults, ANaNEstimateOfALegJointAnArmJointOrTheBaseDampsWithinOneTick) {
+  for (const char* channel : {"LF_KFE", "J4", "base_orientation", "all"}) {
+    test::Pipeline p("stand", {"camera.enabled=false", std::string("faults.state.dropout_channel=") + channel,
+                               "faults.state.dropout_start_s=0.5", "faults.state.dropout_ticks=3"});
+    sim::StateFaults faults(p.s.sim.faults.state);
+    const control::SupervisorParams& sp = p.s.control.wbc.supervisor;
+    bool checked = false;
+    for (int k = 0; k < 600; ++k) {
+      const RobotState truth = p.world.measure().state;
+      const RobotState& est = faults.estimate(truth);
+      const ActuatorVector tau = p.control(est);
+      const control::Supervisor& sup = p.robot.wbc().supervisor();
+      if (truth.time_s < 0.5 - 1e-9) {
+        ASSERT_FALSE(sup.tripped()) << channel << " at " << truth.time_s;
+      } else if (!checked) {  // the first tick of the dropout
+        checked = true;
+        EXPECT_TRUE(sup.tripped()) << channel;
+        EXPECT_EQ(sup.reason(), control::SafetyReason::NonFiniteState) << channel;
+        EXPECT_NEAR(sup.tripTime(), truth.time_s, 1e-12) << channel;
+        EXPECT_TRUE(tau.allFinite()) << channel;
+        // Damping: -D qd of the estimate, 0 where the estimate is NaN.
+        for (int j = 0; j < kNumLegJoints; ++j) {
+          EXPECT_EQ(tau[j], std::isfinite(est.qd[j]) ? -sp.leg_damping * est.qd[j] : 0.0) << channel << " " << j;
+        }
+      }
+      p.world.setCommand(tau);
+      p.world.step();
+    }
+    EXPECT_TRUE(checked) << channel;
+  }
+}
+
+TEST(ScenarioFaults, TheSummarySaysTheRunWasDampedForANaNBurst) {
+  const auto r = runInto("stand", {"camera.enabled=false", "scenario.duration_s=1.5", "faults.state.dropout_channel=all",
+                                   "faults.state.dropout_start_s=1.0", "faults.state.dropout_ticks=5"},
+                         "nan_burst");
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.summary["metrics"]["supervisor"], "non-finite state estimate");
+  EXPECT_EQ(r.summary["faults"]["state"]["dropout"]["ticks"], 5);
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+}
+
+TEST(ScenarioFaults, AKickOfDvChangesTheStandingTrunksVelocityByAboutDv) {
+  // dv = 0.5 m/s lateral over 50 ms: F = m dv / 0.05 s, about 1.4 kN on the trunk's COM. The stance legs push back
+  // (the trunk controller's damping, kd_lin 700 N s/m, at most 350 N against 1.4 kN), so the trunk reaches
+  // about dv at the end of the window, less by up to 15 %.
+  const double dv = 0.5, start = 1.0, window = 0.05;
+  test::Pipeline p("stand", {"camera.enabled=false", "faults.world.kicks=[{start_s: 1.0, delta_v_mps: [0, 0.5, 0]}]"});
+  double v_before = NAN, v_after = NAN, v_max = 0;
+  for (int k = 0; k < 1300; ++k) {
+    const RobotState st = p.world.measure().state;
+    if (std::fabs(st.time_s - start) < 5e-4) v_before = st.base_linvel_world.y();
+    if (std::fabs(st.time_s - (start + window)) < 5e-4) v_after = st.base_linvel_world.y();
+    v_max = std::max(v_max, st.base_linvel_world.y());
+    p.tick();
+  }
+  ASSERT_TRUE(std::isfinite(v_before) && std::isfinite(v_after));
+  EXPECT_NEAR(v_before, 0.0, 0.01);
+  EXPECT_NEAR(v_after - v_before, dv, 0.15 * dv) << "max " << v_max;
+  EXPECT_EQ(p.world.warnings().total, 0);
+}
