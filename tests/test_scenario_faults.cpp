@@ -93,6 +93,9 @@ TEST(ScenarioFaults, TheSummarySaysTheRunWasDampedForANaNBurst) {
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.summary["metrics"]["supervisor"], "non-finite state estimate");
   EXPECT_EQ(r.summary["faults"]["state"]["dropout"]["ticks"], 5);
+  const auto& err = r.summary["faults"]["state"]["estimate_rms"];
+  EXPECT_EQ(err["nonfinite_ticks"], 5);
+  EXPECT_EQ(err["orientation_rad"].get<double>(), 0.0);  // no noise: the estimate is the truth elsewhere
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
 }
 

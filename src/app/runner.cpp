@@ -121,6 +121,34 @@ sim::FreeView framedView(const Scenario& s, const sim::Renderer& r, const Eigen:
   return frameBoth(base, object, viewOf(s, base), r.viewFovyDeg(), aspect, extra);
 }
 
+// The estimate's error against the truth over the run (state faults on), RMS per quantity, for the summary; ticks
+// where the estimate is not finite (a dropout) are counted, not averaged.
+struct EstimateError {
+  double rot2 = 0, w2 = 0, v2 = 0, q2 = 0;
+  long n = 0, nonfinite = 0;
+  void add(const RobotState& truth, const RobotState& est) {
+    const Eigen::Quaterniond dq = truth.base_quat.conjugate() * est.base_quat;
+    const double rot = 2 * std::atan2(dq.vec().norm(), std::fabs(dq.w()));
+    const double w = (est.base_angvel_body - truth.base_angvel_body).norm();
+    const double v = (est.base_linvel_world - truth.base_linvel_world).norm();
+    const double q = (est.q - truth.q).head<kNumLegJoints + kNumArmJoints>().norm();
+    if (!std::isfinite(rot + w + v + q)) {
+      ++nonfinite;
+      return;
+    }
+    rot2 += rot * rot;
+    w2 += w * w;
+    v2 += v * v;
+    q2 += q * q;
+    ++n;
+  }
+  nlohmann::json json() const {
+    auto rms = [&](double s2) { return n > 0 ? std::sqrt(s2 / n) : 0.0; };
+    return {{"orientation_rad", rms(rot2)}, {"angvel_radps", rms(w2)}, {"linvel_mps", rms(v2)},
+            {"q_norm_rad", rms(q2)}, {"nonfinite_ticks", nonfinite}};
+  }
+};
+
 class Progress {
  public:
   Progress(const std::string& name, double duration, bool enabled)
@@ -238,11 +266,13 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   sim::ActuatorFaults actuator_faults(sim.faults.actuator);
   std::unique_ptr<RobotModel> truth_model;
   if (state_faults.active()) truth_model = std::make_unique<RobotModel>(model.path());
+  EstimateError estimate_error;
   for (; tick < n_ticks; ++tick) {
     const sim::Measurements meas = world.measure();
     const RobotState& st = meas.state;  // the truth
     const double t = st.time_s;
     const RobotState& est = state_faults.active() ? state_faults.estimate(st) : st;
+    if (state_faults.active()) estimate_error.add(st, est);
 
     // The robot's computer: state estimate => perception (frames arrive after the camera's latency) =>
     // behaviour => whole-body controller.
@@ -451,6 +481,7 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   j["fall_reason"] = fall_reason;
   j["mujoco_reset"] = mujoco_reset;
   j["faults"] = faultsSummary(sim);
+  if (state_faults.active()) j["faults"]["state"]["estimate_rms"] = estimate_error.json();
   if (!sim.faults.kicks.empty()) {  // the impulse each kick gave: the world's robot mass x dv
     for (size_t k = 0; k < sim.faults.kicks.size(); ++k) {
       j["faults"]["world"]["kicks"][k]["impulse_ns"] = world.robotMass() * sim.faults.kicks[k].delta_v_mps.norm();
