@@ -118,3 +118,45 @@ TEST(ScenarioFaults, AKickOfDvChangesTheStandingTrunksVelocityByAboutDv) {
   EXPECT_NEAR(v_after - v_before, dv, 0.15 * dv) << "max " << v_max;
   EXPECT_EQ(p.world.warnings().total, 0);
 }
+
+TEST(ScenarioFaults, ALimpKneeAppliesNoTorqueFromItsStartAndTheLogSaysSo) {
+  const auto r = runInto("stand", {"camera.enabled=false", "scenario.duration_s=1.0", "faults.actuator.limp_joint=LF_KFE",
+                                   "faults.actuator.limp_start_s=0.5"},
+                         "limp");
+  EXPECT_EQ(r.summary["faults"]["actuator"]["limp_joint"], "LF_KFE");
+  std::ifstream log(r.out_dir + "/log.csv");
+  std::string line;
+  std::getline(log, line);
+  int col = -1, i = 0;
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ','); ++i) {
+    if (name == "tau_LF_KFE") col = i;
+  }
+  ASSERT_GE(col, 0);
+  int before = 0, after = 0;
+  while (std::getline(log, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    double t = 0, tau = 0;
+    for (int k = 0; std::getline(row, cell, ','); ++k) {
+      if (k == 0) t = std::stod(cell);
+      if (k == col) tau = std::stod(cell);
+    }
+    if (t < 0.5 - 1e-9) before += std::fabs(tau) > 1.0;  // the knee carries a quarter of 140 kg: tens of N m
+    else after += tau != 0.0;
+  }
+  EXPECT_GT(before, 10);
+  EXPECT_EQ(after, 0);
+}
+
+TEST(ScenarioFaults, ALateralKickOf1MpsWhileTrottingDoesNotTopple) {
+  // 140 N s at 5 s into trot-in-place (the largest level): the trot absorbs it, no fall, no damping.
+  const auto r = runInto("trot-in-place", {"camera.enabled=false", "scenario.duration_s=8",
+                                           "faults.world.kicks=[{start_s: 5.0, delta_v_mps: [0, 1.0, 0]}]"},
+                         "trot_kick");
+  EXPECT_FALSE(r.summary["fell"].get<bool>());
+  EXPECT_EQ(r.summary["metrics"]["supervisor"], "none");
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_NEAR(r.summary["faults"]["world"]["kicks"][0]["impulse_ns"].get<double>(), 140, 10);
+  EXPECT_TRUE(r.success) << r.summary.dump(2);
+}
