@@ -10,6 +10,7 @@
 #include "app/scenario.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
+#include "support/alloc_counter.h"
 #include "support/input_error.h"
 #include "support/pipeline.h"
 
@@ -384,4 +385,53 @@ TEST(Faults, CameraExtraLatencyAndDropsAddToTheNominalOnes) {
   // 1800 frames, each lost with 0.3: 540 +- 3 sigma (sqrt(1800 0.3 0.7) = 19).
   EXPECT_NEAR(cam.dropped(), 540, 60);
   EXPECT_NEAR(delivered + cam.dropped(), cam.captured(), 5);
+}
+
+TEST(Faults, TheInjectorsAllocateNothingPerTick) {
+  StateFaultParams sp;
+  sp.noise = true;
+  sp.orientation_bias_rad = Eigen::Vector3d(0.01, 0, 0);
+  ASSERT_TRUE(sim::parseStateChannel("LF_KFE", sp.stuck));
+  sp.stuck_start_s = 0.1;
+  sp.stuck_ticks = 100;
+  ASSERT_TRUE(sim::parseStateChannel("all", sp.dropout));
+  sp.dropout_start_s = 0.5;
+  sp.dropout_ticks = 10;
+  StateFaults sf(sp);
+  sim::ActuatorFaultParams ap;
+  ap.delay_ticks = 5;
+  ap.weak_actuator = 1;
+  ap.weak_scale = 0.5;
+  ap.limp_actuator = 2;
+  sim::ActuatorFaults af(ap);
+  sim::CameraSensorParams cp;
+  cp.fault_drop_probability = 0.1;
+  cp.fault_latency_s = 0.1;
+  cp.hole_fraction = 0.2;
+  cp.hole_radius_px = 3;
+  sim::CameraSensor cam(cp);
+  sim::RgbdFrame f;
+  f.width = 64;
+  f.height = 48;
+  f.rgb.assign(64 * 48 * 3, 0);
+  f.depth_m.assign(64 * 48, 1.0f);
+  std::vector<RobotState> truth;
+  for (long k = 0; k < 1000; ++k) truth.push_back(truthAt(k));
+  // Warm-up: the camera's ring buffers get their images with the first frames.
+  for (int k = 0; k < 10; ++k) cam.capture(f, k / 30.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  double sink = 0;
+  long allocations = 0;
+  {
+    AllocationScope scope;
+    for (long k = 0; k < 1000; ++k) {
+      const RobotState& e = sf.estimate(truth[k]);
+      sink += e.q[0];
+      sink += af.apply(k * kDt, ActuatorVector::Constant(1.0))[0];
+      if (k % 33 == 0) cam.capture(f, 10 + k * kDt, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+      if (const sim::CameraFrame* d = cam.deliver(10 + k * kDt)) sink += d->image.depth_m[0];
+    }
+    allocations = scope.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  (void)sink;  // the results are used
 }

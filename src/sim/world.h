@@ -21,8 +21,8 @@
 
 namespace sag::sim {
 
-// Everything the robot's sensors deliver at one tick (ground truth from the simulator; the estimator is
-// perfect for now, see README).
+// Everything the robot's sensors deliver at one tick (ground truth from the simulator; the runner turns it into
+// the controllers' estimate with the state faults of sim/faults.h, the identity when they are off).
 struct Measurements {
   RobotState state;                        // base pose/twist, joint q/qd
   Eigen::Vector3d imu_acc = Eigen::Vector3d::Zero();   // specific force, trunk frame [m/s^2]
@@ -66,8 +66,8 @@ class World {
   void forward();  // recompute derived quantities after setting the state
 
   // Model mismatch (sim/faults.h): perturbs this world's robot (masses, inertias, COM, a payload at the TCP), not
-  // the controller's model. Call once, after loading and before the first step (setUpWorld does). The payload and
-  // the leg masses change body_subtreemass too; mj_forward then recomputes every derived quantity.
+  // the controller's model. Call once, after loading and before the first step (setUpWorld does). The new masses
+  // are summed into body_subtreemass here; mj_forward then recomputes every derived quantity of the data.
   void perturbModel(const ModelMismatch& mm);
   // The floor geom's sliding friction (the scene's: 0.8), used for every contact with the floor: the floor gets
   // a higher contact priority than the feet, so MuJoCo takes its friction instead of the larger of the two.
