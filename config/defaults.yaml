@@ -25,6 +25,11 @@ objects:
   stool_position: [1.6, 0.3]        # stool centre on the floor, world [m]
   bottle_position: [1.6, 0.3, 0.60] # bottle centre, world [m] (0.50 m seat + 0.10 m half height)
   stool2_position: [5.0, -5.0]      # a second stool, world [m] (parked in a corner unless a scenario uses it)
+  distractor_enabled: false         # true: a blue crate (0.25 m cube, the bottle's colour) stands at
+                                    #   distractor_position; false: it waits outside the room behind the back
+                                    #   wall at [-6.6, 0, 0.125], where the camera can never see it (the position
+                                    #   key is then ignored)
+  distractor_position: [-6.6, 0.0, 0.125]  # the crate's centre, world [m] (0.125: standing on the floor)
   moves: []                         # the bottle carried by an invisible mocap hand welded to it (physics, not
                                     # teleporting): [{start_s: 12, duration_s: 3, to: [x, y, z], lift_m: 0.15}]
                                     # (lift_m [0, 10])
@@ -166,6 +171,11 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   lambda: 3.0                     # IBVS gain [1/s] (paper: 3.0), (0, 100]
   max_qd: 2.0                     # wrist joint velocity bound [rad/s], (0, 10]
   lost_timeout_s: 0.5             # no detection for this long: the object is lost [s], (0, 86400]
+  frame_slack: 0.5                # a camera frame is missing when none came for (k + frame_slack) frame periods
+                                  #   (1 / camera.rate_hz) after the last one, k = 1, 2, ... [frame periods], [0, 10]
+  hold_frames: 3                  # the last frame's wrist-rate reference is held across this many missing frames
+                                  #   (not frames without the object: those stop the wrist at once), 0..1000
+  hold_decay_s: 0.1               # then it decays to zero, exp(-t / hold_decay_s) [s], (0, 10]
   compensate_ego_motion: false    # also cancel the image motion caused by base, legs and Shelbow (not in the paper)
   hsv_min: [100, 120, 40]         # colour segmentation thresholds, OpenCV HSV (H 0-180, S, V 0-255), min <= max
   hsv_max: [130, 255, 255]
@@ -178,6 +188,18 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   target_bridge_s: 0.2            # feedforward on: a frame without the object is replaced by the prediction for
                                   #   up to this long after the last sighting [s], [0, 10]
   target_meas_noise_m: 0.01       # the filter's 3-D measurement noise, 1 sigma [m], (0, 10]
+  select:                         # the target among the blobs of its colour (a second blue object in the room)
+    size_ratio_max: 2.0           # of the target's size: the blob's smaller box side over the width 2 r f / Z of
+                                  #   object_radius_m at its depth lies in [1 / this, this] (at the image
+                                  #   border: only <= this), [1, 100]
+    gate_m: 0.3                   # and within this of where the target is expected (the filter's prediction,
+                                  #   else its last sighting) [m], (0, 100]
+    gate_speed_mps: 2.0           #   the gate grows by this per second since the last sighting [m/s], [0, 100]
+    memory_s: 3.0                 #   the expected position is forgotten this long after the sighting [s],
+                                  #   [0, 86400]
+    same_object_m: 0.2            # blobs of the target's size closer than this are parts of one object (the
+                                  #   largest is taken); farther apart, the frame is ambiguous: none taken [m],
+                                  #   [0, 100]
 
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true

@@ -1,6 +1,8 @@
 <!--
   The default world of sag: a flat floor in a 12 m x 12 m room with neutral walls, a wooden stool and a blue
-  bottle (the only blue thing in the scene: colour segmentation looks for it). The scenario file places the
+  bottle (the only blue thing in the room: colour segmentation looks for it). A blue crate ("distractor", the
+  bottle's colour) waits outside the room behind the back wall, where no camera inside can see it, until a
+  scenario puts it in the room (objects.distractor_enabled / objects.distractor_position). The scenario file places the
   robot, the stool and the bottle; the positions below are only the defaults. A second stool ("stool2") waits
   in a corner for scenarios that need a second place to put the bottle, and an invisible, collision-free mocap
   body ("carrier", a person's hand) can carry the bottle through the weld "carry_bottle" (sim/object_mover.h).
@@ -142,6 +144,14 @@
             friction="0.8 0.01 0.0001" contype="1" conaffinity="1"/>
       <geom name="bottle_cap" type="cylinder" pos="0 0 0.108" size="0.014 0.008" rgba="0.95 0.95 0.95 1"
             contype="0" conaffinity="0" mass="0"/>
+    </body>
+
+    <!-- The distractor: a blue crate, 0.25 m cube, the bottle's material (the colour segmentation sees both;
+         the detector must tell the bottle by its size and position, vision/perception.h). Static furniture
+         (it collides). Parked outside the room, 0.4 m behind the back wall (its face at x = -6.10 m; the walls
+         are 2.5 m tall), until a scenario places it. -->
+    <body name="distractor" pos="-6.6 0 0.125">
+      <geom name="distractor" type="box" size="0.125 0.125 0.125" material="bottle_blue"/>
     </body>
   </worldbody>
 

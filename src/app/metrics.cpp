@@ -103,12 +103,23 @@ void RunMetrics::onTick(const TickRecord& r) {
 }
 
 void RunMetrics::onFrame(const TickRecord& r) {
-  if (!r.wbc.servoing) return;
-  const vision::Detection& d = r.perception.det;
+  const vision::PerceptionOut& p = r.perception;
+  const vision::Detection& d = p.det;
   const bool window = d.stamp_s >= s_.success.vision_metrics_start_s;
+  // in_view_fraction: every frame delivered from vision.metrics_start_s on, whatever the phase.
   if (window) {
     ++frames_;
     frames_seen_ += d.valid;
+  }
+  ++selection_[static_cast<int>(p.selection)];
+  if (d.valid && std::isfinite(d.size_ratio)) {
+    size_ratio_min_ = std::min(size_ratio_min_, d.size_ratio);
+    size_ratio_max_ = std::max(size_ratio_max_, d.size_ratio);
+  }
+  if (!r.wbc.servoing) return;
+  if (window) {
+    ++servo_frames_;
+    servo_frames_seen_ += d.valid;
   }
   if (!d.valid) return;
   const double e = r.wbc.feature_error.head<2>().norm();
@@ -204,6 +215,21 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     }
   }
   if (frames_ > 0) m["in_view_fraction"] = static_cast<double>(frames_seen_) / frames_;
+  // The same over the frames delivered while visual servoing (the in_view check; before issue 11 this was
+  // in_view_fraction).
+  if (servo_frames_ > 0) m["in_view_fraction_servoing"] = static_cast<double>(servo_frames_seen_) / servo_frames_;
+  {
+    using vision::TargetSelection;
+    auto n = [&](TargetSelection k) { return selection_[static_cast<int>(k)]; };
+    nlohmann::json ts = {{"frames_single", n(TargetSelection::Single)}, {"frames_chosen", n(TargetSelection::Chosen)},
+                         {"frames_wrong_size", n(TargetSelection::WrongSize)},
+                         {"frames_outside_gate", n(TargetSelection::OutsideGate)},
+                         {"frames_ambiguous", n(TargetSelection::Ambiguous)}};
+    const bool sized = size_ratio_min_ <= size_ratio_max_;
+    ts["size_ratio_min"] = sized ? nlohmann::json(size_ratio_min_) : nlohmann::json(nullptr);
+    ts["size_ratio_max"] = sized ? nlohmann::json(size_ratio_max_) : nlohmann::json(nullptr);
+    m["target_selection"] = ts;
+  }
   if (s_.behaviour.kind == BehaviourSetup::Kind::Tree) {
     nlohmann::json ph = nlohmann::json::object();
     for (const auto& [name, sec] : phase_s_) ph[name] = sec;
@@ -232,7 +258,9 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (c == "centred") ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
                              m["time_to_center_s"].get<double>() <= s_.success.max_time_to_center_s;
     if (c == "grasped") ok = !std::isnan(held_since_) && t_end - held_since_ >= s_.success.hold_s - 1e-6;
-    if (c == "in_view") ok = frames_ > 0 && frames_seen_ == frames_ && feat_max_ <= s_.success.max_feature_err;
+    if (c == "in_view") {
+      ok = servo_frames_ > 0 && servo_frames_seen_ == servo_frames_ && feat_max_ <= s_.success.max_feature_err;
+    }
     checks[c] = ok;
   }
 }

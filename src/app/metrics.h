@@ -3,6 +3,7 @@
 // pushes at the wrist site, wrist and end-effector tracking (horizontal frame).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -53,7 +54,10 @@ class RunMetrics {
   long arm_n_ = 0;
   // Vision: (stamp, |(x, y)|) of every frame processed while servoing, and view statistics.
   std::vector<std::pair<double, double>> feature_;
-  long frames_ = 0, frames_seen_ = 0;
+  long frames_ = 0, frames_seen_ = 0;              // every delivered frame (in_view_fraction)
+  long servo_frames_ = 0, servo_frames_seen_ = 0;  // those while servoing (the in_view check)
+  std::array<long, 6> selection_{};                // frames per vision::TargetSelection
+  double size_ratio_min_ = INFINITY, size_ratio_max_ = -INFINITY;  // of the detections taken
   double feat_sq_ = 0, feat_max_ = 0, feat_last_ = NAN;
   long feat_n_ = 0;
   // SAG: time per phase, and the grasp hold (both pads on the object, lifted by min_lift_m from where they

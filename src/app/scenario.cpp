@@ -174,6 +174,18 @@ void loadVision(const Config& c, Scenario& s) {
   s.control.target_feedforward = c.getBool("vision.target_feedforward");
   s.control.target_bridge_s = c.getInRange("vision.target_bridge_s", Range::closed(0, 10));
   s.control.target_meas_noise_m = c.getInRange("vision.target_meas_noise_m", Range::leftOpen(0, 10));
+  vision::TargetSelectParams& sel = s.control.select;
+  sel.size_ratio_max = c.getInRange("vision.select.size_ratio_max", Range::closed(1, 100));
+  sel.gate_m = c.getInRange("vision.select.gate_m", Range::leftOpen(0, kFar));
+  sel.gate_speed_mps = c.getInRange("vision.select.gate_speed_mps", Range::closed(0, 100));
+  sel.memory_s = c.getInRange("vision.select.memory_s", Range::closed(0, kDay));
+  sel.same_object_m = c.getInRange("vision.select.same_object_m", Range::closed(0, kFar));
+  // Missing frames (issue 11): the frame period is the camera's.
+  vision::FrameTimingParams& ft = ibvs.frames;
+  ft.period_s = 1.0 / s.sim.camera_sensor.rate_hz;
+  ft.slack = c.getInRange("vision.frame_slack", Range::closed(0, 10));
+  ft.hold_frames = c.getIntInRange("vision.hold_frames", 0, 1000);
+  ft.decay_tau_s = c.getInRange("vision.hold_decay_s", Range::leftOpen(0, 10));
   const Eigen::VectorXd lo = vec(c, "vision.hsv_min", 3, Range::closed(0, 255)), hi = vec(c, "vision.hsv_max", 3, Range::closed(0, 255));
   const double top[3] = {180, 255, 255};
   for (int i = 0; i < 3; ++i) {
@@ -363,6 +375,9 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   sim.stool_xy = vec(c, "objects.stool_position", 2, kPosition);
   sim.bottle_position = vec(c, "objects.bottle_position", 3, kPosition);
   sim.stool2_xy = vec(c, "objects.stool2_position", 2, kPosition);
+  sim.distractor_enabled = c.getBool("objects.distractor_enabled");
+  sim.distractor_position = vec3(c, "objects.distractor_position", kPosition);
+  if (!sim.distractor_enabled) sim.distractor_position = SimSetup::kDistractorParked;
   sim.object_moves = parseObjectMoves(c);
 
   const Eigen::VectorXd lkp = vec(c, "posture.leg_kp", 3, kGain), lkd = vec(c, "posture.leg_kd", 3, kGain);

@@ -30,6 +30,11 @@ struct SimSetup {
   JointVector q_init = JointVector::Zero();
   Eigen::Vector2d stool_xy = Eigen::Vector2d::Zero();
   Eigen::Vector3d bottle_position = Eigen::Vector3d::Zero();
+  // A second blue object (models/scene_arena.xml body "distractor", a blue crate): off, it waits outside the
+  // room behind the back wall, where the camera can never see it (kDistractorParked).
+  static inline const Eigen::Vector3d kDistractorParked{-6.6, 0.0, 0.125};
+  bool distractor_enabled = false;
+  Eigen::Vector3d distractor_position = kDistractorParked;  // its centre, world [m]
   std::vector<sim::Push> pushes;
   Eigen::Vector2d stool2_xy = Eigen::Vector2d(5.0, -5.0);  // a second stool (parked in a corner by default)
   std::vector<sim::ObjectMove> object_moves;  // the bottle carried elsewhere by a mocap hand during the run
@@ -49,6 +54,7 @@ struct ControlSetup {
   double object_radius_m = 0;  // the target's radius, for its 3-D position (vision.object_radius_m)
   bool target_feedforward = false;  // vision.target_feedforward (beyond the paper)
   double target_bridge_s = 0.2, target_meas_noise_m = 0.01;
+  vision::TargetSelectParams select;  // vision.select.*: the target among the blobs of its colour
 };
 
 // What decides the references: a time-triggered script or a behaviour tree.

@@ -11,6 +11,10 @@ inline void setUpWorld(const Scenario& s, sim::World& world) {
   world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
   world.setStaticBodyPosition("stool2", Eigen::Vector3d(sim.stool2_xy.x(), sim.stool2_xy.y(), 0.0));
   world.setFreeBodyPosition("bottle", sim.bottle_position);
+  // The distractor exists in models/scene_arena.xml; another scene needs it only when it is enabled.
+  if (sim.distractor_enabled || mj_name2id(world.model(), mjOBJ_BODY, "distractor") >= 0) {
+    world.setStaticBodyPosition("distractor", sim.distractor_position);
+  }
   world.setBasePose(sim.base_position, sim.base_yaw_rad);
   world.setJointPositions(sim.q_init);
   for (const auto& p : sim.pushes) world.addPush(p);

@@ -1,5 +1,7 @@
 #include "app/stages.h"
 
+#include <cstdio>
+
 #include "arm/arm_controller.h"
 #include "behavior/script_behaviour.h"
 #include "behavior/tree_behaviour.h"
@@ -30,6 +32,8 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   pp.target_feedforward = s.control.target_feedforward;
   pp.bridge_s = s.control.target_bridge_s;
   pp.estimator.meas_noise_m = s.control.target_meas_noise_m;
+  pp.select = s.control.select;
+  pp.timing = s.control.wbc.ibvs.frames;
   pp.K = vision::cameraIntrinsics(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
                                   pp.width, pp.height);
   perception_ = std::make_unique<vision::Perception>(pp);
@@ -41,14 +45,43 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
 
 const ActuatorVector& RobotStages::tick(const RobotModel& model, const RobotState& st, const sim::CameraFrame* f,
                                         double dt) {
-  perception_->beginTick();
+  const double t = st.time_s;
+  perception_->beginTick(t);
+  reportFrameTiming(t, f != nullptr);
   if (f) {
     const vision::CameraImage img{f->stamp_s, f->image.rgb.data(), f->image.depth_m.data(), f->cam_pos,
                                   f->cam_rot,  f->base_pos,         f->base_rot};
-    wbc_->onPerception(perception_->onFrame(img), model, st.time_s);
+    const vision::PerceptionOut& p = perception_->onFrame(img);
+    reportSelection(t, p);
+    wbc_->onPerception(p, model, t);
   }
   refs_ = &behaviour_->tick(model, st, perception_->out(), st.time_s);
   return wbc_->update(model, st, *refs_, dt);
+}
+
+void RobotStages::reportFrameTiming(double t, bool frame) {
+  const vision::PerceptionOut& p = perception_->out();
+  char detail[Event::kTextSize];
+  if (p.frames_missing > 0 && !frame_late_) {  // the gap has just exceeded (1 + slack) frame periods
+    frame_late_ = true;
+    std::snprintf(detail, sizeof(detail), "no frame for %.0f ms", 1e3 * p.frame_age_s);
+    events_.push(t, "camera_frame_late", detail);
+  } else if (frame && frame_late_) {  // the gap ends with this frame
+    frame_late_ = false;
+    std::snprintf(detail, sizeof(detail), "%d missing, a %.0f ms gap", p.frames_missing, 1e3 * p.frame_age_s);
+    events_.push(t, "camera_frames_missing", detail);
+  }
+}
+
+void RobotStages::reportSelection(double t, const vision::PerceptionOut& p) {
+  // A frame whose blobs were all rejected, said once until the selection changes.
+  if (p.selection != last_selection_ && vision::rejected(p.selection)) {
+    char detail[Event::kTextSize];
+    std::snprintf(detail, sizeof(detail), "%s: %d candidate%s", vision::toString(p.selection), p.candidates,
+                  p.candidates == 1 ? "" : "s");
+    events_.push(t, "target_rejected", detail);
+  }
+  last_selection_ = p.selection;
 }
 
 void RobotStages::record(TickRecord& r) const {

@@ -31,7 +31,14 @@ class RobotStages {
   const control::WholeBodyController& wbc() const { return *wbc_; }
 
  private:
+  // Events of the frame timing (camera_frame_late, camera_frames_missing) and of the target selection
+  // (target_rejected: wrong size, outside the gate, ambiguous).
+  void reportFrameTiming(double t, bool frame);
+  void reportSelection(double t, const vision::PerceptionOut& p);
+
   EventQueue events_;
+  bool frame_late_ = false;
+  vision::TargetSelection last_selection_ = vision::TargetSelection::None;
   std::unique_ptr<vision::Perception> perception_;
   std::unique_ptr<behavior::Behaviour> behaviour_;
   std::unique_ptr<control::WholeBodyController> wbc_;

@@ -1,5 +1,8 @@
 #include "control/whole_body_controller.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace sag::control {
 
 WholeBodyController::WholeBodyController(const WholeBodyParams& p, const RobotModel& model, EventQueue& events)
@@ -48,6 +51,16 @@ const ActuatorVector& WholeBodyController::update(const RobotModel& model, const
     if (servoing_) {
       out_.arm_ref.wrist_mode = arm::WristMode::Joint;  // eq. 8 with the references of eq. 10
       ibvs_.update(t, dt, out_.arm_ref);
+      // Frames missing beyond the hold: the wrist rate decays to zero (vision/frame_timing.h); said once a gap.
+      const bool decaying = ibvs_.holdScale() < 1.0 && std::isfinite(ibvs_.frameTiming().lastFrame());
+      if (decaying && !decaying_) {
+        ++out_.servo_decays;
+        char detail[Event::kTextSize];
+        std::snprintf(detail, sizeof(detail), "no frame for %.0f ms: the wrist rate decays to zero",
+                      1e3 * ibvs_.frameTiming().age(t));
+        events_.push(t, "visual_servo_decay", detail);
+      }
+      decaying_ = decaying;
       const bool lost = ibvs_.lost(t);
       if (lost != lost_reported_) {
         events_.push(t, lost ? "object_lost" : "object_seen");
@@ -70,6 +83,7 @@ void WholeBodyController::record() {
   out_.servoing = servoing_;
   out_.ibvs_status = ibvs_.status();
   out_.feature_error = ibvs_.error();
+  out_.servo_hold_scale = servoing_ ? ibvs_.holdScale() : 1.0;
   if (!loco_) return;
   const auto& tel = loco_->telemetry();
   out_.has_qp = true;

@@ -42,6 +42,8 @@ struct WholeBodyOutput {
   bool servoing = false;
   vision::IbvsStatus ibvs_status = vision::IbvsStatus::Idle;
   Eigen::Vector3d feature_error = Eigen::Vector3d::Zero();  // e_s of the last detection used
+  double servo_hold_scale = 1.0;           // factor on the last frame's wrist rate: < 1 while frames are missing
+  long servo_decays = 0;                   // gaps of missing frames that outlasted the hold, so far
   SafetyReason safety = SafetyReason::None;
   long clamped_commands = 0;               // base commands out of range, so far
   long arm_saturated = 0;                  // arm torque entries clamped at the limits, so far
@@ -73,6 +75,7 @@ class WholeBodyController {
   ActuatorVector tau_ = ActuatorVector::Zero();
   WholeBodyOutput out_;
   bool trot_ = false, servoing_ = false, lost_reported_ = true, trip_reported_ = false;
+  bool decaying_ = false;  // the IBVS reference decays (frames missing beyond the hold)
 };
 
 }  // namespace sag::control

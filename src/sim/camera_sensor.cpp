@@ -22,6 +22,7 @@ bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vec
   if (count_ == static_cast<int>(ring_.size())) {  // the oldest was never delivered: overwrite it
     head_ = (head_ + 1) % ring_.size();
     --count_;
+    ++overwritten_;
   }
   CameraFrame& f = ring_[(head_ + count_) % ring_.size()];
   ++count_;
@@ -49,6 +50,7 @@ const CameraFrame* CameraSensor::deliver(double t) {
   if (t + 1e-9 < f.stamp_s + p_.latency_s) return nullptr;
   head_ = (head_ + 1) % ring_.size();
   --count_;
+  ++delivered_;
   return &f;
 }
 

@@ -4,7 +4,10 @@
 //  - depth noise: zero-mean Gaussian with the Intel RMS law RMS(Z) = Z^2 * subpixel / (f_depth * B)
 //    (facts 4.1: subpixel 0.08, B = 50 mm, f_depth = 390 px for the 640x480 depth imager), times noise_scale
 //    (measured noise on walls is 3-5x this floor); depth outside [min_depth_m, max_depth_m] reads 0 (invalid);
-//  - dropped frames: each frame is lost with drop_probability.
+//  - dropped frames: each frame is lost with drop_probability;
+//  - overwritten frames: a frame still in the ring (not yet delivered) when a new one needs its buffer is lost.
+// Every captured frame ends as one of: delivered, dropped, overwritten, or still in flight (queued):
+//   captured() = delivered() + dropped() + overwritten() + inFlight().
 // Deterministic: the noise and the drops come from one generator seeded by the scenario seed.
 // Frames are kept in a fixed ring of buffers: no allocation after the first frames.
 #pragma once
@@ -55,6 +58,9 @@ class CameraSensor {
   const CameraFrame* deliver(double t);
   long captured() const { return captured_; }
   long dropped() const { return dropped_; }
+  long delivered() const { return delivered_; }
+  long overwritten() const { return overwritten_; }
+  long inFlight() const { return count_; }
   double depthRms(double z) const { return p_.noise_scale * z * z * p_.subpixel / (p_.depth_focal_px * p_.baseline_m); }
 
  private:
@@ -65,7 +71,7 @@ class CameraSensor {
   std::vector<CameraFrame> ring_;
   int head_ = 0, count_ = 0;  // queued frames: ring_[head_ .. head_ + count_)
   double next_capture_ = 0;
-  long captured_ = 0, dropped_ = 0;
+  long captured_ = 0, dropped_ = 0, delivered_ = 0, overwritten_ = 0;
 };
 
 }  // namespace sag::sim

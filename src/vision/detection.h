@@ -11,7 +11,7 @@ namespace sag::vision {
 struct Detection {
   bool valid = false;            // a blob of the target colour was found
   double stamp_s = 0;            // capture time of the frame [s]
-  int bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;  // bounding box of the largest blob [px]
+  int bbox_x = 0, bbox_y = 0, bbox_w = 0, bbox_h = 0;  // bounding box of the blob [px]
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // centre of the bounding box (u, v) [px]
   double area_px = 0;            // blob area [px^2]
   bool at_border = false;        // the box touches the image border: the centre is biased inwards
@@ -19,6 +19,9 @@ struct Detection {
   int depth_samples = 0;         // valid depth pixels used
   Eigen::Vector3d p_optical = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
                                  // deprojected centre at depth_m, optical frame (z fwd, x right, y down) [m]
+  // The blob's smaller box side over the target's expected width at its depth (vision/perception.h, target
+  // selection); NaN when not known (no depth, no target radius, or not computed).
+  double size_ratio = std::numeric_limits<double>::quiet_NaN();
   bool hasDepth() const { return depth_samples > 0 && std::isfinite(depth_m); }
 };
 

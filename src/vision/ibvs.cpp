@@ -5,7 +5,7 @@
 
 namespace sag::vision {
 
-Ibvs::Ibvs(const IbvsParams& p) : p_(p) {}
+Ibvs::Ibvs(const IbvsParams& p) : p_(p), frames_(p.frames) {}
 
 void Ibvs::reset(const Eigen::Vector3d& q_wr_now) {
   ArmJointVector q = ArmJointVector::Zero();
@@ -23,6 +23,8 @@ void Ibvs::resetArm(const ArmJointVector& q_arm_now) {
   saturated_ = false;
   status_ = IbvsStatus::Idle;
   last_detection_s_ = -std::numeric_limits<double>::infinity();
+  frames_.reset();
+  hold_scale_ = 1.0;
 }
 
 void Ibvs::hold(IbvsStatus s) {
@@ -34,6 +36,7 @@ void Ibvs::hold(IbvsStatus s) {
 
 void Ibvs::onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model,
                        const Eigen::Vector3d& target_rate, double lead_s) {
+  frames_.onFrame(d.stamp_s + lead_s);  // a frame, with or without the object
   if (!d.valid || !d.hasDepth() || !d.center_px.allFinite()) {
     hold(IbvsStatus::NoTarget);
     return;
@@ -124,7 +127,10 @@ bool Ibvs::solve(const Eigen::Matrix<double, 6, N>& J, const RobotModel& model, 
 
 void Ibvs::update(double t, double dt, arm::ArmReference& ref) {
   if (lost(t)) qd_.setZero();
-  q_ += qd_ * dt;  // eq. 10
+  // Missing frames: the last frame's rate, held, then decayed (s = 1 exactly while held: no change at all).
+  hold_scale_ = frames_.holdScale(t);
+  ArmJointVector qd = qd_ * hold_scale_;
+  q_ += qd * dt;  // eq. 10
   const bool arm = p_.joints == IbvsParams::Joints::Arm;
   for (int i = arm ? 0 : kNumShelbowJoints; i < kNumArmJoints; ++i) {
     const double hi = arm ? p_.arm_q_max[i] : p_.q_max[i - kNumShelbowJoints];
@@ -132,17 +138,19 @@ void Ibvs::update(double t, double dt, arm::ArmReference& ref) {
     if (q_[i] >= hi) {
       q_[i] = hi;
       qd_[i] = std::min(qd_[i], 0.0);
+      qd[i] = std::min(qd[i], 0.0);
     } else if (q_[i] <= lo) {
       q_[i] = lo;
       qd_[i] = std::max(qd_[i], 0.0);
+      qd[i] = std::max(qd[i], 0.0);
     }
   }
   ref.q_wr = q_.tail<kNumWristJoints>();
-  ref.qd_wr = qd_.tail<kNumWristJoints>();
+  ref.qd_wr = qd.tail<kNumWristJoints>();
   ref.full_arm = arm;
   if (arm) {
     ref.q_arm = q_;
-    ref.qd_arm = qd_;
+    ref.qd_arm = qd;
   }
 }
 

@@ -13,6 +13,10 @@
 // Full arm (IbvsParams::Joints::Arm, the ablation's baseline, not the paper): the same laws with the seven arm
 // columns J_a of the camera Jacobian in place of J_wr, so q^d, qd^d cover J1-J7 (README, Results: campaigns).
 //
+// Late or missing frames (issue 11; vision/frame_timing.h): qd^d is the last frame's, held while at most
+// IbvsParams::frames.hold_frames frames are missing, then decayed to zero with frames.decay_tau_s; a frame
+// delivered without the object zeroes it at once (NoTarget), and lost() zeroes it for good.
+//
 // onDetection() and update() allocate nothing (fixed-size Eigen only).
 #pragma once
 
@@ -25,6 +29,7 @@
 #include "model/robot_model.h"
 #include "vision/camera_model.h"
 #include "vision/detection.h"
+#include "vision/frame_timing.h"
 #include "vision/interaction_matrix.h"
 
 namespace sag::vision {
@@ -45,6 +50,8 @@ struct IbvsParams {
   DampingParams damping;        // for L^+, J_wr^+ and (L V J_wr)^+
   double lost_timeout_s = 0.5;  // no valid detection for this long: lost() [s]
   double min_depth_m = 0.15;    // below: the object is too close to servo on, hold [m]
+  // The camera's frame period and how long qd^d outlives its frame when the next ones are missing.
+  FrameTimingParams frames;
   // Feed-forward of the camera motion caused by the other joints (base, legs, Shelbow): the measured twist
   // J_cam,other u_other is removed, in feature space, from what the wrist must produce. Not in the paper.
   bool compensate_ego_motion = false;
@@ -83,6 +90,7 @@ class Ibvs {
   // A new detection (camera rate). `model` must be updated with the state at (or near) the capture time.
   // Computes e_s, L and the new qd_wr^d, which is then held until the next detection. Invalid detection or no
   // depth: qd_wr^d = 0 (the lost timer runs from the last valid one). Too close: qd_wr^d = 0, not lost.
+  // The frame counts as delivered at d.stamp_s + lead_s (capture time plus age: now), for the frame timing.
   // A detection touching the image border is used: its box centre is biased towards the image centre, so the
   // commanded motion still brings the target in (only its magnitude is underestimated).
   //
@@ -93,8 +101,10 @@ class Ibvs {
   void onDetection(const Detection& d, const CameraIntrinsics& K, const RobotModel& model,
                    const Eigen::Vector3d& target_rate = Eigen::Vector3d::Zero(), double lead_s = 0);
 
-  // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += qd_wr^d dt (eq. 10), clamped to
+  // (t, dt) => (ref.q_wr, ref.qd_wr). Every control tick: q_wr^d += s(t) qd_wr^d dt (eq. 10), clamped to
   // [q_min, q_max] (a velocity component pushing into a limit is zeroed); qd_wr^d = 0 once lost(t).
+  // s(t) = holdScale(): 1 while the frames come (or at most frames.hold_frames are missing), then the decay of
+  // vision/frame_timing.h; ref.qd_wr = s qd_wr^d.
   // Joints::Arm: the same over J1..J7 (arm_q_min, arm_q_max), also written to ref.q_arm, ref.qd_arm and
   // ref.full_arm = true.
   void update(double t, double dt, arm::ArmReference& ref);
@@ -111,6 +121,8 @@ class Ibvs {
   const Interaction& interaction() const { return L_; }       // L_s (3x6) of the last detection
   const Vector6d& cameraTwist() const { return xi_c_; }       // camera twist the wrist should produce, optical
   bool saturated() const { return saturated_; }               // the last qd_wr^d was scaled by max_qd
+  double holdScale() const { return hold_scale_; }            // s of the last update(): < 1 while decaying
+  const FrameTiming& frameTiming() const { return frames_; }  // the frames the servo got since the reset
   IbvsStatus status() const { return status_; }
   const IbvsParams& params() const { return p_; }
 
@@ -131,6 +143,8 @@ class Ibvs {
   double last_detection_s_ = -std::numeric_limits<double>::infinity();
   bool saturated_ = false;
   IbvsStatus status_ = IbvsStatus::Idle;
+  FrameTiming frames_;
+  double hold_scale_ = 1.0;
 };
 
 }  // namespace sag::vision

@@ -1,17 +1,59 @@
 #include "vision/perception.h"
 
+#include <algorithm>
+
 #include "common/math.h"
 
 namespace sag::vision {
 
+const char* toString(TargetSelection s) {
+  switch (s) {
+    case TargetSelection::None: return "none";
+    case TargetSelection::Single: return "single";
+    case TargetSelection::Chosen: return "chosen";
+    case TargetSelection::WrongSize: return "wrong size";
+    case TargetSelection::OutsideGate: return "outside the gate";
+    case TargetSelection::Ambiguous: return "ambiguous";
+  }
+  return "?";
+}
+
 Perception::Perception(const PerceptionParams& p)
     : p_(p),
       segmenter_(std::make_unique<ColorSegmenter>(p.segmentation, p.width, p.height)),
-      estimator_(p.estimator) {}
+      estimator_(p.estimator),
+      timing_(p.timing) {}
+
+void Perception::updateTiming(double t) {
+  PerceptionOut& o = out_;
+  o.frame_age_s = timing_.age(t);
+  o.frames_missing = timing_.missing(t);
+  o.frames_missing_total = timing_.totalMissing(t);
+  o.late_gaps = timing_.lateGaps(t);
+  o.max_gap_s = timing_.maxGap(t);
+}
+
+void Perception::beginTick(double t) {
+  out_.new_frame = false;
+  now_s_ = t;
+  updateTiming(t);
+}
+
+Eigen::Vector3d Perception::objectWorld(const Detection& d, const CameraImage& f) const {
+  const Eigen::Vector3d ray = f.cam_rot * d.p_optical;  // camera to the visible surface, world
+  Eigen::Vector3d p = f.cam_pos + ray;
+  const Eigen::Vector3d h(ray.x(), ray.y(), 0.0);
+  if (p_.object_radius_m > 0 && h.norm() > 1e-6) p += 0.5 * std::sqrt(3.0) * p_.object_radius_m * h.normalized();
+  return p;
+}
 
 const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   PerceptionOut& o = out_;
-  segmenter_->detect(f.rgb, f.depth_m, p_.K, f.stamp_s, o.det);
+  const double t_delivery = std::isfinite(now_s_) ? now_s_ : f.stamp_s;
+  timing_.onFrame(t_delivery);
+  updateTiming(t_delivery);
+  segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, cand_);
+  selectTarget(f);
   o.new_frame = true;
   ++o.frames;
   o.stamp_s = f.stamp_s;
@@ -19,10 +61,7 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   o.seen_streak = o.seen ? o.seen_streak + 1 : 0;
   if (o.seen) {
     o.last_seen_s = f.stamp_s;
-    const Eigen::Vector3d ray = f.cam_rot * o.det.p_optical;  // camera to the visible surface, world
-    o.object_world = f.cam_pos + ray;
-    const Eigen::Vector3d h(ray.x(), ray.y(), 0.0);
-    if (p_.object_radius_m > 0 && h.norm() > 1e-6) o.object_world += 0.5 * std::sqrt(3.0) * p_.object_radius_m * h.normalized();
+    o.object_world = objectWorld(o.det, f);
     const Eigen::Vector3d d = o.object_world - f.base_pos;
     o.object_base = f.base_rot.transpose() * d;
     // Horizontal frame of the capture time: the trunk's heading, z up.
@@ -32,6 +71,83 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   o.bridged = false;
   if (p_.target_feedforward) feedForward(f);
   return o;
+}
+
+void Perception::selectTarget(const CameraImage& f) {
+  PerceptionOut& o = out_;
+  const TargetSelectParams& sp = p_.select;
+  const int n = cand_.count;
+  o.candidates = n;
+  o.candidates_sized = 0;
+  o.det = Detection{};
+  o.det.stamp_s = f.stamp_s;
+  if (n == 0) {
+    o.selection = TargetSelection::None;
+    return;
+  }
+
+  // Where the target is expected: the filter's prediction, else its last sighting, while remembered.
+  const double since = f.stamp_s - o.last_seen_s;  // +inf before the first sighting
+  bool expected = o.everSeen() && since <= sp.memory_s;
+  Eigen::Vector3d p_exp = o.object_world;
+  if (expected && p_.target_feedforward) {
+    const TargetPrediction pred = estimator_.predict(f.stamp_s);
+    if (pred.valid) p_exp = pred.p;
+  }
+  const double gate = sp.gate_m + sp.gate_speed_mps * std::max(0.0, since);
+
+  // Size and position of each blob; `ok` are those of the target's size, in the gate.
+  std::array<bool, Candidates::kCapacity> ok{};
+  std::array<Eigen::Vector3d, Candidates::kCapacity> pos;
+  int with_depth = 0, sized = 0;
+  for (int i = 0; i < n; ++i) {
+    Detection& d = cand_.det[i];
+    if (!d.hasDepth()) continue;
+    ++with_depth;
+    bool size_ok = true;
+    if (p_.object_radius_m > 0) {
+      const double z_axis = d.depth_m + 0.5 * std::sqrt(3.0) * p_.object_radius_m;
+      const double w_px = 2.0 * p_.object_radius_m * p_.K.fx / z_axis;
+      d.size_ratio = std::min(d.bbox_w, d.bbox_h) / w_px;
+      size_ok = d.size_ratio <= sp.size_ratio_max && (d.at_border || d.size_ratio * sp.size_ratio_max >= 1.0);
+    }
+    sized += size_ok;
+    pos[i] = objectWorld(d, f);
+    ok[i] = size_ok && (!expected || (pos[i] - p_exp).norm() <= gate);
+    o.candidates_sized += ok[i];
+  }
+
+  if (n == 1 && with_depth == 0) {  // a single blob without depth: colour only, as it always was
+    o.det = cand_.det[0];
+    o.selection = TargetSelection::Single;
+    return;
+  }
+  if (o.candidates_sized == 0) {
+    o.selection = with_depth == 0   ? TargetSelection::Ambiguous  // several blobs, none to size or place
+                  : sized == 0      ? TargetSelection::WrongSize
+                                    : TargetSelection::OutsideGate;
+    return;
+  }
+  // The one nearest the expected position, else the largest (candidates come largest first).
+  int best = -1;
+  double best_dist = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    if (!ok[i]) continue;
+    const double dist = expected ? (pos[i] - p_exp).norm() : 0.0;
+    if (best < 0 || dist < best_dist) best = i, best_dist = dist;
+  }
+  // Parts of one object lie within same_object_m of each other: the largest of them stands for it.
+  int largest = best;
+  for (int i = 0; i < n; ++i) {
+    if (!ok[i] || i == best) continue;
+    if ((pos[i] - pos[best]).norm() > sp.same_object_m) {
+      o.selection = TargetSelection::Ambiguous;
+      return;
+    }
+    largest = std::min(largest, i);
+  }
+  o.det = cand_.det[largest];
+  o.selection = n == 1 ? TargetSelection::Single : TargetSelection::Chosen;
 }
 
 void Perception::feedForward(const CameraImage& f) {

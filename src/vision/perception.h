@@ -1,9 +1,27 @@
 // Perception: the robot's vision computer. One delivered RGB-D frame in, what it says about the target out:
-// the colour-segmented detection (segmentation.h) and the object's 3-D position, computed with the camera and
+// the colour-segmented detection (segmentation.h) of the blob chosen as the target, and the object's 3-D position, computed with the camera and
 // base poses of the frame's capture time (as a robot's tf would give them), in the world, base and
 // horizontal frames; whether it is seen, for how many frames in a row, and when it was last seen.
 // Intrinsics come in as parameters (no simulator in vision/). onFrame() allocates nothing beyond what the
 // segmentation documents (one small OpenCV table per frame with the object in view).
+//
+// Target selection (more than one blob of the target's colour, e.g. a second blue object in the room): each
+// blob of the frame (segmentation.h, Candidates) is checked against
+//   size      its smaller box side s_px against the target's width at its depth, w_px = 2 r f_x / Z_axis
+//             (r = object_radius_m, Z_axis = median depth + sqrt(3)/2 r, the cylinder's axis; the width of an
+//             upright cylinder does not depend on the view); of the target's size when s_px / w_px lies in
+//             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border: only not larger);
+//   position  its 3-D position (as the object's, below) against where the target is expected: the target
+//             estimator's prediction (vision.target_feedforward) or else its last sighting, for memory_s after
+//             that sighting, within gate_m + gate_speed_mps x the time since.
+// One blob passing both is the target; several within same_object_m of the largest are parts of it (a finger or
+// a hand across the bottle): the largest. Otherwise the frame has no detection and `selection` says why
+// (wrong size, outside the gate, ambiguous), rather than servoing on the wrong object. A frame of a single blob
+// without depth (too close or too far for the depth imager) is taken as before: colour only, not `seen`.
+//
+// Frame timing: beginTick(t) runs every control tick; a frame is missing when none was delivered for more than
+// (k + slack) frame periods since the last one (k = 1, 2, ...; the camera's period, vision/frame_timing.h), which
+// is distinct from a delivered frame without the object.
 #pragma once
 
 #include <cstdint>
@@ -14,10 +32,35 @@
 
 #include "vision/camera_model.h"
 #include "vision/detection.h"
+#include "vision/frame_timing.h"
 #include "vision/segmentation.h"
 #include "vision/target_estimator.h"
 
 namespace sag::vision {
+
+// Choosing the target among the blobs of its colour (vision.select.*; see the header comment).
+struct TargetSelectParams {
+  double size_ratio_max = 2.0;  // of the target's size: s_px / w_px in [1 / this, this], >= 1
+  double gate_m = 0.3;          // position gate at the last sighting [m]
+  double gate_speed_mps = 2.0;  // growth of the gate with the time since the last sighting [m/s]
+  double memory_s = 3.0;        // the expected position is forgotten this long after the last sighting [s]
+  double same_object_m = 0.2;   // blobs closer than this to the chosen one are parts of the same object [m]
+};
+
+// Why the last frame's detection is what it is.
+enum class TargetSelection {
+  None,         // no blob of the target colour
+  Single,       // one blob, of the target's size and where it is expected (or nothing to check it with): taken
+  Chosen,       // several blobs: the target taken by its size and position
+  WrongSize,    // no blob of the target's size: none taken
+  OutsideGate,  // blobs of the target's size, none near where the target is expected: none taken
+  Ambiguous,    // several blobs of the target's size, nothing tells which is the target: none taken
+};
+const char* toString(TargetSelection s);
+// A rejection: the frame had blobs of the target colour but none was taken.
+inline bool rejected(TargetSelection s) {
+  return s == TargetSelection::WrongSize || s == TargetSelection::OutsideGate || s == TargetSelection::Ambiguous;
+}
 
 struct PerceptionParams {
   SegmentationParams segmentation;
@@ -34,6 +77,8 @@ struct PerceptionParams {
   bool target_feedforward = false;
   double bridge_s = 0.2;          // [s]
   TargetEstimatorParams estimator;
+  TargetSelectParams select;
+  FrameTimingParams timing;  // the camera's frame period and when a frame counts as missing
 };
 
 // One RGB-D frame and the poses of its capture time (world frame).
@@ -67,23 +112,44 @@ struct PerceptionOut {
   Eigen::Vector3d target_rate = Eigen::Vector3d::Zero();  // the target's own image motion [x_dot, y_dot, 0] [1/s]
   Detection servo_det;            // what the visual servo uses: det, or the prediction when bridged
   bool bridged = false;           // servo_det is a prediction (the object was not in this frame)
+  // Target selection of the last frame:
+  TargetSelection selection = TargetSelection::None;
+  int candidates = 0;             // blobs of the target colour (>= min_area_px, at most Candidates::kCapacity)
+  int candidates_sized = 0;       // of them, of the target's size and in the position gate
+  // Frame timing, updated by beginTick(t) (every control tick) and onFrame():
+  double frame_age_s = std::numeric_limits<double>::infinity();  // since the last delivered frame [s]
+  int frames_missing = 0;         // in the current gap (0 while frames arrive in time)
+  long frames_missing_total = 0;  // over the run, the current gap included
+  long late_gaps = 0;             // gaps with at least one missing frame, over the run
+  double max_gap_s = 0;           // the longest time between two delivered frames [s]
 };
 
 class Perception {
  public:
   explicit Perception(const PerceptionParams& p);
-  // (RGB-D frame, capture poses) => (detection, object position, seen/lost bookkeeping)
+  // (RGB-D frame, capture poses) => (the target chosen among the blobs, object position, seen/lost bookkeeping).
+  // The frame counts as delivered at the time of the last beginTick() (its capture stamp without one).
   const PerceptionOut& onFrame(const CameraImage& f);
-  // Marks the start of a tick: new_frame goes false until the next onFrame().
-  void beginTick() { out_.new_frame = false; }
+  // Marks the start of the tick at t [s]: new_frame goes false until the next onFrame(); the frame timing
+  // (age, missing frames) is brought to t.
+  void beginTick(double t);
   const PerceptionOut& out() const { return out_; }
   const CameraIntrinsics& intrinsics() const { return p_.K; }
 
  private:
   void feedForward(const CameraImage& f);
+  // (the frame's candidates) => out_.det, out_.selection
+  void selectTarget(const CameraImage& f);
+  // The object's position (world) from a detection with depth: the visible surface's centre moved back by
+  // sqrt(3)/2 r along the horizontal view (see object_radius_m).
+  Eigen::Vector3d objectWorld(const Detection& d, const CameraImage& f) const;
+  void updateTiming(double t);
 
   PerceptionParams p_;
   std::unique_ptr<ColorSegmenter> segmenter_;
+  Candidates cand_;
+  FrameTiming timing_;
+  double now_s_ = std::numeric_limits<double>::quiet_NaN();  // of the last beginTick()
   TargetEstimator estimator_;
   PerceptionOut out_;
 };

@@ -132,12 +132,7 @@ ColorSegmenter::ColorSegmenter(const SegmentationParams& params, int width, int 
   hist_.resize(4096);  // depth bins of the median: (depth_max - depth_min) / 4096, 2.4 mm by default
 }
 
-bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
-                            Detection& out) {
-  out = Detection{};
-  out.stamp_s = stamp_s;
-  if (!rgb) return false;
-
+int ColorSegmenter::segment(const uint8_t* rgb) {
   // 1. Colour: HSV box. The Mat header wraps the caller's buffer (no copy, no allocation). The same pass
   // finds the rows and columns holding any selected pixel.
   const cv::Mat rgb_mat(h_, w_, CV_8UC3, const_cast<uint8_t*>(rgb));
@@ -160,7 +155,7 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
       r1 = v;
     }
   }
-  if (r1 < 0) return false;  // no pixel of the target colour
+  if (r1 < 0) return 0;  // no pixel of the target colour
   int c0 = 0, c1 = w_ - 1;
   while (!col_any_[c0]) ++c0;
   while (!col_any_[c1]) --c1;
@@ -171,8 +166,8 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
   // margin's outer edge as "outside the image" changes nothing (see the bit-exactness test).
   const int margin = p_.open_px + p_.close_px + 2;
   const int rx = std::max(0, c0 - margin), ry = std::max(0, r0 - margin);
-  const cv::Rect roi(rx, ry, std::min(w_ - 1, c1 + margin) - rx + 1, std::min(h_ - 1, r1 + margin) - ry + 1);
-  cv::Mat mask_roi = mask_(roi), tmp_roi = tmp_(roi), labels_roi = labels_(roi);  // views, no allocation
+  roi_ = cv::Rect(rx, ry, std::min(w_ - 1, c1 + margin) - rx + 1, std::min(h_ - 1, r1 + margin) - ry + 1);
+  cv::Mat mask_roi = mask_(roi_), tmp_roi = tmp_(roi_), labels_roi = labels_(roi_);  // views, no allocation
   if (p_.open_px > 1) {
     morph<true>(mask_roi, tmp_roi, mask_roi, p_.open_px);
     morph<false>(mask_roi, tmp_roi, mask_roi, p_.open_px);
@@ -189,16 +184,16 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
     area_[l] = 0;
     x0_[l] = w_, x1_[l] = -1, y0_[l] = h_, y1_[l] = -1;
   }
-  for (int v = 0; v < roi.height; ++v) {
+  for (int v = 0; v < roi_.height; ++v) {
     const int* lab = labels_roi.ptr<int>(v);
-    for (int u = 0; u < roi.width;) {
+    for (int u = 0; u < roi_.width;) {
       const int l = lab[u];
       if (!l) {
         ++u;
         continue;
       }
       const int start = u;  // a run of one label along the row: one update
-      while (u < roi.width && lab[u] == l) ++u;
+      while (u < roi_.width && lab[u] == l) ++u;
       area_[l] += u - start;
       x0_[l] = std::min(x0_[l], rx + start);
       x1_[l] = std::max(x1_[l], rx + u - 1);
@@ -206,22 +201,17 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
       y1_[l] = ry + v;  // rows are visited in order
     }
   }
-  int best = -1, best_area = 0;
-  for (int l = 1; l < n; ++l) {  // label 0 is the background; ties keep the first in raster order
-    if (area_[l] > best_area) {
-      best_area = area_[l];
-      best = l;
-    }
-  }
-  if (best < 0 || best_area < p_.min_area_px) return false;
+  return n;
+}
 
+void ColorSegmenter::describe(int best, const float* depth_m, const CameraIntrinsics& K, Detection& out) {
   // 4. Box, centre (pixel-centre convention: see the header), border flag.
   out.valid = true;
   out.bbox_x = x0_[best];
   out.bbox_y = y0_[best];
   out.bbox_w = x1_[best] - x0_[best] + 1;
   out.bbox_h = y1_[best] - y0_[best] + 1;
-  out.area_px = best_area;
+  out.area_px = area_[best];
   out.center_px = {out.bbox_x + 0.5 * (out.bbox_w - 1), out.bbox_y + 0.5 * (out.bbox_h - 1)};
   out.at_border = out.bbox_x == 0 || out.bbox_y == 0 || out.bbox_x + out.bbox_w == w_ ||
                   out.bbox_y + out.bbox_h == h_;
@@ -234,7 +224,8 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
     const DepthBins bins(lo, hi, static_cast<int>(hist_.size()));
     std::fill(hist_.begin(), hist_.end(), 0);
     for (int v = out.bbox_y; v < out.bbox_y + out.bbox_h; ++v) {
-      const int* lab = labels_roi.ptr<int>(v - ry) - rx;  // indexed by image column
+      // Indexed by image column; the box lies inside roi_, where labels_ holds this frame's labels.
+      const int* lab = labels_.ptr<int>(v);
       const float* z = depth_m + static_cast<size_t>(v) * static_cast<size_t>(w_);
       for (int u = out.bbox_x; u < out.bbox_x + out.bbox_w; ++u) {
         const float d = z[u];
@@ -252,7 +243,55 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
       out.p_optical = K.deproject(out.center_px.x(), out.center_px.y(), med);
     }
   }
+}
+
+bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                            Detection& out) {
+  out = Detection{};
+  out.stamp_s = stamp_s;
+  if (!rgb) return false;
+  const int n = segment(rgb);
+  int best = -1, best_area = 0;
+  for (int l = 1; l < n; ++l) {  // label 0 is the background; ties keep the first in raster order
+    if (area_[l] > best_area) {
+      best_area = area_[l];
+      best = l;
+    }
+  }
+  if (best < 0 || best_area < p_.min_area_px) return false;
+  describe(best, depth_m, K, out);
   return true;
+}
+
+int ColorSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                              Candidates& out) {
+  out.count = 0;
+  out.overflow = 0;
+  for (Detection& d : out.det) {
+    d = Detection{};
+    d.stamp_s = stamp_s;
+  }
+  if (!rgb) return 0;
+  const int n = segment(rgb);
+  // The kCapacity largest labels, largest first; an insertion keeps equal areas in label (raster) order.
+  std::array<int, Candidates::kCapacity> keep{};
+  int kept = 0;
+  for (int l = 1; l < n; ++l) {
+    if (area_[l] < p_.min_area_px) continue;
+    int i = kept;
+    while (i > 0 && area_[keep[i - 1]] < area_[l]) --i;
+    if (i == Candidates::kCapacity) {
+      ++out.overflow;
+      continue;
+    }
+    if (kept == Candidates::kCapacity) ++out.overflow;  // the smallest kept one falls off the end
+    else ++kept;
+    for (int j = kept - 1; j > i; --j) keep[j] = keep[j - 1];
+    keep[i] = l;
+  }
+  for (int i = 0; i < kept; ++i) describe(keep[i], depth_m, K, out.det[i]);
+  out.count = kept;
+  return kept;
 }
 
 void drawDetection(uint8_t* rgb, int width, int height, const Detection& det) {

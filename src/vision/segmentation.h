@@ -12,8 +12,10 @@
 //      computed only in the box of the selected pixels grown by a margin (same result, a fraction of the
 //      cost when the object is small; an image without the colour stops after the threshold)
 //   -> connected components, 8-connectivity (cv::connectedComponents) and per-label area and box
-//   -> the LARGEST component (pixel count); none, or fewer than min_area_px pixels: no detection
-//   -> bounding box, its centre, and the median z-depth of the component's pixels with a valid depth
+//   -> the components of at least min_area_px pixels, largest first (detectAll(), a fixed-capacity list:
+//      the target is chosen among them by its expected size and 3-D position, vision/perception.h), or the
+//      LARGEST one (detect()); none: no detection
+//   -> bounding box, its centre, and the median z-depth of each kept component's pixels with a valid depth
 //      (exact; std::nth_element on the values of the histogram bins that hold the middle, so that a blob
 //      filling the image costs no more than a pass over its depths).
 //
@@ -40,6 +42,7 @@
 // cv::inRange, cv::morphologyEx and cv::connectedComponentsWithStats.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -73,6 +76,16 @@ struct SegmentationParams {
   double depth_min_m = 0.1, depth_max_m = 10.0;
 };
 
+// Every blob of the target colour in one frame with at least min_area_px pixels, largest first (equal areas in
+// raster order of their first pixel): the candidates for the target. A fixed capacity, so that a frame
+// allocates nothing; blobs beyond it (the smallest) are counted in `overflow`, not stored.
+struct Candidates {
+  static constexpr int kCapacity = 8;
+  std::array<Detection, kCapacity> det;  // det[0 .. count): each filled as detect() fills its one detection
+  int count = 0;
+  int overflow = 0;
+};
+
 class ColorSegmenter {
  public:
   // Images passed to detect() must be width x height. Allocates every buffer detect() uses. Throws
@@ -86,6 +99,11 @@ class ColorSegmenter {
   // other field of `out` is reset to its default.
   bool detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
               Detection& out);
+  // The same pipeline, keeping every blob of at least min_area_px pixels (up to Candidates::kCapacity, largest
+  // first), each with its box, centre, border flag and median depth: out.det[0] is what detect() returns.
+  // Returns out.count.
+  int detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                Candidates& out);
 
   // The cleaned-up binary mask (CV_8UC1, 255 = target colour) of the last detect(), for overlays/debugging.
   const cv::Mat& mask() const { return mask_; }
@@ -106,6 +124,13 @@ class ColorSegmenter {
   std::vector<float> depth_buf_;  // w*h, the blob's valid depths for the median
   std::vector<uint8_t> col_any_;  // w, 255 where a column holds a selected pixel
   std::vector<int> hist_;         // depth histogram for the median
+
+  // Steps 1-3 (colour, clean-up, blobs) into mask_/labels_ and the per-label statistics; the number of labels
+  // (background included), 0 without a pixel of the colour. roi_ is the labelled region.
+  int segment(const uint8_t* rgb);
+  // Box, centre, border flag and median depth of label l into `out` (valid).
+  void describe(int l, const float* depth_m, const CameraIntrinsics& K, Detection& out);
+  cv::Rect roi_;
 };
 
 // Draw a detection on an RGB (top-down, 3 bytes/pixel) image in place: the bounding box (yellow, or orange
