@@ -114,6 +114,26 @@ TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
 }
 
+// ---- A distractor ---------------------------------------------------------------------------------------------------
+
+TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
+  // The arena's blue crate (0.25 m, the bottle's colour) on the floor 2 m away at 60 deg, between the initial
+  // view and the bottle at 120 deg: the search sweeps over it first. It is about four bottle widths wide at
+  // any depth: rejected by its size (target_rejected events, frames_wrong_size), and the bottle is grasped.
+  bool ok = false;
+  const auto j = run(with({"objects.distractor_enabled=true", "objects.distractor_position=[1.0,1.732,0.125]"},
+                          placeBottle(2.5, 120)),
+                     &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_GE(m["held_for_s"].get<double>(), 2.0);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);  // the bottle (the crate is static)
+  EXPECT_GT(m["target_selection"]["frames_wrong_size"].get<long>(), 0) << m["target_selection"].dump();
+  EXPECT_GE(countEvents(j, "target_rejected"), 1);
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+}
+
 // ---- End to end ---------------------------------------------------------------------------------------------------
 
 struct Placement {

@@ -2,6 +2,8 @@
 // the whole robot simulated (trunk controller, compliant Shelbow).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "support/pipeline.h"
 
 using namespace sag;
@@ -61,4 +63,27 @@ TEST(ScenarioVision, LostFramesAndDepthNoiseDegradeGracefully) {
                                       "scenario.duration_s=5"});
   EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.02);
   EXPECT_GT(j["camera_frames"]["dropped"].get<int>(), 20);
+}
+
+// Half the frames dropped (issue 11): every captured frame is accounted for (delivered, dropped, overwritten or
+// still in flight at the end), every delivered one was processed, and the robot, which only sees the gaps in the
+// stream, counts as many missing frames as the camera dropped (up to those before the first delivered frame and
+// those after the last one that are not yet overdue). Runs of four or more drops (p = 1/16 at each frame) outlast
+// the 3-frame hold: the wrist rate decays, and says so.
+TEST(ScenarioVision, HalfTheFramesDroppedAreAllAccountedFor) {
+  const auto j = run("visual-servo", {"camera.drop_probability=0.5", "scenario.duration_s=4"});
+  const auto& cf = j["camera_frames"];
+  const long captured = cf["captured"].get<long>(), delivered = cf["delivered"].get<long>();
+  const long dropped = cf["dropped"].get<long>(), overwritten = cf["overwritten"].get<long>();
+  EXPECT_EQ(captured, delivered + dropped + overwritten + cf["in_flight"].get<long>()) << cf.dump();
+  EXPECT_EQ(cf["processed"].get<long>(), delivered);
+  EXPECT_EQ(overwritten, 0);  // a constant latency never fills the ring
+  EXPECT_GT(dropped, 0.35 * captured);
+  EXPECT_LT(dropped, 0.65 * captured);
+  EXPECT_LE(std::labs(cf["missing"].get<long>() - dropped), 3) << cf.dump();
+  EXPECT_EQ(test::countEvents(j, "camera_frame_late"), cf["late_gaps"].get<long>());
+  EXPECT_GT(cf["servo_decays"].get<long>(), 0);
+  EXPECT_EQ(test::countEvents(j, "visual_servo_decay"), cf["servo_decays"].get<long>());
+  // in_view_fraction over the delivered frames (the bottle stays in view: all of them).
+  EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);
 }

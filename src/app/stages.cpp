@@ -66,7 +66,8 @@ void RobotStages::reportFrameTiming(double t, bool frame) {
     frame_late_ = true;
     std::snprintf(detail, sizeof(detail), "no frame for %.0f ms", 1e3 * p.frame_age_s);
     events_.push(t, "camera_frame_late", detail);
-  } else if (frame && frame_late_) {  // the gap ends with this frame
+  }
+  if (frame && frame_late_) {  // the gap ends with this frame
     frame_late_ = false;
     std::snprintf(detail, sizeof(detail), "%d missing, a %.0f ms gap", p.frames_missing, 1e3 * p.frame_age_s);
     events_.push(t, "camera_frames_missing", detail);

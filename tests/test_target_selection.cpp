@@ -1,0 +1,245 @@
+// The target among the blobs of its colour (vision/perception.h, target selection; issue 11's distractor) and
+// the frame timing of the perception (missing frames), on synthetic RGB-D frames: flat blue rectangles at known
+// depths seen by a level camera looking along the world x axis. A bottle (radius 0.033 m, 0.20 m tall) at axis
+// depth Z is 2 r f / Z pixels wide; the blue crate of the arena (0.25 m) is about four bottles wide.
+#include "vision/perception.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "support/alloc_counter.h"
+
+namespace {
+
+using namespace sag::vision;
+using Eigen::Vector3d;
+
+constexpr int kW = 320, kH = 240;
+constexpr double kF = 300.0;        // focal length [px]
+constexpr double kR = 0.033;        // the bottle's radius [m]
+constexpr double kHeight = 0.20;    // its height [m]
+constexpr double kCrate = 0.25;     // the distractor crate's side [m]
+constexpr double kPeriod = 1.0 / 30.0;
+constexpr uint8_t kBlue[3] = {13, 51, 217};  // the bottle's material, 8-bit RGB
+
+CameraIntrinsics intrinsics() {
+  CameraIntrinsics K;
+  K.width = kW;
+  K.height = kH;
+  K.fx = K.fy = kF;
+  K.cx = 0.5 * (kW - 1);
+  K.cy = 0.5 * (kH - 1);
+  return K;
+}
+
+// A grey frame (no blue), depth 0 (invalid) everywhere, camera at 1 m height looking along world +x, level.
+struct Frame {
+  std::vector<uint8_t> rgb = std::vector<uint8_t>(kW * kH * 3, 128);
+  std::vector<float> depth = std::vector<float>(kW * kH, 0.0f);
+  double stamp_s = 0;
+  CameraImage image() const {
+    CameraImage f;
+    f.stamp_s = stamp_s;
+    f.rgb = rgb.data();
+    f.depth_m = depth.data();
+    f.cam_pos = Vector3d(0, 0, 1.0);
+    // world <- optical: optical z along world x, optical x along world -y, optical y along world -z.
+    f.cam_rot << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    return f;
+  }
+  // A blue rectangle w x h [px] centred at pixel (u, v), its pixels at z-depth z [m].
+  void blob(double u, double v, int w, int h, double z) {
+    const int u0 = static_cast<int>(std::lround(u - 0.5 * (w - 1))), v0 = static_cast<int>(std::lround(v - 0.5 * (h - 1)));
+    for (int y = std::max(0, v0); y < std::min(kH, v0 + h); ++y) {
+      for (int x = std::max(0, u0); x < std::min(kW, u0 + w); ++x) {
+        for (int c = 0; c < 3; ++c) rgb[3 * (y * kW + x) + c] = kBlue[c];
+        depth[y * kW + x] = static_cast<float>(z);
+      }
+    }
+  }
+  // An upright object of width `width` [m] and height `height` [m] whose axis stands at world (x, y), its
+  // centre at 1 m (the camera's height): its front surface at x - sqrt(3)/2 of its half width (the median
+  // depth of a cylinder; the same for the tests' crate).
+  void object(double x, double y, double width, double height) {
+    const double z_axis = x, z_front = x - 0.5 * std::sqrt(3.0) * 0.5 * width;
+    blob(0.5 * (kW - 1) - kF * y / z_axis, 0.5 * (kH - 1), static_cast<int>(std::lround(kF * width / z_axis)),
+         static_cast<int>(std::lround(kF * height / z_axis)), z_front);
+  }
+  void bottle(double x, double y) { object(x, y, 2 * kR, kHeight); }
+  void crate(double x, double y) { object(x, y, kCrate, kCrate); }
+};
+
+PerceptionParams params() {
+  PerceptionParams p;
+  p.K = intrinsics();
+  p.width = kW;
+  p.height = kH;
+  p.object_radius_m = kR;
+  return p;
+}
+
+// The object's position from the frame, as onFrame computes it: the axis at (x, y, 1).
+void expectAt(const PerceptionOut& o, double x, double y) {
+  ASSERT_TRUE(o.seen);
+  EXPECT_NEAR(o.object_world.x(), x, 0.03);
+  EXPECT_NEAR(o.object_world.y(), y, 0.03);
+}
+
+}  // namespace
+
+// The bottle at 2 m and the crate at 2.5 m in one frame: the crate is the larger blob (what the colour
+// segmentation alone returns), the bottle the one of the target's size.
+TEST(TargetSelection, TheBottleIsChosenOverALargerBlueCrateBySize) {
+  Frame fr;
+  fr.bottle(2.0, 0.3);
+  fr.crate(2.5, -0.4);
+  ColorSegmenter seg(params().segmentation, kW, kH);
+  Detection largest;
+  ASSERT_TRUE(seg.detect(fr.rgb.data(), fr.depth.data(), intrinsics(), 0.0, largest));
+  EXPECT_LT(largest.center_px.x(), 0.5 * kW);  // the crate, on the right (world -y)
+
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(fr.image());
+  EXPECT_EQ(o.candidates, 2);
+  EXPECT_EQ(o.candidates_sized, 1);
+  EXPECT_EQ(o.selection, TargetSelection::Chosen);
+  ASSERT_TRUE(o.det.valid);
+  EXPECT_GT(o.det.center_px.x(), 0.5 * kW);  // the bottle, on the left
+  EXPECT_NEAR(o.det.size_ratio, 1.0, 0.1);
+  expectAt(o, 2.0, 0.3);
+}
+
+// A crate alone is not the bottle: no detection, and the frame says why.
+TEST(TargetSelection, ACrateAloneIsRejectedAsTheWrongSize) {
+  Frame fr;
+  fr.crate(2.5, 0.0);
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(fr.image());
+  EXPECT_EQ(o.selection, TargetSelection::WrongSize);
+  EXPECT_TRUE(rejected(o.selection));
+  EXPECT_FALSE(o.det.valid);
+  EXPECT_FALSE(o.seen);
+  EXPECT_FALSE(o.everSeen());
+}
+
+// Two bottles of the same size 1 m apart: at first sight nothing tells which is the target (ambiguous, none
+// taken); once one was seen alone, the one near that sighting is the target.
+TEST(TargetSelection, TwoBottlesAreAmbiguousAtFirstSightThenToldApartByPosition) {
+  Perception per(params());
+  Frame both;
+  both.bottle(2.0, 0.5);
+  both.bottle(2.0, -0.5);
+  const PerceptionOut& o0 = per.onFrame(both.image());
+  EXPECT_EQ(o0.selection, TargetSelection::Ambiguous);
+  EXPECT_EQ(o0.candidates, 2);
+  EXPECT_EQ(o0.candidates_sized, 2);
+  EXPECT_FALSE(o0.det.valid);
+  EXPECT_FALSE(o0.seen);
+
+  Frame alone;
+  alone.stamp_s = kPeriod;
+  alone.bottle(2.0, -0.5);
+  const PerceptionOut& o1 = per.onFrame(alone.image());
+  EXPECT_EQ(o1.selection, TargetSelection::Single);
+  expectAt(o1, 2.0, -0.5);
+
+  // Both again, the target moved by 5 cm: the one near where it was last seen (0.3 m gate).
+  Frame again;
+  again.stamp_s = 2 * kPeriod;
+  again.bottle(2.0, 0.5);
+  again.bottle(2.05, -0.5);
+  const PerceptionOut& o2 = per.onFrame(again.image());
+  EXPECT_EQ(o2.selection, TargetSelection::Chosen);
+  EXPECT_EQ(o2.candidates_sized, 1);  // the other one is outside the gate
+  expectAt(o2, 2.05, -0.5);
+}
+
+// A bottle of the target's size, 1.5 m from where the target was last seen 0.1 s before, is not taken: outside
+// the 0.3 m + 2 m/s x 0.1 s gate. The gate grows with the time since the sighting: 0.6 s later (0.3 + 2 x 0.7 m
+// = 1.7 m) it is the target.
+TEST(TargetSelection, ABottleFarFromTheLastSightingIsTakenOnlyOnceTheGateHasGrown) {
+  Perception per(params());
+  Frame a;
+  a.bottle(2.0, 0.75);
+  per.onFrame(a.image());
+  ASSERT_TRUE(per.out().seen);
+  Frame b;
+  b.stamp_s = 0.1;
+  b.bottle(2.0, -0.75);
+  EXPECT_EQ(per.onFrame(b.image()).selection, TargetSelection::OutsideGate);
+  EXPECT_FALSE(per.out().seen);
+  b.stamp_s = 0.7;
+  EXPECT_EQ(per.onFrame(b.image()).selection, TargetSelection::Single);
+  expectAt(per.out(), 2.0, -0.75);
+}
+
+// A finger across the bottle splits it in two blobs whose centres are 0.16 m apart: parts of one object
+// (same_object_m = 0.2 m), the larger is taken; the frame is not ambiguous.
+TEST(TargetSelection, PartsOfOneBottleAreOneObject) {
+  Frame fr;
+  const double u = 0.5 * (kW - 1), z_axis = 2.0, z = z_axis - 0.5 * std::sqrt(3.0) * kR;
+  const int w = static_cast<int>(std::lround(kF * 2 * kR / z_axis));
+  fr.blob(u, 100, w, 14, z);  // the top part; a 7 px gap (the finger, wider than the closing's 5 px)
+  fr.blob(u, 124, w, 20, z);  // the bottom part, larger: 24 px lower, 0.16 m at 2 m
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(fr.image());
+  EXPECT_EQ(o.candidates, 2);
+  EXPECT_EQ(o.selection, TargetSelection::Chosen);
+  ASSERT_TRUE(o.det.valid);
+  EXPECT_EQ(o.det.bbox_h, 20);
+}
+
+// Frames at 30 Hz from the 1 kHz tick, with a gap of 4 frames: the perception counts the frame periods without a
+// frame (a frame is missing (k + 0.5) periods after the last one) and the gap; a frame without the object is a
+// frame, not a missing one.
+TEST(TargetSelection, MissingFramesAreCountedFromTheGapsInTheStream) {
+  Perception per(params());
+  Frame empty, with;
+  with.bottle(2.0, 0.0);
+  int delivered = 0;
+  for (int tick = 0; tick <= 1000; ++tick) {
+    const double t = 1e-3 * tick;
+    per.beginTick(t);
+    const int k = static_cast<int>(std::lround(t / kPeriod));
+    const bool due = std::fabs(t - k * kPeriod) < 0.5e-3;
+    if (due && !(k >= 10 && k < 14)) {  // frames 10..13 never come
+      Frame& f = k % 2 ? with : empty;
+      f.stamp_s = t - kPeriod;
+      per.onFrame(f.image());
+      ++delivered;
+    }
+    if (tick == 400) {  // 0.1 s = 3 periods after frame 9 (0.3 s): 2 missing (past 1.5 and 2.5 periods)
+      EXPECT_EQ(per.out().frames_missing, 2);
+      EXPECT_NEAR(per.out().frame_age_s, 0.1, 1e-9);
+    }
+  }
+  const PerceptionOut& o = per.out();
+  EXPECT_EQ(o.frames, delivered);
+  EXPECT_EQ(o.frames_missing_total, 4);
+  EXPECT_EQ(o.late_gaps, 1);
+  EXPECT_NEAR(o.max_gap_s, 5 * kPeriod, 1.5e-3);
+  EXPECT_EQ(o.frames_missing, 0);
+}
+
+// Choosing among several blobs allocates nothing beyond the segmentation's labelling (one OpenCV table per frame
+// with blobs, single-threaded OpenCV as in the runner).
+TEST(TargetSelection, AFrameWithSeveralBlobsAllocatesOnlyTheLabelling) {
+  cv::setNumThreads(1);
+  Perception per(params());
+  Frame fr;
+  fr.bottle(2.0, 0.3);
+  fr.bottle(2.0, -0.4);
+  fr.crate(3.0, 0.0);
+  per.onFrame(fr.image());  // warm-up
+  AllocationScope scope;
+  for (int k = 1; k <= 10; ++k) {
+    fr.stamp_s = k * kPeriod;
+    per.beginTick(fr.stamp_s);
+    per.onFrame(fr.image());
+  }
+  EXPECT_LE(scope.count(), 10);
+}
