@@ -126,7 +126,9 @@ TEST(FrameTiming, TheServoHoldsTheLastRateThenDecaysItToZero) {
     const bool lost = t - (last_frame - kT) > p.lost_timeout_s;
     const double s = lost ? 0.0 : (a <= t_h ? 1.0 : std::exp(-(a - t_h) / tau));
     ASSERT_LT((ref.qd_wr - s * qd_held).norm(), 1e-12 * (1 + qd_held.norm())) << "t = " << t;
-    if (a < t_h - 1e-9) ASSERT_EQ(ref.qd_wr, qd_held) << "held exactly, t = " << t;
+    if (a < t_h - 1e-9) {
+      ASSERT_EQ(ref.qd_wr, qd_held) << "held exactly, t = " << t;
+    }
     q_expected += s * qd_held * dt;
     decayed |= s < 1 && s > 0;
   }

@@ -100,7 +100,7 @@ TEST(TargetSelection, TheBottleIsChosenOverALargerBlueCrateBySize) {
   ColorSegmenter seg(params().segmentation, kW, kH);
   Detection largest;
   ASSERT_TRUE(seg.detect(fr.rgb.data(), fr.depth.data(), intrinsics(), 0.0, largest));
-  EXPECT_LT(largest.center_px.x(), 0.5 * kW);  // the crate, on the right (world -y)
+  EXPECT_GT(largest.center_px.x(), 0.5 * kW);  // the crate, on the right (world -y)
 
   Perception per(params());
   const PerceptionOut& o = per.onFrame(fr.image());
@@ -108,7 +108,7 @@ TEST(TargetSelection, TheBottleIsChosenOverALargerBlueCrateBySize) {
   EXPECT_EQ(o.candidates_sized, 1);
   EXPECT_EQ(o.selection, TargetSelection::Chosen);
   ASSERT_TRUE(o.det.valid);
-  EXPECT_GT(o.det.center_px.x(), 0.5 * kW);  // the bottle, on the left
+  EXPECT_LT(o.det.center_px.x(), 0.5 * kW);  // the bottle, on the left
   EXPECT_NEAR(o.det.size_ratio, 1.0, 0.1);
   expectAt(o, 2.0, 0.3);
 }

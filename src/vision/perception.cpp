@@ -21,8 +21,8 @@ const char* toString(TargetSelection s) {
 Perception::Perception(const PerceptionParams& p)
     : p_(p),
       segmenter_(std::make_unique<ColorSegmenter>(p.segmentation, p.width, p.height)),
-      estimator_(p.estimator),
-      timing_(p.timing) {}
+      timing_(p.timing),
+      estimator_(p.estimator) {}
 
 void Perception::updateTiming(double t) {
   PerceptionOut& o = out_;
