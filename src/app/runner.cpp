@@ -489,12 +489,12 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   // The camera's frames: captured = delivered + dropped + overwritten + in flight at the end; what the robot saw
   // of them (processed; missing: frame periods without a frame, vision/frame_timing.h).
-  const vision::PerceptionOut& po = robot.perception().out();
+  const vision::PerceptionOut& perc = robot.perception().out();
   j["camera_frames"] = {{"captured", camera.captured()},       {"delivered", camera.delivered()},
                         {"dropped", camera.dropped()},         {"overwritten", camera.overwritten()},
-                        {"in_flight", camera.inFlight()},      {"processed", po.frames},
-                        {"missing", po.frames_missing_total},  {"late_gaps", po.late_gaps},
-                        {"max_gap_s", po.max_gap_s},           {"servo_decays", rec.wbc.servo_decays}};
+                        {"in_flight", camera.inFlight()},      {"processed", perc.frames},
+                        {"missing", perc.frames_missing_total},  {"late_gaps", perc.late_gaps},
+                        {"max_gap_s", perc.max_gap_s},           {"servo_decays", rec.wbc.servo_decays}};
   if (rec.perception.everSeen()) {
     // Evaluation only (the controllers never see it): the estimate is the visible front surface's centre,
     // so about one bottle radius (0.033 m) short of the body's axis along the view.
