@@ -69,16 +69,17 @@ TEST(FrameTiming, AFrameIsMissingHalfAPeriodAfterItWasDue) {
   EXPECT_EQ(ft.missing(10.4 * kT), 9);
   EXPECT_EQ(ft.totalMissing(10.4 * kT), 9);
   EXPECT_EQ(ft.lateGaps(10.4 * kT), 1);
-  ft.onFrame(11 * kT);  // the gap closes: 10 periods, 9 frames missing (the 10th is this one, late)
+  ft.onFrame(11 * kT);  // the gap closes: 11 periods, the frames due at 1..10 T missing
   EXPECT_EQ(ft.missing(11 * kT), 0);
-  EXPECT_EQ(ft.totalMissing(11 * kT), 9);
+  EXPECT_EQ(ft.totalMissing(11 * kT), 10);
   ft.onFrame(12 * kT);  // on time
-  EXPECT_EQ(ft.totalMissing(12.9 * kT), 9);
+  EXPECT_EQ(ft.totalMissing(12.9 * kT), 10);
   EXPECT_EQ(ft.lateGaps(12.9 * kT), 1);
-  EXPECT_NEAR(ft.maxGap(12.9 * kT), 10 * kT, 1e-12);
+  EXPECT_NEAR(ft.maxGap(12.9 * kT), 11 * kT, 1e-12);
   // Held for hold_frames = 3 missing frames: up to (3 + 1 + 0.5) T, then exp(-(a - t_h) / tau).
   EXPECT_NEAR(ft.holdTime(), 4.5 * kT, 1e-15);
-  EXPECT_EQ(ft.holdScale(12 * kT + 4.5 * kT), 1.0);
+  EXPECT_EQ(ft.holdScale(12 * kT + 4.5 * kT - 1e-9), 1.0);
+  EXPECT_LT(ft.holdScale(12 * kT + 4.5 * kT + 1e-9), 1.0);
   EXPECT_NEAR(ft.holdScale(12 * kT + 4.5 * kT + 0.1), std::exp(-1.0), 1e-12);
 }
 
