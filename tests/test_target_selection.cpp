@@ -243,3 +243,24 @@ TEST(TargetSelection, AFrameWithSeveralBlobsAllocatesOnlyTheLabelling) {
   }
   EXPECT_LE(scope.count(), 10);
 }
+
+// A blob cut by the image border has no size to go by: at first sight it is not taken (the search goes on until
+// the object is in full view); right after a sighting, near where the target is expected, it is the target
+// leaving the view.
+TEST(TargetSelection, ABlobCutByTheBorderIsTakenOnlyToContinueASighting) {
+  Perception per(params());
+  Frame sliver;
+  sliver.blob(2, 0.5 * (kH - 1), 5, 30, 2.0);  // 5 px at the left edge, 2 m away: any object's edge
+  EXPECT_EQ(per.onFrame(sliver.image()).selection, TargetSelection::Partial);
+  EXPECT_FALSE(per.out().det.valid);
+
+  Frame full, cut;
+  full.bottle(2.0, 1.02);  // at the left edge (u = 6.5 px), in full view
+  ASSERT_EQ(per.onFrame(full.image()).selection, TargetSelection::Single);
+  cut.stamp_s = kPeriod;
+  cut.bottle(2.0, 1.05);  // 3 cm further left: cut by the edge
+  const PerceptionOut& o = per.onFrame(cut.image());
+  ASSERT_TRUE(o.det.at_border);
+  EXPECT_EQ(o.selection, TargetSelection::Single);
+  EXPECT_TRUE(o.seen);
+}

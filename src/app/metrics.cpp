@@ -224,7 +224,8 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     nlohmann::json ts = {{"frames_single", n(TargetSelection::Single)}, {"frames_chosen", n(TargetSelection::Chosen)},
                          {"frames_wrong_size", n(TargetSelection::WrongSize)},
                          {"frames_outside_gate", n(TargetSelection::OutsideGate)},
-                         {"frames_ambiguous", n(TargetSelection::Ambiguous)}};
+                         {"frames_ambiguous", n(TargetSelection::Ambiguous)},
+                         {"frames_partial", n(TargetSelection::Partial)}};
     const bool sized = size_ratio_min_ <= size_ratio_max_;
     ts["size_ratio_min"] = sized ? nlohmann::json(size_ratio_min_) : nlohmann::json(nullptr);
     ts["size_ratio_max"] = sized ? nlohmann::json(size_ratio_max_) : nlohmann::json(nullptr);

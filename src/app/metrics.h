@@ -56,7 +56,7 @@ class RunMetrics {
   std::vector<std::pair<double, double>> feature_;
   long frames_ = 0, frames_seen_ = 0;              // every delivered frame (in_view_fraction)
   long servo_frames_ = 0, servo_frames_seen_ = 0;  // those while servoing (the in_view check)
-  std::array<long, 6> selection_{};                // frames per vision::TargetSelection
+  std::array<long, 7> selection_{};                // frames per vision::TargetSelection
   double size_ratio_min_ = INFINITY, size_ratio_max_ = -INFINITY;  // of the detections taken
   double feat_sq_ = 0, feat_max_ = 0, feat_last_ = NAN;
   long feat_n_ = 0;

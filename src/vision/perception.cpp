@@ -14,6 +14,7 @@ const char* toString(TargetSelection s) {
     case TargetSelection::WrongSize: return "wrong size";
     case TargetSelection::OutsideGate: return "outside the gate";
     case TargetSelection::Ambiguous: return "ambiguous";
+    case TargetSelection::Partial: return "cut by the border";
   }
   return "?";
 }
@@ -99,7 +100,7 @@ void Perception::selectTarget(const CameraImage& f) {
   // Size and position of each blob; `ok` are those of the target's size, in the gate.
   std::array<bool, Candidates::kCapacity> ok{};
   std::array<Eigen::Vector3d, Candidates::kCapacity> pos;
-  int with_depth = 0, sized = 0;
+  int with_depth = 0, sized = 0, partial = 0;
   for (int i = 0; i < n; ++i) {
     Detection& d = cand_.det[i];
     if (!d.hasDepth()) continue;
@@ -110,6 +111,12 @@ void Perception::selectTarget(const CameraImage& f) {
       const double w_px = 2.0 * p_.object_radius_m * p_.K.fx / z_axis;
       d.size_ratio = std::min(d.bbox_w, d.bbox_h) / w_px;
       size_ok = d.size_ratio <= sp.size_ratio_max && (d.at_border || d.size_ratio * sp.size_ratio_max >= 1.0);
+      // A blob cut by the border has no size to go by (a sliver of anything is as narrow as the target): it is
+      // taken only as the continuation of a sighting, near where the target is expected.
+      if (d.at_border && !expected) {
+        size_ok = false;
+        ++partial;
+      }
     }
     sized += size_ok;
     pos[i] = objectWorld(d, f);
@@ -123,9 +130,10 @@ void Perception::selectTarget(const CameraImage& f) {
     return;
   }
   if (o.candidates_sized == 0) {
-    o.selection = with_depth == 0   ? TargetSelection::Ambiguous  // several blobs, none to size or place
-                  : sized == 0      ? TargetSelection::WrongSize
-                                    : TargetSelection::OutsideGate;
+    o.selection = with_depth == 0        ? TargetSelection::Ambiguous  // several blobs, none to size or place
+                  : partial == with_depth ? TargetSelection::Partial
+                  : sized == 0           ? TargetSelection::WrongSize
+                                         : TargetSelection::OutsideGate;
     return;
   }
   // The one nearest the expected position, else the largest (candidates come largest first).
