@@ -255,10 +255,10 @@ TEST(TargetSelection, ABlobCutByTheBorderIsTakenOnlyToContinueASighting) {
   EXPECT_FALSE(per.out().det.valid);
 
   Frame full, cut;
-  full.bottle(2.0, 1.02);  // at the left edge (u = 6.5 px), in full view
+  full.bottle(2.0, 1.0);  // near the left edge (u = 9.5 px), in full view
   ASSERT_EQ(per.onFrame(full.image()).selection, TargetSelection::Single);
   cut.stamp_s = kPeriod;
-  cut.bottle(2.0, 1.05);  // 3 cm further left: cut by the edge
+  cut.bottle(2.0, 1.05);  // 5 cm further left: cut by the edge
   const PerceptionOut& o = per.onFrame(cut.image());
   ASSERT_TRUE(o.det.at_border);
   EXPECT_EQ(o.selection, TargetSelection::Single);
