@@ -128,8 +128,11 @@ TEST(ModelFacts, NothingButTheBottleIsBlue) {
     const char* name = mj_id2name(m, mjOBJ_GEOM, g);
     if (is_blue) {
       ++blue;
-      EXPECT_STREQ(name ? name : "", "bottle_body");
+      // The bottle, and the distractor crate of issue 11 (blue on purpose; outside the room unless a scenario
+      // sets objects.distractor_enabled).
+      const std::string n = name ? name : "";
+      EXPECT_TRUE(n == "bottle_body" || n == "distractor") << n;
     }
   }
-  EXPECT_EQ(blue, 1);
+  EXPECT_EQ(blue, 2);
 }

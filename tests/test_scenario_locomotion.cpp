@@ -56,11 +56,13 @@ TEST(ScenarioLocomotion, RecoversFromA200NSidePushWhileTrotting) {
 
 // "Recovered" is back to the commanded motion: walking at 0.3 m/s, the base velocity is compared with the command
 // (against zero, the walk itself would be 0.3 m/s of "error", at the 0.3 m/s bound).
+// (`walk`: 6 m of free floor ahead; `push` walking would meet the stool.)
 TEST(ScenarioLocomotion, RecoversFromA200NSidePushWhileWalking) {
-  const auto j = run("push", {"command.vx=0.3"});
+  const auto j = run("walk", {"scenario.duration_s=10", "success.checks=[recovered, tilt]",
+                              "pushes=[{body: trunk, force: [0.0, 200.0, 0.0], start_s: 4.0, duration_s: 0.2}]"});
   EXPECT_TRUE(j["metrics"]["recovered"].get<bool>());
   EXPECT_LT(j["metrics"]["speed_error_after_push_mps"].get<double>(), 0.3);
-  EXPECT_GT(j["metrics"]["drift_m"].get<double>(), 0.3 * 5.0);  // it did walk: about 0.3 m/s for the last 6+ s
+  EXPECT_GT(j["metrics"]["drift_m"].get<double>(), 0.3 * 6.0);  // it did walk: 0.3 m/s from 1.5 s, after the ramp
 }
 
 TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
