@@ -4,18 +4,12 @@
 #include <cmath>
 
 #include "sim/camera_sensor.h"
+#include "support/camera_fixtures.h"
 
 using namespace sag::sim;
 
 namespace {
-RgbdFrame flatFrame(float z, int w = 64, int h = 48) {
-  RgbdFrame f;
-  f.width = w;
-  f.height = h;
-  f.rgb.assign(w * h * 3, 128);
-  f.depth_m.assign(w * h, z);
-  return f;
-}
+using sag::test::flatFrame;
 constexpr double kDt = 0.001;
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
 #include "support/alloc_counter.h"
+#include "support/camera_fixtures.h"
 #include "support/input_error.h"
 #include "support/pipeline.h"
 
@@ -333,11 +334,7 @@ TEST(Faults, BadValuesAreRejectedNamingTheKeyTheRangeAndTheValue) {
 }
 
 TEST(Faults, CameraDepthHolesCoverTheirFractionAndLeaveTheNominalNoiseAsItWas) {
-  sim::RgbdFrame f;
-  f.width = 200;
-  f.height = 100;
-  f.rgb.assign(f.width * f.height * 3, 128);
-  f.depth_m.assign(f.width * f.height, 2.0f);
+  const sim::RgbdFrame f = test::flatFrame(2.0f, 200, 100);
   for (int radius : {0, 6}) {
     sim::CameraSensorParams nominal;
     sim::CameraSensorParams holes = nominal;
@@ -365,11 +362,7 @@ TEST(Faults, CameraExtraLatencyAndDropsAddToTheNominalOnes) {
   p.fault_latency_s = 0.1;
   p.fault_drop_probability = 0.3;
   sim::CameraSensor cam(p);
-  sim::RgbdFrame f;
-  f.width = 8;
-  f.height = 6;
-  f.rgb.assign(8 * 6 * 3, 0);
-  f.depth_m.assign(8 * 6, 1.0f);
+  const sim::RgbdFrame f = test::flatFrame(1.0f, 8, 6);
   double min_age = 1e9;
   long delivered = 0;
   for (int k = 0; k <= 60000; ++k) {
@@ -410,11 +403,7 @@ TEST(Faults, TheInjectorsAllocateNothingPerTick) {
   cp.hole_fraction = 0.2;
   cp.hole_radius_px = 3;
   sim::CameraSensor cam(cp);
-  sim::RgbdFrame f;
-  f.width = 64;
-  f.height = 48;
-  f.rgb.assign(64 * 48 * 3, 0);
-  f.depth_m.assign(64 * 48, 1.0f);
+  const sim::RgbdFrame f = test::flatFrame(1.0f);
   std::vector<RobotState> truth;
   for (long k = 0; k < 1000; ++k) truth.push_back(truthAt(k));
   // Warm-up: the camera's ring buffers get their images with the first frames.

@@ -10,6 +10,7 @@
 
 #include "model/robot_layout.h"
 #include "model/robot_model.h"
+#include "support/camera_fixtures.h"
 #include "vision/ibvs.h"
 
 namespace {
@@ -19,15 +20,7 @@ using namespace sag::vision;
 
 constexpr double kT = 1.0 / 30.0;  // frame period [s]
 
-CameraIntrinsics d435() {
-  CameraIntrinsics K;
-  K.width = 640;
-  K.height = 480;
-  K.fx = K.fy = 240.0 / std::tan(21.5 * M_PI / 180.0);
-  K.cx = 319.5;
-  K.cy = 239.5;
-  return K;
-}
+using test::d435;
 
 // The robot standing in its home pose (legs 0, 0.9, -1.8; the Gen3 "home"), its model updated.
 struct Home {
@@ -43,17 +36,7 @@ struct Home {
   }
   Eigen::Vector3d qWrist() const { return st.q.segment<3>(kArmJoint + kNumShelbowJoints); }
   // The target off-centre at 1 m (optical frame): a detection captured at `stamp`.
-  Detection target(double stamp) const {
-    Detection d;
-    d.valid = true;
-    d.stamp_s = stamp;
-    const Eigen::Vector3d p(0.2, 0.1, 1.0);
-    d.center_px = K.project(p);
-    d.depth_m = p.z();
-    d.depth_samples = 100;
-    d.p_optical = p;
-    return d;
-  }
+  Detection target(double stamp) const { return test::detectionOf(Eigen::Vector3d(0.2, 0.1, 1.0), K, stamp); }
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "app/scenario.h"
 #include "model/robot_model.h"
 #include "support/alloc_counter.h"
+#include "support/camera_fixtures.h"
 #include "vision/ibvs.h"
 #include "vision/target_estimator.h"
 #include "vision/interaction_matrix.h"
@@ -26,6 +27,8 @@ using namespace sag::vision;
 
 namespace {
 
+using test::d435;
+using test::detectionOf;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 constexpr int kWristJoint = kArmJoint + kNumShelbowJoints;  // J5 in the joint vector
 
@@ -71,27 +74,6 @@ std::vector<Eigen::Matrix3d> testOrientations() {
   R.push_back(R_level);
   R.push_back(R_level * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix());
   return R;
-}
-
-CameraIntrinsics d435() {
-  CameraIntrinsics K;
-  K.width = 640;
-  K.height = 480;
-  K.fx = K.fy = 240.0 / std::tan(21.5 * M_PI / 180.0);
-  K.cx = 319.5;
-  K.cy = 239.5;
-  return K;
-}
-
-Detection detectionOf(const Eigen::Vector3d& p_optical, const CameraIntrinsics& K, double stamp) {
-  Detection d;
-  d.valid = true;
-  d.stamp_s = stamp;
-  d.center_px = K.project(p_optical);
-  d.depth_m = p_optical.z();
-  d.depth_samples = 100;
-  d.p_optical = p_optical;
-  return d;
 }
 
 }  // namespace

@@ -236,7 +236,9 @@ const arm::ArmReference& Supervisor::guardArm(const arm::ArmReference& ref, cons
     if ((t - hold_start_s_ >= p_.min_hold_s && e_held < 0.5 * mp.limit) || e_in < 0) holding_ = false;
   }
   stats_[static_cast<int>(Monitor::ArmFollowing)].acted += holding_;
-  return holding_ ? held_ : ref;
+  if (!holding_) return ref;
+  held_.gripper = ref.gripper;  // the hold is of the arm's motion: the gripper still follows the behaviour
+  return held_;
 }
 
 void Supervisor::observeQp(locomotion::QpStatus status, double t) {

@@ -73,9 +73,8 @@ const ActuatorVector& WholeBodyController::update(const RobotModel& model, const
     const bool was_holding = supervisor_.holdingArm();
     out_.arm_ref = supervisor_.guardArm(out_.arm_ref, st);
     if (supervisor_.holdingArm()) {
-      vision::ArmJointVector q_pin = st.q.segment<kNumArmJoints>(kArmJoint);
-      if (out_.arm_ref.full_arm) q_pin = out_.arm_ref.q_arm;
-      else q_pin.tail<kNumWristJoints>() = out_.arm_ref.q_wr;
+      vision::ArmJointVector q_pin = out_.arm_ref.q_arm;  // the wrist-only IBVS reads J5..J7 of it
+      if (!out_.arm_ref.full_arm) q_pin.tail<kNumWristJoints>() = out_.arm_ref.q_wr;
       ibvs_.pinDesired(q_pin);
     }
     if (supervisor_.holdingArm() != was_holding) {
