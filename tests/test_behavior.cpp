@@ -16,6 +16,7 @@
 #include "behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "support/alloc_counter.h"
+#include "support/scratch.h"
 
 using namespace sag::behavior;
 
@@ -812,7 +813,7 @@ TEST(BadFiles, NameTheFileTheLineAndTheNode) {
 
 TEST(BadFiles, FromFileNamesThePath) {
   Fixture x;
-  const std::string path = ::testing::TempDir() + "bt_bad.xml";
+  const std::string path = sag::test::scratchPath("bt_bad.xml");
   std::ofstream(path) << v4("<Sequence>\n<Nope/>\n</Sequence>");
   try {
     Tree::fromFile(path, x.f);

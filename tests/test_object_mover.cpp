@@ -18,6 +18,7 @@
 #include "common/config.h"
 #include "sim/world.h"
 #include "support/alloc_counter.h"
+#include "support/scratch.h"
 
 namespace {
 
@@ -168,7 +169,7 @@ TEST(ObjectMover, MovesRunInSequence) {
 // The weld data the mover writes is the relative pose MuJoCo's own compiler computes for the same two poses
 // (here a rotated mocap body and a rotated free body), and it makes the constraint error zero.
 TEST(ObjectMover, WeldDataIsTheCompilersRelativePose) {
-  const std::string xml = ::testing::TempDir() + "/object_mover_weld.xml";
+  const std::string xml = sag::test::scratchPath("object_mover_weld.xml");
   std::ofstream(xml) << R"(<mujoco>
   <worldbody>
     <body name="hand" mocap="true" pos="0.3 -0.2 0.5" quat="0.9 0.1 0.3 -0.2"/>

@@ -18,6 +18,7 @@
 #include "common/config.h"
 #include "sim/world.h"
 #include "support/alloc_counter.h"
+#include "support/scratch.h"
 
 namespace {
 
@@ -114,7 +115,7 @@ struct SpringRun {
 };
 
 SpringRun runSpring(double k, double c) {
-  const std::string xml = ::testing::TempDir() + "/people_spring.xml";
+  const std::string xml = sag::test::scratchPath("people_spring.xml");
   std::ofstream(xml) << kSpringScene;
   char error[1000] = "";
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error, sizeof(error));
@@ -477,7 +478,7 @@ const char* kHandoverScene = R"(<mujoco>
 struct HandoverRun { double t_release = -1; int handovers = 0; bool weld_on_at_end = true; };
 
 HandoverRun runHandover(bool release_on_grasp, bool both_pads) {
-  const std::string xml = ::testing::TempDir() + "/people_handover.xml";
+  const std::string xml = sag::test::scratchPath("people_handover.xml");
   std::ofstream(xml) << kHandoverScene;
   char error[1000] = "";
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error, sizeof(error));

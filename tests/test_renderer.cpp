@@ -14,6 +14,8 @@
 #include <memory>
 #include <string>
 
+#include "support/scratch.h"
+
 namespace {
 
 using sag::sim::CameraIntrinsics;
@@ -300,7 +302,7 @@ TEST_F(ProjectionScene, PngFilesKeepColoursAndMillimetreDepth) {
   const CameraIntrinsics K = renderer_->intrinsics(c, 640, 480);
   RgbdFrame f;
   renderer_->renderCamera(data_, c, 640, 480, f);
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = sag::test::scratchDir().string();
   const std::string rgb_path = dir + "/sag_test_renderer_rgb.png", depth_path = dir + "/sag_test_renderer_d.png";
   sag::sim::writePng(rgb_path, f.rgb, 640, 480);
   sag::sim::writeDepthPng16(depth_path, f.depth_m, 640, 480, K.far_m);
@@ -469,7 +471,7 @@ TEST_F(EyeInHand, ExternalViewOfTheRobotRenders) {
 // ---------------------------------------------------------------------------------------------------------
 
 TEST(VideoWriter, WritesAnMp4ThroughFfmpeg) {
-  const std::string path = ::testing::TempDir() + "/sag_test_renderer.mp4";
+  const std::string path = sag::test::scratchPath("sag_test_renderer.mp4");
   sag::sim::VideoWriter vw;
   std::string err;
   if (!vw.open(path, 64, 48, 25.0, &err)) GTEST_SKIP() << err;
@@ -488,7 +490,7 @@ TEST(VideoWriter, WritesAnMp4ThroughFfmpeg) {
 TEST(VideoWriter, OddFrameSizeIsRefusedWithAReason) {
   sag::sim::VideoWriter vw;
   std::string err;
-  EXPECT_FALSE(vw.open(::testing::TempDir() + "/odd.mp4", 65, 48, 25.0, &err));
+  EXPECT_FALSE(vw.open(sag::test::scratchPath("odd.mp4"), 65, 48, 25.0, &err));
   EXPECT_NE(err.find("even"), std::string::npos) << err;
 }
 
@@ -498,7 +500,7 @@ TEST(VideoWriter, MissingFfmpegIsReportedNotFatal) {
   setenv("PATH", "/nonexistent", 1);
   sag::sim::VideoWriter vw;
   std::string err;
-  const bool ok = vw.open(::testing::TempDir() + "/none.mp4", 64, 48, 25.0, &err);
+  const bool ok = vw.open(sag::test::scratchPath("none.mp4"), 64, 48, 25.0, &err);
   setenv("PATH", saved.c_str(), 1);
   EXPECT_FALSE(ok);
   EXPECT_NE(err.find("ffmpeg"), std::string::npos) << err;
