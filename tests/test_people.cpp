@@ -119,7 +119,10 @@ SpringRun runSpring(double k, double c) {
   std::ofstream(xml) << kSpringScene;
   char error[1000] = "";
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error, sizeof(error));
-  EXPECT_NE(m, nullptr) << error;
+  if (!m) {  // a failure, not a crash in mj_makeData
+    ADD_FAILURE() << error;
+    return {};
+  }
   mjData* d = mj_makeData(m);
   mj_forward(m, d);
   PersonScript p = person("person1", 0, -1, 0);
@@ -482,7 +485,10 @@ HandoverRun runHandover(bool release_on_grasp, bool both_pads) {
   std::ofstream(xml) << kHandoverScene;
   char error[1000] = "";
   mjModel* m = mj_loadXML(xml.c_str(), nullptr, error, sizeof(error));
-  EXPECT_NE(m, nullptr) << error;
+  if (!m) {  // a failure, not a crash in mj_makeData
+    ADD_FAILURE() << error;
+    return {};
+  }
   mjData* d = mj_makeData(m);
   PersonScript p = person("person1", 0, -1, M_PI / 2, Vector3d(0.94, 0, 1.0));  // the hand at (0, -0.06, 1)
   p.holds_object = true;
