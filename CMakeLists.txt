@@ -40,6 +40,7 @@ find_package(tinyxml2 REQUIRED)  # behaviour-tree XML
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # Where the models and configs live; compiled in so that `sag` runs from any folder.
@@ -60,7 +61,7 @@ file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
 # EGL and OSMesa are dlopen()ed by the renderer (see renderer.cpp: MuJoCo binds GL functions once per
 # process); these targets bring their headers, and --as-needed drops the unused link entries.
-target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA)
+target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA Threads::Threads)
 
 # The application layer (everything of the CLI but main) and the CLI itself.
 file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

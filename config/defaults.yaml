@@ -194,6 +194,9 @@ camera:                           # eye-in-hand RGB-D (D435i-like, colour and de
   enabled: true
   width: 640                      # [px], 1..1280
   height: 480                     # [px], 1..720
+  render_threads: 1               # threads that render the frames while the physics runs on (the frame is needed
+                                  #   only after the latency; the same log with any number), 0 (render on the
+                                  #   physics thread)..4
   rate_hz: 30.0                   # frames per simulated second [Hz], (0, 1000]
   latency_s: 0.0333               # capture -> delivery to the vision pipeline [s] (one frame), [0, 10]
   depth_noise_scale: 1.0          # x the D435i RMS law Z^2 * 0.08 / (390 px * 0.05 m); 0: noiseless; [0, 100]

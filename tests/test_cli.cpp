@@ -4,10 +4,13 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -162,6 +165,34 @@ TEST(Cli, TheSameScenarioAndSeedGiveTheSameLog) {
   EXPECT_FALSE(logs[0].empty());
   EXPECT_EQ(logs[0], logs[1]);
   EXPECT_NE(logs[0], logs[2]);  // another seed, other noise
+}
+
+TEST(Cli, TheNumberOfRenderThreadsAndTheMachinesLoadDoNotChangeTheLog) {
+  // The camera's frames are rendered off the physics thread and handed over at their simulated delivery time
+  // (sim/rendered_camera.h): 0 (in place), 1 and 2 render threads, the last with the machine loaded by two
+  // spinning threads (the render threads then finish at other wall times), give the same log, byte for byte.
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
+  const int threads[4] = {0, 1, 2, 2};
+  std::string logs[4];
+  for (int i = 0; i < 4; ++i) {
+    std::atomic<bool> spin{i == 3};
+    std::vector<std::thread> load;
+    for (int k = 0; k < 2 && spin; ++k) load.emplace_back([&] { while (spin.load()) {} });
+    const fs::path out = dir / ("render_threads_" + std::to_string(i));
+    fs::remove_all(out);
+    const Result r = sag("run visual-servo --no-video --duration 1.2 --seed 5 --set camera.drop_probability=0.2 --set "
+                         "camera.render_threads=" + std::to_string(threads[i]) + " --out " + out.string());
+    spin = false;
+    for (auto& th : load) th.join();
+    ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;  // 1.2 s is too short for the checks: a failed run
+    std::ifstream in(out / "log.csv");
+    logs[i].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    const auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+    EXPECT_EQ(j["timing"]["render_threads"], threads[i]);
+    EXPECT_GT(j["camera_frames"]["delivered"].get<int>(), 20);  // 36 frames in 1.2 s, less the drops
+  }
+  ASSERT_FALSE(logs[0].empty());
+  for (int i = 1; i < 4; ++i) EXPECT_TRUE(logs[i] == logs[0]) << "run " << i << " differs";
 }
 
 TEST(Cli, RunWithoutAScenarioIsTheSagBottleExperiment) {

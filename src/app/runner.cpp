@@ -25,6 +25,7 @@
 #include "app/run_log.h"
 #include "app/video_overlay.h"
 #include "sim/camera_sensor.h"
+#include "sim/rendered_camera.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
 #include "vision/camera_model.h"
@@ -199,11 +200,14 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   }
 
   const bool want_video = o.video && outs.video_enabled;
-  std::unique_ptr<sim::Renderer> renderer;
-  if (sim.camera_enabled || want_video) {
-    renderer = std::make_unique<sim::Renderer>(world.model(), std::max(sim.camera_width, outs.video_width),
-                                               std::max(sim.camera_height, outs.video_height));
+  // The camera renders on its own threads (sim/rendered_camera.h); the video view here, on its own renderer.
+  std::unique_ptr<sim::RenderedCamera> camera;
+  if (sim.camera_enabled) {
+    camera = std::make_unique<sim::RenderedCamera>(world.model(), cam_id, sim.camera_width, sim.camera_height,
+                                                   sim.camera_render_threads, sim.camera_sensor);
   }
+  std::unique_ptr<sim::Renderer> renderer;
+  if (want_video) renderer = std::make_unique<sim::Renderer>(world.model(), outs.video_width, outs.video_height);
   sim::VideoWriter video;
   std::string video_error;
   bool video_open = false;
@@ -224,15 +228,15 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
 
   const double dt = world.timestep();
   const long n_ticks = std::lround(sim.duration_s / dt);
-  std::vector<double> t_control, t_physics, t_render, t_detect;
+  std::vector<double> t_control, t_physics, t_detect;
   t_control.reserve(n_ticks);
   t_physics.reserve(n_ticks);
   const long log_every = std::max(1L, std::lround(1.0 / (outs.log_rate_hz * dt)));
   const double video_period = 1.0 / outs.video_fps;
   double next_video = 0;
-  sim::RgbdFrame cam_frame;
+  sim::RgbdFrame cam_frame;  // the video inset: the last frame the robot got
   std::vector<uint8_t> inset_rgb;
-  sim::CameraSensor camera(sim.camera_sensor);
+  if (camera) camera->reserveTimings(static_cast<size_t>(sim.duration_s * sim.camera_sensor.rate_hz) + 2);
   std::vector<uint8_t> view_rgb;
   // The video: a view that frames the robot, the object and the people, the force a person applies as an
   // arrow, a caption (time, phase), and a contact sheet of snapshots at the run's events.
@@ -276,7 +280,12 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
 
     // The robot's computer: state estimate => perception (frames arrive after the camera's latency) =>
     // behaviour => whole-body controller.
-    const sim::CameraFrame* frame = renderer && sim.camera_enabled ? camera.deliver(t) : nullptr;
+    const sim::CameraFrame* frame = camera ? camera->deliver(t) : nullptr;
+    if (frame && video_open) {
+      cam_frame.width = frame->image.width;
+      cam_frame.height = frame->image.height;
+      cam_frame.rgb.assign(frame->image.rgb.begin(), frame->image.rgb.end());
+    }
     const auto c0 = Clock::now();
     model.update(est);
     const ActuatorVector& tau = robot.tick(model, est, frame, dt);
@@ -330,11 +339,8 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
 
     // The camera renders only at its own rate (the frame reaches perception after the latency); the video
     // at its own.
-    if (renderer && sim.camera_enabled && camera.due(t)) {
-      const auto r0 = Clock::now();
-      renderer->renderCamera(world.data(), cam_id, sim.camera_width, sim.camera_height, cam_frame);
-      t_render.push_back(elapsedUs(r0, Clock::now()) * 1e-3);
-      camera.capture(cam_frame, t, model.cameraPosition(), model.cameraRotation(), model.basePosition(),
+    if (camera && camera->due(t)) {
+      camera->capture(world.data(), t, model.cameraPosition(), model.cameraRotation(), model.basePosition(),
                      model.baseRotation());
     }
     if (rec.phase != last_phase) {  // snapshots at the phases' starts and at the people's events
@@ -551,9 +557,17 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
                    {"no_fall", true}};
   j["timing"] = {{"control_tick_us", stats(t_control, "us")},
                  {"physics_step_us", stats(t_physics, "us")},
-                 {"camera_render_ms", stats(t_render, "ms")},
+                 {"camera_render_ms", stats(camera ? camera->renderMs() : std::vector<double>{}, "ms")},
                  {"detection_ms", stats(t_detect, "ms")},
-                 {"render_backend", renderer ? renderer->backend() : "none"}};
+                 {"render_backend", camera ? camera->backend() : renderer ? renderer->backend() : "none"},
+                 {"render_threads", camera ? camera->threads() : 0},
+                 {"camera_wait_s", camera ? camera->waitedS() : 0.0}};
+  // Issue 12's measure of the loop's overhead: 1 when the run costs no more than rendering its camera frames
+  // one after the other (real-time factor x frames per simulated second x median render time).
+  if (camera && !camera->renderMs().empty()) {
+    j["render_bound_efficiency"] = j["real_time_factor"].get<double>() * sim.camera_sensor.rate_hz *
+                                   j["timing"]["camera_render_ms"]["median"].get<double>() * 1e-3;
+  }
   j["video"] = video_ok ? "video.mp4" : (want_video ? "failed: " + video_error : "disabled");
   log.close();
   std::string plot_error;
@@ -573,9 +587,11 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   // The camera's frames: captured = delivered + dropped + overwritten + in flight at the end; what the robot saw
   // of them (processed; missing: frame periods without a frame, vision/frame_timing.h).
   const vision::PerceptionOut& perc = robot.perception().out();
-  j["camera_frames"] = {{"captured", camera.captured()},       {"delivered", camera.delivered()},
-                        {"dropped", camera.dropped()},         {"overwritten", camera.overwritten()},
-                        {"in_flight", camera.inFlight()},      {"processed", perc.frames},
+  const sim::CameraSensor idle_sensor(sim.camera_sensor);  // the counts of a camera that is off: zeros
+  const sim::CameraSensor& cs = camera ? camera->sensor() : idle_sensor;
+  j["camera_frames"] = {{"captured", cs.captured()},       {"delivered", cs.delivered()},
+                        {"dropped", cs.dropped()},         {"overwritten", cs.overwritten()},
+                        {"in_flight", cs.inFlight()},      {"processed", perc.frames},
                         {"missing", perc.frames_missing_total},  {"late_gaps", perc.late_gaps},
                         {"max_gap_s", perc.max_gap_s},           {"servo_decays", rec.wbc.servo_decays}};
   if (rec.perception.everSeen()) {

@@ -11,8 +11,10 @@
 // Faults (faults.camera.*, off by default): extra drops (fault_drop_probability, an independent second draw), extra
 // latency (fault_latency_s, added to latency_s) and depth holes: a fraction of the valid depth pixels set to 0
 // (invalid, as a D435i reads on dark, shiny or thin surfaces), in discs of hole_radius_px (0: single pixels).
-// Deterministic: the noise and the drops come from one generator seeded by the scenario seed; the faults from a
-// second one (seed + kFaultSeedOffset), so turning a fault on leaves the nominal noise and drops as they were.
+// Deterministic: the drops come from one generator seeded by the scenario seed and the fault's drops from a second
+// one (seed + kFaultSeedOffset), drawn in capture order; a frame's depth noise and holes from generators seeded by
+// the seed (or the fault's) and the frame's number, so that a frame developed on any thread, in any order, is the
+// same frame, and turning a fault on leaves the nominal noise and drops as they were.
 // Frames are kept in a fixed ring of buffers: no allocation after the first frames.
 #pragma once
 
@@ -52,6 +54,7 @@ struct CameraFrame {
   Eigen::Matrix3d cam_rot = Eigen::Matrix3d::Identity();  // world <- optical
   Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d base_rot = Eigen::Matrix3d::Identity();  // world <- trunk
+  long number = 0;  // 0, 1, ...: the frame's place among the captured frames (dropped ones included)
 };
 
 class CameraSensor {
@@ -63,7 +66,23 @@ class CameraSensor {
   bool capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
                const Eigen::Vector3d& base_pos = Eigen::Vector3d::Zero(),
                const Eigen::Matrix3d& base_rot = Eigen::Matrix3d::Identity());
-  // The oldest frame whose delivery time has come, or nullptr. Valid until the next capture().
+  // capture() in two steps, for a frame rendered off the physics thread (sim/rendered_camera.h):
+  //  begin() (the caller's thread, in capture order): counts the frame and draws its drop; returns -1 if dropped,
+  //    else the ring slot that holds it (overwriting the oldest undelivered frame when the ring is full: see
+  //    slotToOverwrite());
+  //  the renderer fills image(slot), then develop(slot) adds the depth noise and holes (any thread; touches only
+  //    that slot); the slot must be developed before deliver() hands it out.
+  int begin(double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
+            const Eigen::Vector3d& base_pos = Eigen::Vector3d::Zero(),
+            const Eigen::Matrix3d& base_rot = Eigen::Matrix3d::Identity());
+  RgbdFrame& image(int slot) { return ring_[slot].image; }
+  void develop(int slot);
+  // The slot the next begin() overwrites if it keeps the frame (the ring is full), or -1.
+  int slotToOverwrite() const { return count_ == static_cast<int>(ring_.size()) ? head_ : -1; }
+  // The slot deliver(t) would hand out, or -1.
+  int dueSlot(double t) const;
+  int ringSize() const { return static_cast<int>(ring_.size()); }
+  // The oldest frame whose delivery time has come, or nullptr. Valid until the next capture()/begin().
   const CameraFrame* deliver(double t);
   long captured() const { return captured_; }
   long dropped() const { return dropped_; }
@@ -75,11 +94,10 @@ class CameraSensor {
 
  private:
   CameraSensorParams p_;
-  std::mt19937 rng_;
-  std::normal_distribution<float> gauss_{0.0f, 1.0f};
+  std::mt19937 rng_;        // the drops, in capture order
+  std::mt19937 fault_rng_;  // the fault's drops, in capture order
   std::uniform_real_distribution<double> uni_{0.0, 1.0};
-  void punchHoles(RgbdFrame& f);
-  std::mt19937 fault_rng_;
+  void punchHoles(RgbdFrame& f, std::mt19937& g) const;
   std::vector<CameraFrame> ring_;
   int head_ = 0, count_ = 0;  // queued frames: ring_[head_ .. head_ + count_)
   double next_capture_ = 0;

@@ -297,8 +297,8 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
     MujocoErrorsThrow trap;
     mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
     scene_made_ = true;
-    // Nothing the colour segmentation needs: shadows and reflections cost extra passes on a CPU rasteriser.
-    // The skybox is switched per call (renderScene).
+    // The external views (the camera's scene is a CameraScene): no shadows or reflections either, the extra
+    // passes cost on a CPU rasteriser; the skybox on.
     scn_.flags[mjRND_SHADOW] = 0;
     scn_.flags[mjRND_REFLECTION] = 0;
 
@@ -424,18 +424,14 @@ int Renderer::addMarkers(const ViewMarkers& mk) {
   return drawn;
 }
 
-int Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth,
-                          const ViewMarkers* markers) {
+int Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, const ViewMarkers* markers) {
   gl_->makeCurrent();
-  // The skybox is a textured box at ~0.7 far that writes depth: off for RGB-D so that the background reads
-  // exactly far (and one full-screen pass less); on for the external views.
-  scn_.flags[mjRND_SKYBOX] = with_depth ? 0 : 1;
   // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
   mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
   const int drawn = markers ? addMarkers(*markers) : 0;
   const mjrRect vp{0, 0, width, height};
   mjr_render(vp, &scn_, &con_);
-  mjr_readPixels(rgb_bottom_up_.data(), with_depth ? depth_raw_.data() : nullptr, vp, &con_);
+  mjr_readPixels(rgb_bottom_up_.data(), nullptr, vp, &con_);
   return drawn;
 }
 
@@ -445,15 +441,56 @@ void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
     std::memcpy(dst + row * r, rgb_bottom_up_.data() + row * (height - 1 - r), row);
 }
 
-void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out) {
-  checkSize(width, height, "renderCamera");
+CameraScene::CameraScene(const mjModel* m) : m_(m) {
+  if (!m) throw std::invalid_argument("CameraScene: null mjModel");
+  mjv_defaultOption(&opt_);
+  // Sites are markers (the TCP dot), not things a real camera sees.
+  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
+  mjv_defaultPerturb(&pert_);
+  mjv_defaultScene(&scn_);
+  {
+    MujocoErrorsThrow trap;
+    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
+  }
+  // Nothing the colour segmentation needs: shadows and reflections cost extra passes on a CPU rasteriser. The
+  // skybox is a textured box at ~0.7 far that writes depth: off, so that the background reads exactly far (and
+  // one full-screen pass less).
+  scn_.flags[mjRND_SHADOW] = 0;
+  scn_.flags[mjRND_REFLECTION] = 0;
+  scn_.flags[mjRND_SKYBOX] = 0;
+}
+
+CameraScene::~CameraScene() { mjv_freeScene(&scn_); }
+
+void CameraScene::update(const mjData* d, int cam_id) {
   if (cam_id < 0 || cam_id >= m_->ncam)
-    throw std::out_of_range("Renderer::renderCamera: camera id " + std::to_string(cam_id) + " not in model");
+    throw std::out_of_range("CameraScene::update: camera id " + std::to_string(cam_id) + " not in model");
+  cam_id_ = cam_id;
   mjvCamera cam;
   mjv_defaultCamera(&cam);
   cam.type = mjCAMERA_FIXED;
   cam.fixedcamid = cam_id;
-  renderScene(d, cam, width, height, true);
+  // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
+  mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
+}
+
+void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out) {
+  checkSize(width, height, "renderCamera");
+  if (cam_id < 0 || cam_id >= m_->ncam)
+    throw std::out_of_range("Renderer::renderCamera: camera id " + std::to_string(cam_id) + " not in model");
+  if (!cam_scene_) cam_scene_ = std::make_unique<CameraScene>(m_);
+  cam_scene_->update(d, cam_id);
+  renderCamera(*cam_scene_, width, height, out);
+}
+
+void Renderer::renderCamera(CameraScene& scene, int width, int height, RgbdFrame& out) {
+  checkSize(width, height, "renderCamera");
+  if (scene.m_ != m_ || scene.cam_id_ < 0)
+    throw std::invalid_argument("Renderer::renderCamera: the scene is of another model or was never updated");
+  gl_->makeCurrent();
+  const mjrRect vp{0, 0, width, height};
+  mjr_render(vp, &scene.scn_, &con_);
+  mjr_readPixels(rgb_bottom_up_.data(), depth_raw_.data(), vp, &con_);
 
   const size_t n = static_cast<size_t>(width) * height;
   if (out.width != width || out.height != height || out.rgb.size() != 3 * n || out.depth_m.size() != n) {
@@ -497,7 +534,7 @@ int Renderer::renderViewImpl(const mjData* d, const FreeView& v, int width, int 
   cam.distance = v.distance;
   cam.azimuth = v.azimuth_deg;
   cam.elevation = v.elevation_deg;
-  const int drawn = renderScene(d, cam, width, height, false, markers);
+  const int drawn = renderScene(d, cam, width, height, markers);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
   copyRgbTopDown(width, height, rgb_top_down.data());
   return drawn;

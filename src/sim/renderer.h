@@ -75,6 +75,30 @@ struct ViewMarkers {
   bool addSphere(const double pos[3], double radius_m, const float rgba[4]);
 };
 
+// What a model camera sees at one instant, taken from mjData without any GL call (mjv_updateScene), so that
+// the physics thread can take it and a render thread draw it later (Renderer::renderCamera(CameraScene&, ...)).
+// The same options as Renderer::renderCamera: no skybox, shadows or reflections, sites hidden. Allocated once
+// (mjv_makeScene); update() allocates nothing. m must outlive it.
+class CameraScene {
+ public:
+  explicit CameraScene(const mjModel* m);
+  ~CameraScene();
+  CameraScene(const CameraScene&) = delete;
+  CameraScene& operator=(const CameraScene&) = delete;
+  // Model camera cam_id in the state d (mj_forward or mj_kinematics done). d is only read (MuJoCo's API takes
+  // mjData*): do not step d concurrently. Throws std::out_of_range for a camera the model does not have.
+  void update(const mjData* d, int cam_id);
+  int camId() const { return cam_id_; }
+
+ private:
+  friend class Renderer;
+  const mjModel* m_;
+  int cam_id_ = -1;
+  mjvScene scn_;
+  mjvOption opt_;
+  mjvPerturb pert_;
+};
+
 class Renderer {
  public:
   // m must outlive the Renderer. max_width x max_height must fit the model's offscreen buffer
@@ -100,6 +124,9 @@ class Renderer {
   // d is only read, but MuJoCo's mjv_updateScene takes mjData* (it may use d's scratch stack): do not step
   // d concurrently. out's buffers are reallocated only when the size changes.
   void renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out);
+  // The same from a scene taken earlier (possibly on another thread: render on this renderer's thread).
+  // mjr_render sorts the scene's geoms, hence the non-const scene.
+  void renderCamera(CameraScene& scene, int width, int height, RgbdFrame& out);
 
   // Render an external view (with the skybox); rgb_top_down is resized to width*height*3 (no reallocation
   // at a fixed size).
@@ -119,8 +146,7 @@ class Renderer {
  private:
   void checkSize(int width, int height, const char* what) const;
   // markers: drawn after mjv_updateScene (nullptr: none); returns how many were drawn.
-  int renderScene(const mjData* d, mjvCamera& cam, int width, int height, bool with_depth,
-                  const ViewMarkers* markers = nullptr);
+  int renderScene(const mjData* d, mjvCamera& cam, int width, int height, const ViewMarkers* markers = nullptr);
   int addMarkers(const ViewMarkers& markers);
   int renderViewImpl(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
                      const ViewMarkers* markers);
@@ -130,7 +156,8 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   const mjModel* m_;
   int max_w_, max_h_;
-  mjvScene scn_;
+  mjvScene scn_;                           // the external views'
+  std::unique_ptr<CameraScene> cam_scene_;  // renderCamera(d, ...)'s
   mjrContext con_;
   mjvOption opt_;
   mjvPerturb pert_;

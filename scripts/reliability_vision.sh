@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The camera-fault and SAG campaigns behind docs/reliability.md (issue 11), the second half of
+# scripts/reliability.sh: the same `sag campaign` form on the scenarios that use the camera.
+#   bash scripts/reliability_vision.sh [OUT] [JOBS] [PART...]   (OUT default runs/reliability-vision;
+#                                                                 PART: servo, sag or both, the default)
+# servo: `visual-servo-trot` for 8 s (the trot from 1.6-2.4 s, drawn: a whole 1.3 Hz cycle of gait phase;
+#   depth noise 0.5-2x drawn), 50 seeds per camera fault and level; success = its checks (the bottle seen in
+#   every delivered frame with |e| < 0.15, tilt < 5 deg) and no fall, trip or MuJoCo warning. About 6 min per
+#   level here (14 s per run on one core).
+# sag: `sag-bottle` with 20% frame drops + 100 ms extra latency (the issue's test), 50 seeds, heading +-30 deg
+#   and depth noise drawn as in scripts/ablation.sh; about 32 min here (77 s per run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${1:-runs/reliability-vision}
+JOBS=${2:-$(nproc)}
+shift $(( $# >= 2 ? 2 : $# ))
+PARTS=("$@")
+[ ${#PARTS[@]} -eq 0 ] && PARTS=(servo sag)
+SAG=${SAG:-./build/sag}
+SERVO=(--trials 50 --jobs "$JOBS" --seed 0 --duration 8
+       --randomize locomotion.gait.start_s=1.6:2.4 --randomize camera.depth_noise_scale=0.5:2)
+servo() {  # NAME ARGS...: one campaign of visual-servo-trot into OUT/NAME
+  local name=$1
+  shift
+  "$SAG" campaign visual-servo-trot "${SERVO[@]}" "$@" --out "$OUT/$name"
+}
+for part in "${PARTS[@]}"; do
+  case $part in
+    servo)
+      servo camera-drops --compare faults.camera.drop_probability=0.0,0.2,0.5   # 0.0: the fault-free baseline
+      servo camera-latency --compare faults.camera.latency_s=0.1,0.15
+      servo camera-drops-latency --set faults.camera.drop_probability=0.2 --set faults.camera.latency_s=0.1
+      servo camera-depth-holes --set faults.camera.depth_hole_fraction=0.2 --set faults.camera.depth_hole_radius_px=3
+      # A blue crate (0.25 m, the bottle's colour) on the floor 0.7 m left of and behind the bottle, in view.
+      servo camera-distractor --set objects.distractor_enabled=true --set "objects.distractor_position=[2.4,0.4,0.125]"
+      ;;
+    sag)
+      "$SAG" campaign sag-bottle --trials 50 --jobs "$JOBS" --seed 0 --randomize robot.base_yaw_deg=-30:30 \
+          --randomize camera.depth_noise_scale=0.5:2 --set faults.camera.drop_probability=0.2 \
+          --set faults.camera.latency_s=0.1 --out "$OUT/sag-drops-latency"
+      ;;
+    *) echo "reliability_vision.sh: unknown part '$part' (expected servo or sag)" >&2; exit 2 ;;
+  esac
+done
+python3 scripts/reliability_table.py "$OUT" > "$OUT/reliability.md"
+cat "$OUT/reliability.md"
