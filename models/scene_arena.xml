@@ -18,7 +18,10 @@
   <visual>
     <!-- near/far planes are fractions of the model extent; RGB-D depth is linearised with them. -->
     <map znear="0.002" zfar="0.8"/>
-    <quality shadowsize="0" offsamples="0"/>  <!-- no multisampling: 3x faster, colour and depth from one surface at edges -->
+    <!-- No multisampling: 3x faster, colour and depth from one surface at edges. 14 x 8 facets per sphere,
+         capsule and cylinder (MuJoCo: 28 x 16): 15% faster on llvmpipe; the bottle's outline within 0.8 mm
+         (2.5% of its radius) of the circle, half a pixel at 1 m (docs/performance.md). -->
+    <quality shadowsize="0" offsamples="0" numslices="14" numstacks="8"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
     <global offwidth="1280" offheight="720"/>
   </visual>

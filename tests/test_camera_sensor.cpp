@@ -60,6 +60,33 @@ TEST(CameraSensor, DepthNoiseFollowsTheD435iRmsLaw) {
   EXPECT_NEAR(sum / n, 0.0, 3 * expected / std::sqrt(n));
 }
 
+TEST(CameraSensor, DepthNoiseIsGaussianAndIndependentFromPixelToPixel) {
+  // The noise is drawn from a table of normal quantiles (camera_sensor.cpp): its shape, not only its RMS.
+  CameraSensorParams p;
+  CameraSensor cam(p);
+  const RgbdFrame f = flatFrame(2.0f, 400, 400);
+  cam.capture(f, 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  const CameraFrame* d = cam.deliver(1.0);
+  ASSERT_NE(d, nullptr);
+  const double sigma = cam.depthRms(2.0);
+  const auto& z = d->image.depth_m;
+  const double n = z.size();
+  double in1 = 0, in2 = 0, m4 = 0, lag = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    const double e = (z[i] - 2.0) / sigma;
+    in1 += std::abs(e) < 1;
+    in2 += std::abs(e) < 2;
+    m4 += e * e * e * e;
+    if (i + 1 < z.size()) lag += e * (z[i + 1] - 2.0) / sigma;
+  }
+  // 160000 samples: a fraction p is within sqrt(p (1 - p) / n) ~ 0.12% (1 sigma); 4 sigma bounds. The fourth
+  // moment of N(0, 1) is 3 (its standard error sqrt(96 / n) ~ 0.025); the neighbours' correlation 0 +- 1/sqrt(n).
+  EXPECT_NEAR(in1 / n, 0.6827, 4 * std::sqrt(0.6827 * 0.3173 / n));
+  EXPECT_NEAR(in2 / n, 0.9545, 4 * std::sqrt(0.9545 * 0.0455 / n));
+  EXPECT_NEAR(m4 / n, 3.0, 4 * std::sqrt(96.0 / n));
+  EXPECT_NEAR(lag / n, 0.0, 4 / std::sqrt(n));
+}
+
 TEST(CameraSensor, OutOfRangeDepthIsInvalidAndDropsFollowTheirProbability) {
   CameraSensorParams p;
   p.drop_probability = 0.2;

@@ -1,5 +1,6 @@
 #include "app/plots.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,11 +10,38 @@
 #include <string>
 #include <utility>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
 namespace fs = std::filesystem;
 
 namespace sag::app {
 
 namespace {
+
+// `sh -c cmd` in a process group of its own from its first instruction (posix_spawn's SETPGROUP, set before the
+// exec): a second Ctrl-C on the terminal while a stopped run writes its folder (app/interrupt.h) goes to the
+// run's group and never reaches gnuplot (setsid inside the command left the shell's start-up exposed). Returns
+// the exit status as std::system does (-1: not started).
+int runOutsideTheProcessGroup(const std::string& cmd) {
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;  // a signal (the run's stop handler) interrupted the wait: wait on
+  }
+  return status;
+}
 
 // One element of a gnuplot `plot` command. Unless raw, body follows "'log.csv' " and `needs` lists the
 // log.csv columns it reads: it is plotted only if each of them exists and holds a finite number (a string
@@ -425,12 +453,8 @@ std::vector<std::string> writePlots(const std::string& run_dir, const PlotOption
     written.push_back(p.file);
   }
   gp.close();
-  // gnuplot in a session of its own (setsid, util-linux): a second Ctrl-C on the terminal while a stopped run writes
-  // its folder (app/interrupt.h) does not reach it.
-  const std::string cmd = "cd '" + dir.string() +
-                          "' && if command -v setsid >/dev/null; then exec setsid gnuplot plots.gp > plots.log 2>&1; "
-                          "else exec gnuplot plots.gp > plots.log 2>&1; fi";
-  if (std::system(cmd.c_str()) != 0) {
+  const std::string cmd = "cd '" + dir.string() + "' && exec gnuplot plots.gp > plots.log 2>&1";
+  if (runOutsideTheProcessGroup(cmd) != 0) {
     if (error) *error = "gnuplot failed, see " + (dir / "plots.log").string();
     written.clear();
     return written;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace sag::sim {
 
@@ -15,10 +16,46 @@ uint32_t frameSeed(uint64_t seed, long number) {
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return static_cast<uint32_t>(z ^ (z >> 31));
 }
+
+// The depth noise's N(0, 1): 65536 equally likely quantiles, z_i = Phi^-1((i + 0.5) / 65536), one picked per
+// pixel by 16 random bits. The marginal distribution is exact up to that discretisation (the tails end at
+// 4.3 sigma); a pixel costs ~1 ns against ~25 ns for std::normal_distribution over mt19937, which was a third
+// of a frame's time (docs/performance.md). Computed once per process (by bisection on erfc: ~20 ms).
+constexpr int kQuantileBits = 16;
+const std::vector<float>& normalQuantiles() {
+  static const std::vector<float> table = [] {
+    const int n = 1 << kQuantileBits;
+    std::vector<float> q(n);
+    for (int i = 0; i < n / 2; ++i) {
+      const double u = (i + 0.5) / n;  // lower half; the upper half by symmetry
+      double lo = -10, hi = 0;
+      for (int k = 0; k < 44; ++k) {   // 10 / 2^44: far below float precision
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < u ? lo : hi) = mid;
+      }
+      q[i] = static_cast<float>(0.5 * (lo + hi));
+      q[n - 1 - i] = -q[i];
+    }
+    return q;
+  }();
+  return table;
+}
+
+// SplitMix64: a fast generator for the per-pixel picks (64 bits: four picks).
+struct SplitMix64 {
+  uint64_t s;
+  uint64_t next() {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+};
 }  // namespace
 
 CameraSensor::CameraSensor(const CameraSensorParams& p)
     : p_(p), rng_(p.seed), fault_rng_(p.seed + kFaultSeedOffset) {
+  if (p.noise_scale > 0) normalQuantiles();  // built here, not in the first frame
   // Enough buffers for every frame in flight during the latency, plus the one being delivered.
   const int in_flight = static_cast<int>(std::ceil(p.totalLatency() * p.rate_hz)) + 2;
   ring_.resize(in_flight);
@@ -70,15 +107,32 @@ int CameraSensor::begin(double t, const Eigen::Vector3d& cam_pos, const Eigen::M
 void CameraSensor::develop(int slot) {
   CameraFrame& f = ring_[slot];
   // This frame's own generators: the same noise whichever thread develops it, and in whatever order.
-  std::mt19937 g(frameSeed(p_.seed, f.number));
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
   float* depth = f.image.depth_m.data();
   const size_t n = f.image.depth_m.size();
-  for (size_t i = 0; i < n; ++i) {
-    const float z = depth[i];
-    float out = z;
-    if (p_.noise_scale > 0) out = z + static_cast<float>(depthRms(z)) * gauss(g);
-    depth[i] = (z < p_.min_depth_m || z > p_.max_depth_m) ? 0.0f : out;  // no return: invalid
+  const float zmin = static_cast<float>(p_.min_depth_m), zmax = static_cast<float>(p_.max_depth_m);
+  if (p_.noise_scale > 0) {
+    const float* q = normalQuantiles().data();
+    // RMS(Z) = c Z^2 (depthRms), c as a float once.
+    const float c = static_cast<float>(p_.noise_scale * p_.subpixel / (p_.depth_focal_px * p_.baseline_m));
+    SplitMix64 g{(static_cast<uint64_t>(frameSeed(p_.seed, f.number)) << 32) | frameSeed(p_.seed ^ 0x5EED, f.number)};
+    uint64_t bits = 0;
+    int left = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const float z = depth[i];
+      if (z < zmin || z > zmax) {  // no return: invalid, and no draw spent on it
+        depth[i] = 0.0f;
+        continue;
+      }
+      if (left == 0) {
+        bits = g.next();
+        left = 64 / kQuantileBits;
+      }
+      depth[i] = z + c * z * z * q[bits & ((1u << kQuantileBits) - 1)];
+      bits >>= kQuantileBits;
+      --left;
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) depth[i] = (depth[i] < zmin || depth[i] > zmax) ? 0.0f : depth[i];
   }
   if (p_.hole_fraction > 0) {
     std::mt19937 fg(frameSeed(p_.seed + kFaultSeedOffset, f.number));
