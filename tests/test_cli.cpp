@@ -23,8 +23,9 @@ struct Result {
   std::string output;  // stdout + stderr
 };
 
-Result sag(const std::string& args) {
-  const std::string cmd = std::string(SAG_BINARY) + " " + args + " 2>&1";
+// A shell command line, its stdout and stderr together.
+Result shell(const std::string& cmd_line) {
+  const std::string cmd = cmd_line + " 2>&1";
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -33,6 +34,8 @@ Result sag(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Result sag(const std::string& args) { return shell(std::string(SAG_BINARY) + " " + args); }
 
 fs::path tempFile(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
@@ -193,6 +196,22 @@ TEST(Cli, TheNumberOfRenderThreadsAndTheMachinesLoadDoNotChangeTheLog) {
   }
   ASSERT_FALSE(logs[0].empty());
   for (int i = 1; i < 4; ++i) EXPECT_TRUE(logs[i] == logs[0]) << "run " << i << " differs";
+}
+
+TEST(Cli, TheProgressLineShowsTimeRateAndPhaseAtATerminalOnly) {
+  // At a terminal (a pseudo-terminal from util-linux's `script`), the progress line: simulated time, the
+  // real-time factor and the tree's phase; through a pipe, none of it.
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "util-linux `script` not installed";
+  const fs::path out = fs::temp_directory_path() / "sag_test_cli" / "progress_run";
+  fs::remove_all(out);
+  const std::string run = std::string(SAG_BINARY) + " run sag-bottle --no-video --duration 1.5 --out " + out.string();
+  const Result tty = shell("script -qec '" + run + "' /dev/null");
+  EXPECT_NE(tty.output.find("\r[sag-bottle] sim "), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("real-time factor"), std::string::npos) << tty.output;
+  EXPECT_NE(tty.output.find("Search"), std::string::npos) << tty.output;  // the tree starts with the search
+  const Result piped = shell(run + " | cat");
+  EXPECT_EQ(piped.output.find("\r["), std::string::npos) << piped.output;
+  EXPECT_NE(piped.output.find("sag-bottle: "), std::string::npos) << piped.output;  // the final line still
 }
 
 TEST(Cli, RunWithoutAScenarioIsTheSagBottleExperiment) {

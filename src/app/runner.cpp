@@ -153,15 +153,19 @@ struct EstimateError {
 class Progress {
  public:
   Progress(const std::string& name, double duration, bool enabled)
-      : name_(name), duration_(duration), enabled_(enabled && isatty(STDERR_FILENO)), start_(Clock::now()) {}
-  void update(double t) {
+      // Only for a person at a terminal: quiet when either stream goes to a file or a pipe (campaigns, CI, tee).
+      : name_(name), duration_(duration), enabled_(enabled && isatty(STDOUT_FILENO) && isatty(STDERR_FILENO)),
+        start_(Clock::now()) {}
+  // t: simulated time reached; phase: the behaviour's current phase or node ("" when it has none).
+  void update(double t, const char* phase) {
     if (!enabled_) return;
     const auto now = Clock::now();
     if (now - last_ < std::chrono::milliseconds(250)) return;
     last_ = now;
     const double wall = elapsedUs(start_, now) * 1e-6;
-    std::fprintf(stderr, "\r[%s] sim %6.2f / %.2f s  %3.0f%%  real-time factor %.2f ", name_.c_str(), t,
-                 duration_, 100.0 * t / duration_, wall > 0 ? t / wall : 0.0);
+    // \33[K clears the rest of the line: a shorter phase name leaves nothing of the longer one behind.
+    std::fprintf(stderr, "\r[%s] sim %6.2f / %.2f s  %3.0f%%  real-time factor %.2f  %s\33[K", name_.c_str(), t,
+                 duration_, 100.0 * t / duration_, wall > 0 ? t / wall : 0.0, phase && phase[0] ? phase : "");
     std::fflush(stderr);
   }
   void done() {
@@ -388,7 +392,7 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
       break;
     }
     t_end = world.time();
-    progress.update(t_end);
+    progress.update(t_end, rec.phase);
     if (robot.behaviour().finished()) {  // a behaviour tree that ended ends the run
       ++tick;
       break;
