@@ -8,8 +8,10 @@
 # N executions (within the time). Crashes, hangs, out-of-memory, leaks and unclear rejections are written to
 # build-fuzz/artifacts/TARGET/ (crash-*, timeout-*, oom-*, leak-*; replay one: build-fuzz/tests/fuzz/fuzz_TARGET
 # FILE). Prints the executions, exec/s and new findings per target; exit code 1 if any target found one, 2 on a
-# usage or build error. (slow-unit-* files, inputs that took over 10 s, are listed but are no finding: on a
-# loaded machine a stalled process makes them; a real hang is a timeout-*.)
+# usage or build error. Each target's executions are appended to build-fuzz/ledger.tsv, and the summary adds the
+# total over every run without a finding (the corpus, and so the search, carries over from run to run).
+# (slow-unit-* files, inputs that took over 10 s, are listed but are no finding: on a loaded machine a stalled
+# process makes them; a real hang is a timeout-*.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ALL=(scenario_yaml set tree_xml)
@@ -68,7 +70,13 @@ for t in "${TARGETS[@]}"; do
     grep -m3 -E '^(==[0-9]+==ERROR|fuzz: |SUMMARY|.*runtime error)' "$log" || tail -n 20 "$log"
   fi
   [ "$slow" -gt 0 ] && status="$status ($slow slow-unit file(s): replay them)"
-  summary+=("$(printf '%-14s %10s execs %7s exec/s %5s new corpus inputs  %s' "$t" "${execs:-?}" "${rate:-?}" "${added:-?}" "$status")")
+  # The ledger: every session's executions of each target, so that the totals over sessions (the corpus carries
+  # over in $BUILD/corpus) can be added up: date, target, commit, executions, exec/s, findings, status.
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$t" "$(git rev-parse --short HEAD 2>/dev/null || echo -)" \
+    "${execs:-0}" "${rate:-?}" "$new" "${status%% *}" >> "$BUILD/ledger.tsv"
+  total=$(awk -F'\t' -v t="$t" '$2 == t && $7 == "ok" {s += $4} END {print s + 0}' "$BUILD/ledger.tsv")
+  summary+=("$(printf '%-14s %10s execs %7s exec/s %5s new corpus inputs  %s  (all sessions: %s execs)' "$t" "${execs:-?}" \
+    "${rate:-?}" "${added:-?}" "$status" "$total")")
 done
 echo "== summary (${SECS} s per target)"
 printf '%s\n' "${summary[@]}"
