@@ -197,6 +197,8 @@ camera:                           # eye-in-hand RGB-D (D435i-like, colour and de
   render_threads: 1               # threads that render the frames while the physics runs on (the frame is needed
                                   #   only after the latency; the same log with any number), 0 (render on the
                                   #   physics thread)..4
+  textures: false                 # false: textured surfaces (the floor's checker) in their mean colour, a third
+                                  #   faster on a CPU rasteriser; nothing blue either way (docs/performance.md)
   rate_hz: 30.0                   # frames per simulated second [Hz], (0, 1000]
   latency_s: 0.0333               # capture -> delivery to the vision pipeline [s] (one frame), [0, 10]
   depth_noise_scale: 1.0          # x the D435i RMS law Z^2 * 0.08 / (390 px * 0.05 m); 0: noiseless; [0, 100]

@@ -349,6 +349,56 @@ TEST_P(ArenaPlacement, BoxCentreIsTheProjectedBottleAndDepthItsFrontSurface) {
 // On the optical axis and 0.25 of the half-width (80 px) / half-height (60 px) off it, at 1, 2 and 3 m
 // (at 1 m the bottle is 126 px tall: below the centre the gripper fingers would hide it, so the low
 // placements are at 2 and 3 m).
+// The camera draws textured surfaces (the floor's checker) in their mean colour by default (camera.textures,
+// sim::CameraScene: a third of a frame's render time on llvmpipe). No texture of the arena is blue, so the blob is
+// the same one with and without them: the same box, area within 0.5% and centre within 0.1 px (pixels at the
+// silhouette that mix the bottle with the floor behind it may flip), the same depth.
+TEST_P(ArenaPlacement, TheFloorsTextureChangesNothingTheSegmentationSees) {
+  const Placement pl = GetParam();
+  placeBottleAtPixel(pl.u, pl.v, pl.Z);
+  Detection det[2];
+  for (int textures = 0; textures < 2; ++textures) {
+    sag::sim::CameraScene scene(world_->model(), textures == 1);
+    scene.update(world_->data(), cam_);
+    RgbdFrame f;
+    renderer_->renderCamera(scene, kW, kH, f);
+    ColorSegmenter seg(SegmentationParams{}, kW, kH);
+    ASSERT_TRUE(seg.detect(f.rgb.data(), f.depth_m.data(), K_, 0.0, det[textures]));
+  }
+  EXPECT_EQ(det[0].bbox_x, det[1].bbox_x);
+  EXPECT_EQ(det[0].bbox_y, det[1].bbox_y);
+  EXPECT_EQ(det[0].bbox_w, det[1].bbox_w);
+  EXPECT_EQ(det[0].bbox_h, det[1].bbox_h);
+  EXPECT_NEAR(det[0].area_px, det[1].area_px, 0.005 * det[1].area_px);
+  EXPECT_NEAR(det[0].center_px.x(), det[1].center_px.x(), 0.1);
+  EXPECT_NEAR(det[0].center_px.y(), det[1].center_px.y(), 0.1);
+  EXPECT_NEAR(det[0].depth_m, det[1].depth_m, 1e-3);
+}
+
+TEST_F(Arena, WithoutTexturesTheFloorIsItsCheckersMeanColour) {
+  // Looking down at the floor in front of the robot: the textured render's mean colour over a patch of many
+  // checker squares is the untextured render's colour there (both lit alike), within 2 grey levels.
+  setHomePose(0.0);
+  world_->setStaticBodyPosition("stool", Vector3d(-4, -4, 0));
+  world_->setFreeBodyPosition("bottle", Vector3d(-4, -4, 0.6));
+  world_->forward();
+  double mean[2][3] = {};
+  for (int textures = 0; textures < 2; ++textures) {
+    sag::sim::CameraScene scene(world_->model(), textures == 1);
+    scene.update(world_->data(), cam_);
+    RgbdFrame f;
+    renderer_->renderCamera(scene, kW, kH, f);
+    // The bottom third of the image sees the floor (the home pose looks ~10 deg down).
+    long n = 0;
+    for (int v = 2 * kH / 3; v < kH; ++v)
+      for (int u = 0; u < kW; ++u, ++n)
+        for (int c = 0; c < 3; ++c) mean[textures][c] += f.rgb[3 * (v * kW + u) + c];
+    for (int c = 0; c < 3; ++c) mean[textures][c] /= n;
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean[0][c], mean[1][c], 2.0) << "channel " << c;
+  EXPECT_GT(mean[1][0], 40.0);  // the floor is in view, not the black background
+}
+
 INSTANTIATE_TEST_SUITE_P(
     OneTwoThreeMetres, ArenaPlacement,
     ::testing::Values(Placement{319.5, 239.5, 1.0}, Placement{319.5, 239.5, 2.0}, Placement{319.5, 239.5, 3.0},

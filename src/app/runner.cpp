@@ -208,7 +208,7 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   std::unique_ptr<sim::RenderedCamera> camera;
   if (sim.camera_enabled) {
     camera = std::make_unique<sim::RenderedCamera>(world.model(), cam_id, sim.camera_width, sim.camera_height,
-                                                   sim.camera_render_threads, sim.camera_sensor);
+                                                   sim.camera_render_threads, sim.camera_sensor, sim.camera_textures);
   }
   std::unique_ptr<sim::Renderer> renderer;
   if (want_video) renderer = std::make_unique<sim::Renderer>(world.model(), outs.video_width, outs.video_height);
@@ -673,7 +673,9 @@ void renderScenario(const Scenario& s, const std::string& out_dir) {
                       outs.video_width, outs.video_height, rgb);
   sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, outs.video_width, outs.video_height);
   sim::RgbdFrame frame;
-  renderer.renderCamera(world.data(), cam_id, sim.camera_width, sim.camera_height, frame);
+  sim::CameraScene scene(world.model(), sim.camera_textures);  // what the robot's camera sees
+  scene.update(world.data(), cam_id);
+  renderer.renderCamera(scene, sim.camera_width, sim.camera_height, frame);
   sim::writePng((fs::path(out_dir) / "camera_rgb.png").string(), frame.rgb, frame.width, frame.height);
   sim::writeDepthPng16((fs::path(out_dir) / "camera_depth.png").string(), frame.depth_m, frame.width, frame.height);
 }

@@ -420,6 +420,7 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   sim.camera_width = c.getIntInRange("camera.width", 1, 1280);
   sim.camera_height = c.getIntInRange("camera.height", 1, 720);
   sim.camera_render_threads = c.getIntInRange("camera.render_threads", 0, 4);
+  sim.camera_textures = c.getBool("camera.textures");
   sim.camera_sensor.rate_hz = c.getInRange("camera.rate_hz", Range::leftOpen(0, 1000));
   sim.camera_sensor.latency_s = c.getInRange("camera.latency_s", Range::closed(0, 10));
   sim.camera_sensor.noise_scale = c.getInRange("camera.depth_noise_scale", Range::closed(0, 100));

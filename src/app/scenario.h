@@ -55,6 +55,7 @@ struct SimSetup {
   bool camera_enabled = true;
   int camera_width = 640, camera_height = 480;
   int camera_render_threads = 1;  // camera.render_threads: frames rendered off the physics thread (0: on it)
+  bool camera_textures = false;   // camera.textures: the camera sees the floor's checker (sim::CameraScene)
   sim::CameraSensorParams camera_sensor;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;  // a fall ends the run
   FaultSetup faults;

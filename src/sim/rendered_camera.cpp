@@ -11,7 +11,7 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 }  // namespace
 
 RenderedCamera::RenderedCamera(const mjModel* m, int cam_id, int width, int height, int threads,
-                               const CameraSensorParams& p)
+                               const CameraSensorParams& p, bool textures)
     : m_(m), cam_id_(cam_id), width_(width), height_(height), n_threads_(threads), sensor_(p) {
   if (!m) throw std::invalid_argument("RenderedCamera: null mjModel");
   if (cam_id < 0 || cam_id >= m->ncam)
@@ -20,7 +20,7 @@ RenderedCamera::RenderedCamera(const mjModel* m, int cam_id, int width, int heig
     throw std::invalid_argument("RenderedCamera: threads must be in 0..16, got " + std::to_string(threads));
   const int n = sensor_.ringSize();
   jobs_.resize(n);
-  for (Job& j : jobs_) j.scene = std::make_unique<CameraScene>(m);
+  for (Job& j : jobs_) j.scene = std::make_unique<CameraScene>(m, textures);
   queue_.assign(n, -1);
   if (threads == 0) {
     own_renderer_ = std::make_unique<Renderer>(m, width, height);

@@ -29,8 +29,10 @@ namespace sag::sim {
 class RenderedCamera {
  public:
   // m must outlive this. cam_id: the model camera; width x height: the image; threads: render threads (0:
-  // render on the caller's thread). Throws std::runtime_error if a renderer cannot be made.
-  RenderedCamera(const mjModel* m, int cam_id, int width, int height, int threads, const CameraSensorParams& p);
+  // render on the caller's thread); textures: see CameraScene. Throws std::runtime_error if a renderer cannot
+  // be made.
+  RenderedCamera(const mjModel* m, int cam_id, int width, int height, int threads, const CameraSensorParams& p,
+                 bool textures = true);
   ~RenderedCamera();
   RenderedCamera(const RenderedCamera&) = delete;
   RenderedCamera& operator=(const RenderedCamera&) = delete;

@@ -441,8 +441,19 @@ void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
     std::memcpy(dst + row * r, rgb_bottom_up_.data() + row * (height - 1 - r), row);
 }
 
-CameraScene::CameraScene(const mjModel* m) : m_(m) {
+CameraScene::CameraScene(const mjModel* m, bool textures) : m_(m), textures_(textures) {
   if (!m) throw std::invalid_argument("CameraScene: null mjModel");
+  if (!textures) {
+    tex_mean_.resize(m->ntex);
+    for (int i = 0; i < m->ntex; ++i) {
+      const long n = static_cast<long>(m->tex_width[i]) * m->tex_height[i];
+      double sum[3] = {0, 0, 0};
+      const mjtByte* rgb = m->tex_rgb + m->tex_adr[i];
+      for (long k = 0; k < n; ++k)
+        for (int c = 0; c < 3; ++c) sum[c] += rgb[3 * k + c];
+      for (int c = 0; c < 3; ++c) tex_mean_[i][c] = n > 0 ? static_cast<float>(sum[c] / (255.0 * n)) : 1.0f;
+    }
+  }
   mjv_defaultOption(&opt_);
   // Sites are markers (the TCP dot), not things a real camera sees.
   for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
@@ -472,6 +483,13 @@ void CameraScene::update(const mjData* d, int cam_id) {
   cam.fixedcamid = cam_id;
   // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
   mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
+  if (textures_) return;
+  for (int i = 0; i < scn_.ngeom; ++i) {
+    mjvGeom& g = scn_.geoms[i];
+    if (g.texid < 0 || g.texid >= static_cast<int>(tex_mean_.size())) continue;
+    for (int c = 0; c < 3; ++c) g.rgba[c] *= tex_mean_[g.texid][c];  // MuJoCo modulates the texture by rgba
+    g.texid = -1;
+  }
 }
 
 void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out) {

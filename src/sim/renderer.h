@@ -79,9 +79,12 @@ struct ViewMarkers {
 // the physics thread can take it and a render thread draw it later (Renderer::renderCamera(CameraScene&, ...)).
 // The same options as Renderer::renderCamera: no skybox, shadows or reflections, sites hidden. Allocated once
 // (mjv_makeScene); update() allocates nothing. m must outlive it.
+// textures = false draws each textured geom in its texture's mean colour (times its own colour), as an
+// untextured surface: on llvmpipe the floor's checker costs a third of a frame, and the colour segmentation looks
+// for the bottle's blue, which no texture of the arena has (docs/performance.md; camera.textures turns them on).
 class CameraScene {
  public:
-  explicit CameraScene(const mjModel* m);
+  explicit CameraScene(const mjModel* m, bool textures = true);
   ~CameraScene();
   CameraScene(const CameraScene&) = delete;
   CameraScene& operator=(const CameraScene&) = delete;
@@ -93,6 +96,8 @@ class CameraScene {
  private:
   friend class Renderer;
   const mjModel* m_;
+  bool textures_;
+  std::vector<std::array<float, 3>> tex_mean_;  // per texture, its mean colour in [0, 1] (textures = false)
   int cam_id_ = -1;
   mjvScene scn_;
   mjvOption opt_;
