@@ -580,6 +580,40 @@ TEST(Plots, EveryOptionWritesEveryPlotAndGnuplotReportsNoError) {
   cleanUp(dir);
 }
 
+TEST(Plots, ATopViewHoldsItsTracksOnOneScaleAndSpansAtLeastAMetre) {
+  // A robot standing still (a track of 0.3 mm) and one walking 2.4 m: the base track's x range holds the track
+  // with a margin and spans at least 1 m, the y range is half of it (one scale on a 2:1 plot).
+  if (!haveGnuplot()) GTEST_SKIP() << "gnuplot not installed (scripts/install-deps.sh installs gnuplot-nox)";
+  for (const double speed : {0.0, 0.2}) {
+    const fs::path dir = freshDir("plots_view");
+    {
+      std::ofstream o(dir / "log.csv");
+      o << "t_s,base_x_m,base_y_m\n";
+      for (int k = 0; k <= 600; ++k) {
+        const double t = k * 0.02;
+        o << t << ',' << (speed > 0 ? speed * t : 3e-4 * std::sin(t)) << ',' << 1e-4 * std::cos(t) << '\n';
+      }
+    }
+    std::string err;
+    const auto written = sag::app::writePlots(dir.string(), sag::app::PlotOptions{}, &err);
+    EXPECT_TRUE(err.empty()) << err;
+    std::ifstream gp(dir / "plots.gp");
+    const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
+    double x0, x1, y0, y1;
+    const size_t at = script.find("set xrange [");
+    ASSERT_NE(at, std::string::npos) << script;
+    ASSERT_EQ(std::sscanf(script.c_str() + at, "set xrange [%lf:%lf]\nset yrange [%lf:%lf]", &x0, &x1, &y0, &y1), 4);
+    const double track = speed * 12;  // [m] along x
+    EXPECT_GE(x1 - x0, std::max(1.0, 1.1 * track) - 1e-6) << speed;
+    EXPECT_LE(x0, 0.0);
+    EXPECT_GE(x1, track);
+    EXPECT_NEAR(y1 - y0, 0.5 * (x1 - x0), 1e-4);
+    EXPECT_NE(script.find("set autoscale xy"), std::string::npos);  // the next plots scale themselves
+    EXPECT_TRUE(isPng(dir / "base_track.png"));
+    cleanUp(dir);
+  }
+}
+
 TEST(Plots, PlotWhoseColumnsAreAllNanIsSkippedNotAFailure) {
   if (!haveGnuplot()) GTEST_SKIP() << "gnuplot not installed (scripts/install-deps.sh installs gnuplot-nox)";
   const fs::path dir = freshDir("plots_nan");

@@ -1,5 +1,6 @@
 #include "app/plots.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +58,7 @@ struct PlotSpec {
   std::string xlabel = "t [s]";
   std::string y2label;          // non-empty: a second y axis (series with `axes x1y2`)
   bool equal_axes = false;      // same scale on x and y (tracks from above)
+  std::vector<std::string> tracks;  // equal_axes: the tracks ("xcol:ycol") the view must hold
   bool phase_bands = false;     // the SAG phases as background bands
   bool push_bands = false;      // the push windows as background bands
   std::string preamble;         // gnuplot lines before the plot (datablocks)
@@ -85,6 +87,7 @@ struct Segment {
 struct Ends {
   bool valid = false;
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // first and last finite (x, y) [m]
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;  // the track's bounding box [m]
 };
 
 struct LogScan {
@@ -190,13 +193,16 @@ bool scanLog(const fs::path& path, LogScan& out, std::string* error) {
       double x, y;
       if (p.x >= static_cast<int>(n) || p.y >= static_cast<int>(n)) continue;
       if (!parseFinite(fields[p.x], x) || !parseFinite(fields[p.y], y)) continue;
-      if (!p.ends->valid) {
-        p.ends->valid = true;
-        p.ends->x0 = x;
-        p.ends->y0 = y;
+      Ends& e = *p.ends;
+      if (!e.valid) {
+        e.valid = true;
+        e.x0 = e.lo_x = e.hi_x = x;
+        e.y0 = e.lo_y = e.hi_y = y;
       }
-      p.ends->x1 = x;
-      p.ends->y1 = y;
+      e.x1 = x;
+      e.y1 = y;
+      e.lo_x = std::min(e.lo_x, x), e.hi_x = std::max(e.hi_x, x);
+      e.lo_y = std::min(e.lo_y, y), e.hi_y = std::max(e.hi_y, y);
     }
   }
   return true;
@@ -214,12 +220,14 @@ const char* phaseColour(const std::string& phase) {
 constexpr const char* kPushColour = "#e6194b";
 constexpr double kPhaseAlpha = 0.16, kPushAlpha = 0.22;
 
+
 std::vector<PlotSpec> basePlots() {
   std::vector<PlotSpec> v;
   {
     PlotSpec p = spec("base_track.png", "Base track (world, top view)", "y [m]");
     p.xlabel = "x [m]";
     p.equal_axes = true;
+    p.tracks = {"base_x_m:base_y_m"};
     p.series = {S("using 'base_x_m':'base_y_m' with lines lw 2 title 'trunk'", {"base_x_m", "base_y_m"})};
     v.push_back(p);
   }
@@ -305,6 +313,29 @@ std::string num(double v) {
   return b;
 }
 
+// A top view's x and y ranges: the tracks' bounding box with a 10% margin, at least kMinViewSpan wide, widened to
+// the plot's 2:1 shape (the axes have one scale, `size ratio -1`). A robot standing still (a track of a fraction
+// of a millimetre) gets a 1 m view instead of overlapping tick labels. Empty when no track holds data.
+constexpr double kMinViewSpan = 1.0;  // [m], about the trunk's length
+std::string viewRange(const PlotSpec& p, const LogScan& scan) {
+  bool any = false;
+  double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+  for (const std::string& key : p.tracks) {
+    auto it = scan.ends.find(key);
+    if (it == scan.ends.end() || !it->second.valid) continue;
+    const Ends& e = it->second;
+    lo_x = any ? std::min(lo_x, e.lo_x) : e.lo_x, hi_x = any ? std::max(hi_x, e.hi_x) : e.hi_x;
+    lo_y = any ? std::min(lo_y, e.lo_y) : e.lo_y, hi_y = any ? std::max(hi_y, e.hi_y) : e.hi_y;
+    any = true;
+  }
+  if (!p.equal_axes || !any) return "";
+  const double half_x = std::max({0.55 * (hi_x - lo_x), 2 * 0.55 * (hi_y - lo_y), 0.5 * kMinViewSpan});
+  const double half_y = 0.5 * half_x;
+  const double cx = 0.5 * (lo_x + hi_x), cy = 0.5 * (lo_y + hi_y);
+  return "set xrange [" + num(cx - half_x) + ":" + num(cx + half_x) + "]\nset yrange [" + num(cy - half_y) + ":" +
+         num(cy + half_y) + "]\n";
+}
+
 // The scene from above: the trunk, the bottle's true path, the people and their hands; a circle where each
 // track starts and a square where it ends (datablocks written from the scan).
 PlotSpec sceneTopPlot(const PlotOptions& o, const LogScan& scan) {
@@ -329,6 +360,7 @@ PlotSpec sceneTopPlot(const PlotOptions& o, const LogScan& scan) {
     auto it = scan.ends.find(std::string(tr.x) + ":" + tr.y);
     if (it == scan.ends.end() || !it->second.valid) continue;  // no such column or NaN throughout
     const Ends& e = it->second;
+    p.tracks.push_back(it->first);
     const std::string block = "$ends" + std::to_string(++k);
     // A header row: `set key autotitle columnhead` reads the first row of every data source as titles.
     p.preamble += block + " << EOD\nx,y\n" + num(e.x0) + "," + num(e.y0) + "\n" + num(e.x1) + "," + num(e.y1) +
@@ -438,7 +470,7 @@ std::vector<std::string> writePlots(const std::string& run_dir, const PlotOption
 
     gp << "\nset output '" << p.file << "'\nset title '" << p.title << "'\nset ylabel '" << p.ylabel << "'\n"
        << "set xlabel '" << p.xlabel << "'\n"
-       << (p.equal_axes ? "set size ratio -1\n" : "set size noratio\n");
+       << (p.equal_axes ? "set size ratio -1\n" : "set size noratio\n") << viewRange(p, scan);
     if (!p.y2label.empty()) gp << "set y2label '" << p.y2label << "'\nset y2tics\nset ytics nomirror\n";
     gp << p.preamble << bands << "plot ";
     bool first = true;
@@ -448,6 +480,7 @@ std::vector<std::string> writePlots(const std::string& run_dir, const PlotOption
     }
     for (const Series* s : raw) gp << ", " << s->body;
     gp << keys << "\n";
+    if (p.equal_axes) gp << "set autoscale xy\n";
     if (n_objects > 0) gp << "unset object\n";
     if (!p.y2label.empty()) gp << "unset y2label\nunset y2tics\nset ytics mirror\n";
     written.push_back(p.file);
