@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """The survival table of docs/reliability.md from the campaigns of scripts/reliability.sh.
 
-    python3 scripts/reliability_table.py OUT      (OUT: the folder of the campaigns, each with its campaign.json)
+    python3 scripts/reliability_table.py OUT [--vision]   (OUT: the folder of the campaigns, each with its
+                                                           campaign.json)
 
 One row per fault and level (a --compare campaign gives one row per value): trials, runs that kept standing
 (no fall, no supervisor trip), successes with the 95% Wilson interval, MuJoCo warnings and resets over all the
 runs, max tilt (mean and worst), drift (mean) and the monitors' violation ticks (mean); read from campaign.json and
-each trial's summary.json.
+each trial's summary.json. --vision (scripts/reliability_vision.sh): instead of tilt and drift, what the camera
+gave: frames delivered and dropped (means), the bottle in view (mean and worst fraction of the delivered
+frames), the feature error's RMS (mean) and, for sag-bottle, the runs that grasped and the time to the grasp.
 """
 import json
 import math
@@ -58,12 +61,45 @@ def summarise(folder: Path, trials):
     return n, stood, ok, warn, resets, tilts, drifts, mon
 
 
+def vision_columns(folder: Path, trials):
+    delivered, dropped, inview, err, grasped, t_grasp = [], [], [], [], 0, []
+    for t in trials:
+        s = json.loads((folder / t["dir"] / "summary.json").read_text())
+        m, cf = s["metrics"], s.get("camera_frames", {})
+        delivered.append(cf.get("delivered", 0))
+        dropped.append(cf.get("dropped", 0))
+        if m.get("in_view_fraction") is not None:
+            inview.append(m["in_view_fraction"])
+        if m.get("feature_err_rms") is not None:
+            err.append(m["feature_err_rms"])
+        if m.get("time_to_grasp_s") is not None and s.get("success"):
+            grasped += 1
+            t_grasp.append(m["time_to_grasp_s"])
+    mean = lambda v: sum(v) / len(v) if v else float("nan")
+    grasp = f"{grasped}, {mean(t_grasp):.1f} s" if t_grasp else "-"
+    return (f" {mean(delivered):.0f} / {mean(dropped):.0f} | {100 * mean(inview):.1f} / "
+            f"{100 * min(inview) if inview else float('nan'):.1f} | {mean(err):.3f} | {grasp} |")
+
+
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: reliability_table.py OUT")
-    out = Path(sys.argv[1])
+    args = [a for a in sys.argv[1:] if a != "--vision"]
+    vision = len(args) != len(sys.argv) - 1
+    if len(args) != 1:
+        sys.exit("usage: reliability_table.py OUT [--vision]")
+    out = Path(args[0])
     if not out.is_dir():
         sys.exit(f"reliability_table.py: {out}: no such folder")
+    if vision:
+        print("| campaign | fault (--set) | runs | standing | success (95% Wilson) | MuJoCo warnings / resets |"
+              " frames delivered / dropped (mean) | bottle in view, mean / worst [% of frames] |"
+              " feature error RMS (mean) | grasped, mean time to grasp |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        for name, fault, folder, trials in rows(out):
+            n, stood, ok, warn, resets, _, _, _ = summarise(folder, trials)
+            lo, hi = wilson(ok, n)
+            print(f"| {name} | `{fault or 'none'}` | {n} | {stood} | {ok} ({100 * lo:.0f}-{100 * hi:.0f}%) |"
+                  f" {warn} / {resets} |" + vision_columns(folder, trials))
+        return
     print("| campaign | fault (--set) | runs | standing | success (95% Wilson) | MuJoCo warnings / resets |"
           " max tilt mean / worst [deg] | drift mean [m] | monitor ticks mean |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")

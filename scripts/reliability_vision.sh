@@ -42,5 +42,5 @@ for part in "${PARTS[@]}"; do
     *) echo "reliability_vision.sh: unknown part '$part' (expected servo or sag)" >&2; exit 2 ;;
   esac
 done
-python3 scripts/reliability_table.py "$OUT" > "$OUT/reliability.md"
+python3 scripts/reliability_table.py "$OUT" --vision > "$OUT/reliability.md"
 cat "$OUT/reliability.md"
