@@ -1,8 +1,10 @@
 // Scenario tests of the fault injection (sim/faults.h) in the real pipeline: the fault path with nothing to inject
 // is the nominal run bit for bit, a NaN estimate puts the robot in damping within one tick, a velocity kick of the
-// standing robot changes the trunk's velocity by about dv.
+// standing robot changes the trunk's velocity by about dv; visual-servo-trot and sag-bottle still succeed with the
+// model mismatches, and sag-bottle with 20% of the frames dropped and 100 ms more latency.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -159,4 +161,45 @@ TEST(ScenarioFaults, ALateralKickOf1MpsWhileTrottingDoesNotTopple) {
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
   EXPECT_NEAR(r.summary["faults"]["world"]["kicks"][0]["impulse_ns"].get<double>(), 140, 10);
   EXPECT_TRUE(r.success) << r.summary.dump(2);
+}
+
+// ---- Model mismatch with the camera (issue 11) ------------------------------------------------------------------
+// The controller keeps its nominal model; the world's robot has a 10% heavier trunk with 10% less inertia, its
+// centre of mass 2 cm forward, 10% heavier legs and an unmodelled 0.1 kg on the arm's flange. The payload is
+// smaller than the issue's 0-2 kg on purpose (docs/reliability.md): the paper's Shelbow holds the wrist with
+// 50 N/m, so an unmodelled mass m sags it by m g / K (2 cm per 0.1 kg, 0.39 m for 2 kg); from 0.25 kg the
+// three wrist joints no longer bring the bottle's features below 0.15 while trotting.
+const std::vector<std::string> kModelMismatch = {
+    "faults.model.trunk_mass_scale=1.1", "faults.model.trunk_inertia_scale=0.9",
+    "faults.model.com_offset_m=[0.02, 0, 0]", "faults.model.leg_mass_scale=1.1", "faults.model.arm_payload_kg=0.1"};
+
+TEST(ScenarioFaults, VisualServoTrotKeepsTheBottleInViewWithTheModelMismatches) {
+  const auto r = runInto("visual-servo-trot", kModelMismatch, "vst_model");
+  EXPECT_TRUE(r.success) << r.summary["checks"].dump();
+  EXPECT_EQ(r.summary["faults"]["model"]["arm_payload_kg"], 0.1);
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_EQ(test::monitorViolations(r.summary), "");
+}
+
+TEST(ScenarioFaults, SagBottleGraspsTheBottleWithTheModelMismatches) {
+  const auto r = runInto("sag-bottle", kModelMismatch, "sag_model");
+  EXPECT_TRUE(r.success) << r.summary["checks"].dump();
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_EQ(test::monitorViolations(r.summary), "");
+}
+
+// ---- Camera faults in the SAG (issue 11) ------------------------------------------------------------------------
+TEST(ScenarioFaults, SagBottleGraspsWith20PercentOfTheFramesDroppedAnd100msMoreLatency) {
+  // A fifth of the frames lost (on top of none) and 133 ms from capture to delivery instead of 33 ms: the
+  // missing frames are held, then the servo decays (vision/frame_timing.h); the tree still finds, approaches and
+  // grasps the bottle.
+  const auto r = runInto("sag-bottle", {"faults.camera.drop_probability=0.2", "faults.camera.latency_s=0.1"},
+                         "sag_camera");
+  EXPECT_TRUE(r.success) << r.summary["checks"].dump();
+  const auto& cf = r.summary["camera_frames"];
+  const double captured = cf["captured"].get<double>();
+  // 20% of about 1000 frames: 200 +- 13 (1 sigma); 5 sigma bounds.
+  EXPECT_NEAR(cf["dropped"].get<double>() / captured, 0.2, 5 * std::sqrt(0.2 * 0.8 / captured));
+  EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
+  EXPECT_EQ(test::monitorViolations(r.summary), "");
 }
