@@ -142,6 +142,18 @@ TEST_F(ProjectionScene, BackendIsEglOrOsMesa) {
   EXPECT_TRUE(b == "egl" || b == "osmesa") << b;
 }
 
+TEST_F(ProjectionScene, SaysWhatDrawsAndWhetherItIsAGpu) {
+  // GL_RENDERER of the context; Mesa's software rasterisers are never reported as a GPU (on a machine with a GPU
+  // the EGL device is tried first and named here).
+  const std::string d = renderer_->device();
+  EXPECT_FALSE(d.empty());
+  EXPECT_NE(d, "unknown");
+  if (d.find("llvmpipe") != std::string::npos || d.find("softpipe") != std::string::npos) {
+    EXPECT_FALSE(renderer_->gpu()) << d;
+  }
+  std::printf("renderer: %s (%s%s)\n", d.c_str(), renderer_->backend(), renderer_->gpu() ? ", GPU" : "");
+}
+
 TEST_F(ProjectionScene, SphereCentreProjectsOntoItsColourCentroidWithinOnePixel) {
   // A sphere off the optical axis images as an ellipse whose centre is pushed outwards by about
   // f * tan(theta) * (r/D)^2 (< 0.2 px here, theta <= 14 deg, r/D <= 0.033): 1 px is a safe bound.

@@ -563,7 +563,11 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
                  {"physics_step_us", stats(t_physics, "us")},
                  {"camera_render_ms", stats(camera ? camera->renderMs() : std::vector<double>{}, "ms")},
                  {"detection_ms", stats(t_detect, "ms")},
-                 {"render_backend", camera ? camera->backend() : renderer ? renderer->backend() : "none"},
+                 // "egl" (surfaceless, Mesa's software rasteriser), "egl-gpu" (an EGL GPU device) or "osmesa".
+                 {"render_backend", camera ? std::string(camera->backend()) + (camera->gpu() ? "-gpu" : "")
+                                    : renderer ? std::string(renderer->backend()) + (renderer->gpu() ? "-gpu" : "")
+                                               : std::string("none")},
+                 {"render_device", camera ? camera->device() : renderer ? renderer->device() : std::string()},
                  {"render_threads", camera ? camera->threads() : 0},
                  {"camera_wait_s", camera ? camera->waitedS() : 0.0}};
   // Issue 12's measure of the loop's overhead: 1 when the run costs no more than rendering its camera frames

@@ -25,6 +25,8 @@ RenderedCamera::RenderedCamera(const mjModel* m, int cam_id, int width, int heig
   if (threads == 0) {
     own_renderer_ = std::make_unique<Renderer>(m, width, height);
     backend_ = own_renderer_->backend();
+    device_ = own_renderer_->device();
+    gpu_ = own_renderer_->gpu();
     return;
   }
   // Each render thread makes its own renderer: a GL context is current on one thread only.
@@ -61,7 +63,11 @@ void RenderedCamera::worker(int index) {
     return;
   }
   std::unique_lock<std::mutex> lock(mu_);
-  if (index == 0) backend_ = r->backend();
+  if (index == 0) {
+    backend_ = r->backend();
+    device_ = r->device();
+    gpu_ = r->gpu();
+  }
   ++ready_;
   done_cv_.notify_all();
   for (;;) {

@@ -49,6 +49,9 @@ class RenderedCamera {
   const CameraSensor& sensor() const { return sensor_; }
   int threads() const { return n_threads_; }
   const char* backend() const { return backend_.c_str(); }
+  // Render thread 0's renderer: on a GPU, and its GL_RENDERER string (sim::Renderer).
+  bool gpu() const { return gpu_; }
+  const std::string& device() const { return device_; }
   // Render (draw + read back + noise) time of each frame handed out or overwritten so far [ms]. Reserved for
   // reserve_frames frames (reserveTimings); past that, recording allocates.
   const std::vector<double>& renderMs() const { return render_ms_; }
@@ -81,7 +84,8 @@ class RenderedCamera {
   int ready_ = 0;           // render threads with a renderer
   bool stop_ = false;
   std::string error_;       // a render thread's failure
-  std::string backend_ = "none";
+  std::string backend_ = "none", device_;
+  bool gpu_ = false;
   std::vector<double> render_ms_;
   double waited_s_ = 0;
 };

@@ -51,6 +51,9 @@ struct EglApi {
   PFNEGLGETCURRENTCONTEXTPROC GetCurrentContext = nullptr;
   PFNEGLGETERRORPROC GetError = nullptr;
   PFNEGLRELEASETHREADPROC ReleaseThread = nullptr;
+  PFNEGLGETPROCADDRESSPROC GetProcAddress = nullptr;
+  PFNEGLQUERYDEVICESEXTPROC QueryDevices = nullptr;           // EGL_EXT_device_enumeration, optional
+  PFNEGLQUERYDEVICESTRINGEXTPROC QueryDeviceString = nullptr;  // EGL_EXT_device_query, optional
 };
 
 struct OsMesaApi {
@@ -59,6 +62,7 @@ struct OsMesaApi {
   GLboolean (*MakeCurrent)(OSMesaContext, void*, GLenum, GLsizei, GLsizei) = nullptr;
   OSMesaContext (*GetCurrentContext)() = nullptr;
   void (*DestroyContext)(OSMesaContext) = nullptr;
+  void* (*GetProcAddress)(const char*) = nullptr;
 };
 
 template <typename F>
@@ -83,6 +87,27 @@ EglApi g_egl;
 OsMesaApi g_osm;
 int g_egl_users = 0;
 const char* g_backend_in_use = nullptr;  // "egl" / "osmesa" once a context worked
+int g_gpu = 0;                           // an EGL GPU device: 0 not tried yet, 1 in use, -1 none that works
+
+// The first EGL device with a DRM node (a GPU: Mesa's software device has none), or EGL_NO_DEVICE_EXT.
+// SAG_EGL_DEVICE=0 skips the search (the surfaceless platform, llvmpipe, even where a GPU exists).
+EGLDeviceEXT findGpuDevice(std::string& drm_file) {
+  const char* env = std::getenv("SAG_EGL_DEVICE");
+  if ((env && std::strcmp(env, "0") == 0) || !g_egl.QueryDevices || !g_egl.QueryDeviceString ||
+      !g_egl.GetPlatformDisplay)
+    return EGL_NO_DEVICE_EXT;
+  EGLDeviceEXT devices[16];
+  EGLint n = 0;
+  if (!g_egl.QueryDevices(16, devices, &n)) return EGL_NO_DEVICE_EXT;
+  for (EGLint i = 0; i < n; ++i) {
+    const char* ext = g_egl.QueryDeviceString(devices[i], EGL_EXTENSIONS);
+    if (!ext || !std::strstr(ext, "EGL_EXT_device_drm") || std::strstr(ext, "EGL_MESA_device_software")) continue;
+    const char* file = g_egl.QueryDeviceString(devices[i], EGL_DRM_DEVICE_FILE_EXT);
+    drm_file = file ? file : "";
+    return devices[i];
+  }
+  return EGL_NO_DEVICE_EXT;
+}
 
 std::string loadEgl() {
   if (g_egl.lib) return {};
@@ -98,9 +123,12 @@ std::string loadEgl() {
                   loadSym(lib, "eglDestroyContext", a.DestroyContext) &&
                   loadSym(lib, "eglMakeCurrent", a.MakeCurrent) &&
                   loadSym(lib, "eglGetCurrentContext", a.GetCurrentContext) &&
-                  loadSym(lib, "eglGetError", a.GetError) && loadSym(lib, "eglReleaseThread", a.ReleaseThread);
+                  loadSym(lib, "eglGetError", a.GetError) && loadSym(lib, "eglReleaseThread", a.ReleaseThread) &&
+                  loadSym(lib, "eglGetProcAddress", a.GetProcAddress);
   if (!ok) return "libEGL lacks EGL 1.4 entry points";
   loadSym(lib, "eglGetPlatformDisplay", a.GetPlatformDisplay);  // EGL 1.5, optional
+  a.QueryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(a.GetProcAddress("eglQueryDevicesEXT"));
+  a.QueryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(a.GetProcAddress("eglQueryDeviceStringEXT"));
   g_egl = a;  // the library stays loaded for the process: Mesa's drivers do not like being unloaded
   return {};
 }
@@ -115,7 +143,8 @@ std::string loadOsMesa() {
   const bool ok = loadSym(lib, "OSMesaCreateContextExt", a.CreateContextExt) &&
                   loadSym(lib, "OSMesaMakeCurrent", a.MakeCurrent) &&
                   loadSym(lib, "OSMesaGetCurrentContext", a.GetCurrentContext) &&
-                  loadSym(lib, "OSMesaDestroyContext", a.DestroyContext);
+                  loadSym(lib, "OSMesaDestroyContext", a.DestroyContext) &&
+                  loadSym(lib, "OSMesaGetProcAddress", a.GetProcAddress);
   if (!ok) return "libOSMesa lacks OSMesaCreateContextExt/MakeCurrent/DestroyContext";
   g_osm = a;
   return {};
@@ -145,6 +174,7 @@ struct Renderer::Gl {
   EGLContext ctx = EGL_NO_CONTEXT;
   bool egl_initialised = false;
   OSMesaContext osm = nullptr;
+  bool gpu = false;  // an EGL GPU device, not the surfaceless (software) platform
   std::vector<uint8_t> osm_buffer;  // OSMesa needs a colour buffer to bind; MuJoCo renders into its own FBO
   int osm_w = 0, osm_h = 0;
 
@@ -152,6 +182,22 @@ struct Renderer::Gl {
   std::string tryEgl() {
     if (std::string e = loadEgl(); !e.empty()) return e;
     kind = Kind::Egl;
+    // A GPU first, where there is one (issue 12); once none worked, the process stays with llvmpipe.
+    if (g_gpu >= 0) {
+      std::string drm;
+      const EGLDeviceEXT dev = findGpuDevice(drm);
+      if (dev != EGL_NO_DEVICE_EXT) {
+        dpy = g_egl.GetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, dev, nullptr);
+        if (dpy != EGL_NO_DISPLAY && contextOn().empty()) {
+          g_gpu = 1;
+          gpu = true;
+          return promoteEgl();
+        }
+        releaseLocked();  // back to a clean state for the surfaceless display
+        kind = Kind::Egl;
+      }
+      if (g_gpu == 0) g_gpu = -1;
+    }
     if (g_egl.GetPlatformDisplay)
       dpy = g_egl.GetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (dpy == EGL_NO_DISPLAY) {
@@ -160,6 +206,12 @@ struct Renderer::Gl {
       dpy = g_egl.GetDisplay(EGL_DEFAULT_DISPLAY);
     }
     if (dpy == EGL_NO_DISPLAY) return eglErrorString("eglGetPlatformDisplay(SURFACELESS_MESA)/eglGetDisplay");
+    if (std::string e = contextOn(); !e.empty()) return e;
+    return promoteEgl();
+  }
+
+  // A desktop-GL context on dpy, made current. Caller holds g_mutex.
+  std::string contextOn() {
     EGLint major = 0, minor = 0;
     if (!g_egl.Initialize(dpy, &major, &minor)) return eglErrorString("eglInitialize");
     egl_initialised = true;
@@ -178,6 +230,10 @@ struct Renderer::Gl {
     if (ctx == EGL_NO_CONTEXT) return eglErrorString("eglCreateContext(desktop GL)");
     if (!g_egl.MakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
       return eglErrorString("eglMakeCurrent(EGL_NO_SURFACE)");
+    return {};
+  }
+
+  std::string promoteEgl() {
     // Works: make eglGetProcAddress globally visible, so that MuJoCo (which looks for it first) binds GL
     // through EGL even if libOSMesa or libGLX are loaded too.
     const int promote = RTLD_NOW | RTLD_NOLOAD | RTLD_GLOBAL;
@@ -328,6 +384,13 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
     std::lock_guard<std::mutex> lock(g_mutex);
     g_backend_in_use = backend();
   }
+  // What draws: llvmpipe, softpipe or a GPU's name (glGetString through the backend's loader).
+  using GetString = const unsigned char* (*)(unsigned);
+  auto get_string = reinterpret_cast<GetString>(
+      gl_->kind == Gl::Kind::Egl ? reinterpret_cast<void*>(g_egl.GetProcAddress("glGetString"))
+                                 : g_osm.GetProcAddress("glGetString"));
+  const unsigned char* name = get_string ? get_string(0x1F01 /* GL_RENDERER */) : nullptr;
+  device_ = name ? reinterpret_cast<const char*>(name) : "unknown";
 
   const size_t n = static_cast<size_t>(max_width) * max_height;
   rgb_bottom_up_.resize(3 * n);
@@ -342,6 +405,8 @@ Renderer::~Renderer() {
 }
 
 const char* Renderer::backend() const { return gl_->kind == Gl::Kind::Egl ? "egl" : "osmesa"; }
+
+bool Renderer::gpu() const { return gl_->gpu; }
 
 void Renderer::makeCurrent() { gl_->makeCurrent(); }
 

@@ -117,6 +117,11 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   const char* backend() const;  // "egl" or "osmesa"
+  // EGL on a GPU device (an EGL device with a DRM node, tried first; SAG_EGL_DEVICE=0 skips it) rather than the
+  // surfaceless platform's software rasteriser.
+  bool gpu() const;
+  // The GL renderer string (GL_RENDERER), e.g. "llvmpipe (LLVM 15.0.6, 256 bits)" or the GPU's name.
+  const std::string& device() const { return device_; }
   int maxWidth() const { return max_w_; }
   int maxHeight() const { return max_h_; }
 
@@ -169,6 +174,7 @@ class Renderer {
   bool scene_made_ = false, context_made_ = false;
   std::vector<uint8_t> rgb_bottom_up_;  // readback scratch, max size, allocated once
   std::vector<float> depth_raw_;        // non-linear depth buffer in [0, 1], bottom-up
+  std::string device_;
 };
 
 // Write an RGB (top-down) image as PNG. Throws std::runtime_error naming the path on failure.
