@@ -595,11 +595,13 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   // The camera's frames: captured = delivered + dropped + overwritten + in flight at the end; what the robot saw
   // of them (processed; missing: frame periods without a frame, vision/frame_timing.h).
   const vision::PerceptionOut& perc = robot.perception().out();
-  const sim::CameraSensor idle_sensor(sim.camera_sensor);  // the counts of a camera that is off: zeros
-  const sim::CameraSensor& cs = camera ? camera->sensor() : idle_sensor;
-  j["camera_frames"] = {{"captured", cs.captured()},       {"delivered", cs.delivered()},
-                        {"dropped", cs.dropped()},         {"overwritten", cs.overwritten()},
-                        {"in_flight", cs.inFlight()},      {"processed", perc.frames},
+  auto frames = [&](long (sim::CameraSensor::*count)() const) { return camera ? (camera->sensor().*count)() : 0L; };
+  j["camera_frames"] = {{"captured", frames(&sim::CameraSensor::captured)},
+                        {"delivered", frames(&sim::CameraSensor::delivered)},
+                        {"dropped", frames(&sim::CameraSensor::dropped)},
+                        {"overwritten", frames(&sim::CameraSensor::overwritten)},
+                        {"in_flight", frames(&sim::CameraSensor::inFlight)},
+                        {"processed", perc.frames},
                         {"missing", perc.frames_missing_total},  {"late_gaps", perc.late_gaps},
                         {"max_gap_s", perc.max_gap_s},           {"servo_decays", rec.wbc.servo_decays}};
   if (rec.perception.everSeen()) {
