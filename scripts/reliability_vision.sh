@@ -2,13 +2,15 @@
 # The camera-fault and SAG campaigns behind docs/reliability.md (issue 11), the second half of
 # scripts/reliability.sh: the same `sag campaign` form on the scenarios that use the camera.
 #   bash scripts/reliability_vision.sh [OUT] [JOBS] [PART...]   (OUT default runs/reliability-vision;
-#                                                                 PART: servo, sag or both, the default)
+#                                                                 PART: servo, sag, model; default servo sag)
 # servo: `visual-servo-trot` for 8 s (the trot from 1.6-2.4 s, drawn: a whole 1.3 Hz cycle of gait phase;
 #   depth noise 0.5-2x drawn), 50 seeds per camera fault and level; success = its checks (the bottle seen in
 #   every delivered frame with |e| < 0.15, tilt < 5 deg) and no fall, trip or MuJoCo warning. About 6 min per
 #   level here (14 s per run on one core).
 # sag: `sag-bottle` with 20% frame drops + 100 ms extra latency (the issue's test), 50 seeds, heading +-30 deg
-#   and depth noise drawn as in scripts/ablation.sh; about 32 min here (77 s per run).
+#   and depth noise drawn as in scripts/ablation.sh; about 30 min here.
+# model: `visual-servo-trot` with each model mismatch of scripts/reliability.sh, the payload at 0.1 kg (the
+#   paper's 50 N/m Shelbow sags m g / K: docs/reliability.md), and all of them at once; about 45 min here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-runs/reliability-vision}
@@ -39,7 +41,17 @@ for part in "${PARTS[@]}"; do
           --randomize camera.depth_noise_scale=0.5:2 --set faults.camera.drop_probability=0.2 \
           --set faults.camera.latency_s=0.1 --out "$OUT/sag-drops-latency"
       ;;
-    *) echo "reliability_vision.sh: unknown part '$part' (expected servo or sag)" >&2; exit 2 ;;
+    model)
+      servo model-trunk-mass --compare faults.model.trunk_mass_scale=0.9,1.1
+      servo model-trunk-inertia --compare faults.model.trunk_inertia_scale=0.9,1.1
+      servo model-com-x --set "faults.model.com_offset_m=[0.02,0,0]"
+      servo model-legs --compare faults.model.leg_mass_scale=0.9,1.1
+      servo model-payload --set faults.model.arm_payload_kg=0.1
+      servo model-all --set faults.model.trunk_mass_scale=1.1 --set faults.model.trunk_inertia_scale=0.9 \
+          --set "faults.model.com_offset_m=[0.02,0,0]" --set faults.model.leg_mass_scale=1.1 \
+          --set faults.model.arm_payload_kg=0.1
+      ;;
+    *) echo "reliability_vision.sh: unknown part '$part' (expected servo, sag or model)" >&2; exit 2 ;;
   esac
 done
 python3 scripts/reliability_table.py "$OUT" --vision > "$OUT/reliability.md"
