@@ -11,10 +11,16 @@ namespace sag::app {
 
 namespace {
 
-std::unique_ptr<behavior::Behaviour> makeBehaviour(const Scenario& s, const RobotModel& model, EventQueue& events) {
+// The arm's reference at the scenario's initial posture (what the behaviours start from).
+arm::ArmReference homeOf(const Scenario& s, const RobotModel& model) {
   arm::ArmReference home = arm::homeReference(model, s.sim.q_init);
   home.wrist_pos_hf += s.behaviour.wrist_offset_hf;
   home.ee_pos_hf += s.behaviour.wrist_offset_hf;
+  return home;
+}
+
+std::unique_ptr<behavior::Behaviour> makeBehaviour(const Scenario& s, const RobotModel& model, EventQueue& events) {
+  const arm::ArmReference home = homeOf(s, model);
   if (s.behaviour.kind == BehaviourSetup::Kind::Tree) {
     return std::make_unique<behavior::TreeBehaviour>(s.behaviour.tree, home, s.behaviour.script.command, events);
   }
@@ -41,6 +47,8 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   control::WholeBodyParams wp = s.control.wbc;
   wp.K = pp.K;
   wbc_ = std::make_unique<control::WholeBodyController>(wp, model, events_);
+  teleop_refs_.arm = homeOf(s, model);
+  teleop_refs_.base = s.behaviour.script.command;
 }
 
 const ActuatorVector& RobotStages::tick(const RobotModel& model, const RobotState& st, const sim::CameraFrame* f,
@@ -55,7 +63,13 @@ const ActuatorVector& RobotStages::tick(const RobotModel& model, const RobotStat
     reportSelection(t, p);
     wbc_->onPerception(p, model, t);
   }
-  refs_ = &behaviour_->tick(model, st, perception_->out(), st.time_s);
+  if (teleopActive()) {  // a person drives the base; the behaviour waits for the hand-over
+    teleop_refs_.base = teleop_->base;
+    teleop_refs_.trot = teleop_->trot;
+    refs_ = &teleop_refs_;
+  } else {
+    refs_ = &behaviour_->tick(model, st, perception_->out(), st.time_s);
+  }
   return wbc_->update(model, st, *refs_, dt);
 }
 
@@ -88,7 +102,7 @@ void RobotStages::reportSelection(double t, const vision::PerceptionOut& p) {
 void RobotStages::record(TickRecord& r) const {
   r.perception = perception_->out();
   if (refs_) r.references = *refs_;
-  r.phase = behaviour_->phase();
+  r.phase = teleopActive() ? "teleop" : behaviour_->phase();
   r.wbc = wbc_->output();
 }
 

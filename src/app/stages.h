@@ -8,6 +8,7 @@
 #include "app/scenario.h"
 #include "app/tick_record.h"
 #include "behavior/behaviour.h"
+#include "behavior/teleop.h"
 #include "common/events.h"
 #include "control/whole_body_controller.h"
 #include "sim/camera_sensor.h"
@@ -22,8 +23,14 @@ class RobotStages {
   // (model updated with st, state, the frame delivered at this tick or nullptr) => actuator commands.
   const ActuatorVector& tick(const RobotModel& model, const RobotState& st, const sim::CameraFrame* frame,
                              double dt);
-  // The stages' part of the tick's record: perception, references, phase, controller output.
+  // The stages' part of the tick's record: perception, references, phase ("teleop" while it drives),
+  // controller output.
   void record(TickRecord& r) const;
+  // A person's base commands (the viewer): while t->active, the behaviour is not ticked and the controller
+  // follows t's base command and trot, the arm held at home (behavior/teleop.h). nullptr (the default): the
+  // behaviour alone. t must outlive its use; it is read at every tick.
+  void setTeleop(const behavior::Teleop* t) { teleop_ = t; }
+  bool teleopActive() const { return teleop_ && teleop_->active; }
 
   EventQueue& events() { return events_; }
   const vision::Perception& perception() const { return *perception_; }
@@ -43,6 +50,8 @@ class RobotStages {
   std::unique_ptr<behavior::Behaviour> behaviour_;
   std::unique_ptr<control::WholeBodyController> wbc_;
   const behavior::References* refs_ = nullptr;
+  const behavior::Teleop* teleop_ = nullptr;
+  behavior::References teleop_refs_;  // the arm at home, no servo; base and trot from teleop_
 };
 
 }  // namespace sag::app
