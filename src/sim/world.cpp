@@ -195,6 +195,19 @@ void World::addPush(Push push) {
   pushes_.push_back(push);
 }
 
+void World::setPerturbation(const mjvPerturb& pert) {
+  mju_zero(d_->xfrc_applied, 6 * m_->nbody);  // only this writes it
+  perturbed_body_ = -1;
+  if (!pert.active || pert.select <= 0 || pert.select >= m_->nbody) return;
+  perturbed_body_ = pert.select;
+  mjv_applyPerturbForce(m_, d_, &pert);  // writes xfrc_applied of the selected body (translation: a spring)
+}
+
+Eigen::Vector3d World::perturbationForce() const {
+  if (perturbed_body_ < 0) return Eigen::Vector3d::Zero();
+  return Eigen::Map<const Eigen::Vector3d>(d_->xfrc_applied + 6 * perturbed_body_);
+}
+
 void World::addObjectMove(const ObjectMove& move) {
   try {
     if (!mover_) mover_ = std::make_unique<ObjectMover>(m_, "carrier", "carry_bottle", "bottle");

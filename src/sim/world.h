@@ -80,6 +80,15 @@ class World {
   double robotMass() const { return m_->body_subtreemass[base_body_]; }
 
   void addPush(Push push);  // throws InputError for an unknown body
+  // A person's mouse push (the viewer, app/viewer.cpp: MuJoCo's perturbation, Ctrl + right drag): the spring
+  // force and torque of mjv_applyPerturbForce on the selected body (MuJoCo 2.2: its COM pulled towards
+  // pert.refpos with <visual><map stiffness> times an effective mass), through xfrc_applied, which nothing else
+  // writes (the pushes, kicks and people use qfrc_applied). Call before each step() while it lasts; it stays
+  // applied until the next call. A perturbation that is not active or selects no body clears it. Never
+  // moves a body (no mjv_applyPerturbPose).
+  void setPerturbation(const mjvPerturb& pert);
+  // The force it applies now on its body, world [N] (zero when none).
+  Eigen::Vector3d perturbationForce() const;
   // A person's hand moves the bottle (sim/object_mover.h: mocap "carrier", weld "carry_bottle"); applied in
   // step(). Throws InputError when the scene lacks them or the move is invalid (overlaps the previous one).
   void addObjectMove(const ObjectMove& move);
@@ -123,6 +132,7 @@ class World {
   std::unique_ptr<People> people_;      // made by addPeople()
   ActuatorVector applied_ = ActuatorVector::Zero();
   bool reset_in_last_step_ = false;
+  int perturbed_body_ = -1;  // the body setPerturbation() pushes, -1: none
 };
 
 }  // namespace sag::sim
