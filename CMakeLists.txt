@@ -41,6 +41,11 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# The interactive viewer (`sag view`) needs GLFW (Debian: libglfw3-dev); without it sag is built without the viewer.
+find_package(glfw3 QUIET)
+if(NOT glfw3_FOUND)
+  pkg_check_modules(GLFW3 QUIET IMPORTED_TARGET glfw3)
+endif()
 
 # Where the models and configs live; compiled in so that `sag` runs from any folder.
 set(SAG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -64,9 +69,22 @@ target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConf
 
 # The application layer (everything of the CLI but main) and the CLI itself.
 file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/(main|viewer|viewer_none)\\.cpp$")
 add_library(sag_app STATIC ${SAG_APP_SOURCES})
 target_link_libraries(sag_app PUBLIC sag_sim CLI11::CLI11)
+# The viewer: its GLFW window (libGL through GLX) is opened only by `sag view`; MuJoCo binds GL to it there.
+if(TARGET glfw)
+  target_sources(sag_app PRIVATE src/app/viewer.cpp)
+  target_link_libraries(sag_app PRIVATE glfw)
+  message(STATUS "sag view: with GLFW ${glfw3_VERSION}")
+elseif(TARGET PkgConfig::GLFW3)
+  target_sources(sag_app PRIVATE src/app/viewer.cpp)
+  target_link_libraries(sag_app PRIVATE PkgConfig::GLFW3)
+  message(STATUS "sag view: with GLFW ${GLFW3_VERSION} (pkg-config)")
+else()
+  target_sources(sag_app PRIVATE src/app/viewer_none.cpp)
+  message(STATUS "sag view: GLFW not found (libglfw3-dev), sag is built without the viewer")
+endif()
 add_executable(sag src/app/main.cpp)
 target_link_libraries(sag PRIVATE sag_app)
 

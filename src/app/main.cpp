@@ -2,6 +2,7 @@
 //   sag info [--json]
 //   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
 //   sag render SCENARIO --out DIR
+//   sag view [SCENARIO] [--seed N] [--set key=value ...] [--state-file PATH] [--fps HZ] [--speed F]
 //   sag tree FILE | sag tree --nodes
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
 //                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
@@ -23,6 +24,7 @@
 #include "app/interrupt.h"
 #include "app/runner.h"
 #include "app/scenario.h"
+#include "app/viewer.h"
 #include "behavior/tree_behaviour.h"
 #include "common/config.h"
 
@@ -56,6 +58,15 @@ void printInfo(const nlohmann::json& j) {
               c["fx"].get<double>(), c["fy"].get<double>(), c["cx"].get<double>(), c["cy"].get<double>(),
               c["fovy_deg"].get<double>(), c["near_m"].get<double>(), c["far_m"].get<double>(),
               c["frame"].get<std::string>().c_str());
+}
+
+// --seed N: the scenario's seed, checked here so that the message names the flag (not the --set it becomes).
+std::string seedSet(long long seed) {
+  if (seed < 0 || seed > INT_MAX) {
+    throw sag::InputError("--seed: expected an integer in 0.." + std::to_string(INT_MAX) + ", got " +
+                          std::to_string(seed));
+  }
+  return "scenario.seed=" + std::to_string(seed);
 }
 
 // --duration S: a number of seconds in (0, 1 day], the range of scenario.duration_s.
@@ -117,6 +128,22 @@ int main(int argc, char** argv) {
   render->add_option("SCENARIO", render_scenario, "Scenario name or YAML path")->required();
   render->add_option("--out", render_out, "Output folder")->required();
 
+  auto* view = app.add_subcommand("view", "Run a scenario in an interactive window (GLFW), paced to real time");
+  std::string view_scenario = "sag-bottle";
+  long long view_seed = 0;
+  std::vector<std::string> view_sets;
+  sag::app::ViewerOptions vo;
+  view->add_option("SCENARIO", view_scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
+  view->add_option("--seed", view_seed, "Random seed");
+  view->add_option("--set", view_sets, "Override a key: --set key=value (repeatable)");
+  view->add_option("--state-file", vo.state_file,
+                   "Rewrite this JSON file once a second: sim time, base position and command, supervisor, push");
+  view->add_option("--fps", vo.fps, "At most this many window frames per second")->capture_default_str();
+  view->add_option("--speed", vo.speed, "Slow-motion factor at start (simulated s per wall s, 1/64..4)")
+      ->capture_default_str();
+  view->add_option("--width", vo.width, "Window width [px]")->capture_default_str()->check(CLI::Range(320, 8192));
+  view->add_option("--height", vo.height, "Window height [px]")->capture_default_str()->check(CLI::Range(240, 8192));
+
   auto* tree = app.add_subcommand("tree", "Validate a behaviour tree (BT.CPP v4/v3 XML) and print its outline");
   std::string tree_file;
   bool tree_nodes = false;
@@ -173,13 +200,7 @@ int main(int argc, char** argv) {
     if (*run) {
       // The flags' values are checked here, so that the message names the flag (not the --set it becomes).
       if (run->count("--duration")) sets.push_back(durationSet(duration));
-      if (run->count("--seed")) {
-        if (seed < 0 || seed > INT_MAX) {
-          throw sag::InputError("--seed: expected an integer in 0.." + std::to_string(INT_MAX) + ", got " +
-                                std::to_string(seed));
-        }
-        sets.push_back("scenario.seed=" + std::to_string(seed));
-      }
+      if (run->count("--seed")) sets.push_back(seedSet(seed));
       const auto s = sag::app::loadScenario(scenario, sets);
       sag::app::RunOptions opts;
       opts.out_dir = out;
@@ -195,6 +216,17 @@ int main(int argc, char** argv) {
       std::printf("metrics: %s\n", j["metrics"].dump().c_str());
       if (r.signal) return sag::app::exitCodeForSignal(r.signal);
       return r.success ? sag::app::kExitSuccess : sag::app::kExitFailed;
+    }
+    if (*view) {
+      if (!sag::app::viewerAvailable()) return sag::app::runViewer({}, vo);  // says it was built without GLFW
+      if (view->count("--seed")) view_sets.push_back(seedSet(view_seed));
+      if (!(vo.fps > 0 && vo.fps <= 240)) throw sag::InputError("--fps: expected a rate in (0, 240] Hz, got " + sag::numberText(vo.fps));
+      if (!(vo.speed >= 1.0 / 64 && vo.speed <= 4)) {
+        throw sag::InputError("--speed: expected a factor in [1/64, 4], got " + sag::numberText(vo.speed));
+      }
+      const auto s = sag::app::loadScenario(view_scenario, view_sets);
+      const sag::app::StopSignals stop;  // SIGINT/SIGTERM close the window
+      return sag::app::runViewer(s, vo);
     }
     if (*tree) {
       sag::behavior::Factory f;
