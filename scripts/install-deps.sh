@@ -10,6 +10,8 @@ PKGS=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev
   libopencv-dev                      # colour segmentation, image I/O
   libegl-dev libegl-mesa0 libgl-dev libosmesa6-dev libgl1-mesa-dri  # headless rendering
+  libglfw3-dev                       # the interactive viewer, sag view
+  xvfb xdotool x11-apps imagemagick  # the viewer's test on a virtual X server (tests/viewer_xvfb.sh)
   libgtest-dev libgmock-dev libbenchmark-dev
   libalglib-dev coinor-libipopt-dev libvisp-dev  # test-only oracles (QP, IBVS)
   ffmpeg gnuplot-nox                 # video and plots of a run
