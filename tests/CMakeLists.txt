@@ -47,7 +47,8 @@ set_tests_properties(SlurmCampaign PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 T
 # `sag view` on a virtual X server, driven by xdotool (keys, a mouse push), checked from its --state-file and
 # screenshots. Exit code 77, shown as skipped with the reason, where Xvfb, xdotool, xwd or convert is missing.
 add_test(NAME ViewerXvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_xvfb.sh $<TARGET_FILE:sag>)
-set_tests_properties(ViewerXvfb PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 240)
+# RUN_SERIAL: a CPU-rendered window and camera next to other tests would run in deep slow motion.
+set_tests_properties(ViewerXvfb PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 420 RUN_SERIAL TRUE)
 
 # The fuzz targets' corpus replays (FuzzReplay.*; the libFuzzer build: scripts/fuzz.sh).
 if(NOT SAG_FUZZ)

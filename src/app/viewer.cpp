@@ -52,20 +52,20 @@ struct KeyBinding {
 // Right arrow: a single step while paused, a turn to the right otherwise (keyAction).
 constexpr KeyBinding kKeys[] = {
     {GLFW_KEY_SPACE, ViewerAction::Pause, "Space", "pause / run"},
-    {GLFW_KEY_PERIOD, ViewerAction::Step, "Right or .", "one step (1 ms) while paused"},
-    {GLFW_KEY_MINUS, ViewerAction::Slower, "- / =", "slower / faster (slow-motion factor x0.5 / x2)"},
+    {GLFW_KEY_PERIOD, ViewerAction::Step, "Right or .", "one 1 ms step, paused"},
+    {GLFW_KEY_MINUS, ViewerAction::Slower, "- / =", "slower / faster (x0.5 / x2)"},
     {GLFW_KEY_KP_SUBTRACT, ViewerAction::Slower, nullptr, nullptr},
     {GLFW_KEY_EQUAL, ViewerAction::Faster, nullptr, nullptr},
     {GLFW_KEY_KP_ADD, ViewerAction::Faster, nullptr, nullptr},
-    {GLFW_KEY_BACKSPACE, ViewerAction::Reset, "Backspace", "reset: the scenario rebuilt as at start"},
+    {GLFW_KEY_BACKSPACE, ViewerAction::Reset, "Backspace", "reset, as at start"},
     {GLFW_KEY_T, ViewerAction::ToggleTrot, "T", "trot start / stop"},
-    {GLFW_KEY_UP, ViewerAction::Forward, "Up / Down, W / S", "forward velocity +/- 0.1 m/s"},
+    {GLFW_KEY_UP, ViewerAction::Forward, "Up / Down, W / S", "forward +/- 0.1 m/s"},
     {GLFW_KEY_W, ViewerAction::Forward, nullptr, nullptr},
     {GLFW_KEY_DOWN, ViewerAction::Backward, nullptr, nullptr},
     {GLFW_KEY_S, ViewerAction::Backward, nullptr, nullptr},
-    {GLFW_KEY_A, ViewerAction::Left, "A / D", "sideways velocity left / right 0.1 m/s"},
+    {GLFW_KEY_A, ViewerAction::Left, "A / D", "sideways +/- 0.1 m/s"},
     {GLFW_KEY_D, ViewerAction::Right, nullptr, nullptr},
-    {GLFW_KEY_LEFT, ViewerAction::TurnLeft, "Left / Right, Q / E", "yaw rate left / right 0.1 rad/s"},
+    {GLFW_KEY_LEFT, ViewerAction::TurnLeft, "Left / Right, Q / E", "yaw rate +/- 0.1 rad/s"},
     {GLFW_KEY_Q, ViewerAction::TurnLeft, nullptr, nullptr},
     {GLFW_KEY_RIGHT, ViewerAction::TurnRight, nullptr, nullptr},
     {GLFW_KEY_E, ViewerAction::TurnRight, nullptr, nullptr},
@@ -74,14 +74,14 @@ constexpr KeyBinding kKeys[] = {
     {GLFW_KEY_R, ViewerAction::HeightUp, nullptr, nullptr},
     {GLFW_KEY_PAGE_DOWN, ViewerAction::HeightDown, nullptr, nullptr},
     {GLFW_KEY_F, ViewerAction::HeightDown, nullptr, nullptr},
-    {GLFW_KEY_END, ViewerAction::PitchDown, "End / Home", "pitch nose down / up 0.02 rad"},
+    {GLFW_KEY_END, ViewerAction::PitchDown, "End / Home", "pitch down / up 0.02 rad"},
     {GLFW_KEY_HOME, ViewerAction::PitchUp, nullptr, nullptr},
-    {GLFW_KEY_G, ViewerAction::StartBehaviour, "G", "start the scenario's behaviour (SAG tree or script)"},
+    {GLFW_KEY_G, ViewerAction::StartBehaviour, "G", "start the behaviour"},
     {GLFW_KEY_C, ViewerAction::ToggleInset, "C", "camera inset"},
     {GLFW_KEY_1, ViewerAction::ToggleContactForces, "1", "contact forces"},
-    {GLFW_KEY_2, ViewerAction::ToggleGroundForces, "2", "trunk QP ground-reaction forces"},
+    {GLFW_KEY_2, ViewerAction::ToggleGroundForces, "2", "trunk QP ground forces"},
     {GLFW_KEY_3, ViewerAction::ToggleSearchCircle, "3", "Search circle"},
-    {GLFW_KEY_4, ViewerAction::ToggleArmReferences, "4", "Shelbow / wrist references"},
+    {GLFW_KEY_4, ViewerAction::ToggleArmReferences, "4", "wrist references"},
     {GLFW_KEY_H, ViewerAction::ToggleHelp, "H or F1", "this help"},
     {GLFW_KEY_F1, ViewerAction::ToggleHelp, nullptr, nullptr},
     {GLFW_KEY_ESCAPE, ViewerAction::Quit, "Esc", "quit"},
@@ -95,15 +95,20 @@ ViewerAction keyAction(int key, bool paused) {
   return ViewerAction::None;
 }
 
+// The keys (mjr_overlay keeps a few hundred characters per column: short lines) and the mouse.
 void helpText(std::string& keys, std::string& what) {
   for (const KeyBinding& b : kKeys) {
     if (!b.keys) continue;
-    keys += std::string(b.keys) + "\n";
-    what += std::string(b.what) + "\n";
+    if (!keys.empty()) {
+      keys += "\n";
+      what += "\n";
+    }
+    keys += b.keys;
+    what += b.what;
   }
-  keys += "Left drag / Right drag\nScroll\nDouble-click\nCtrl + Right drag";
-  what += "rotate / move the view\nzoom\nselect a body (right: look at the point)\npush the selected body (a force)";
 }
+constexpr const char* kMouseKeys = "Left drag\nRight drag\nScroll\nDouble-click\nRight double-click\nCtrl + Right drag";
+constexpr const char* kMouseWhat = "rotate the view\nmove the view\nzoom\nselect a body\nlook at the point\npush the selected body";
 
 // ---- one build of the scenario: what Backspace rebuilds --------------------------------------------------
 
@@ -513,6 +518,7 @@ void Viewer::drawOverlay(const mjrRect& vp) {
     std::string hk, hw;
     helpText(hk, hw);
     mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMRIGHT, vp, hk.c_str(), hw.c_str(), &con_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, kMouseKeys, kMouseWhat, &con_);
   } else {
     mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "H or F1", "help", &con_);
   }
