@@ -217,9 +217,10 @@ class Viewer {
   std::unique_ptr<Session> ss_;
   GLFWwindow* win_ = nullptr;
   bool glfw_ = false;
-  mjvScene scn_{}, cam_scn_{};
+  mjvScene scn_{};
+  std::unique_ptr<sim::CameraScene> cam_scene_;  // what the robot's camera sees (as sag run draws it)
   mjrContext con_{};
-  mjvOption opt_{}, cam_opt_{};
+  mjvOption opt_{};
   mjvCamera cam_{};
   mjvPerturb pert_{};
   bool gl_made_ = false;
@@ -293,21 +294,16 @@ void Viewer::makeGl() {
                      std::to_string(sim.camera_height) + " exceeds the offscreen buffer (<visual><global offwidth/offheight>)");
   }
   mjv_defaultScene(&scn_);
-  mjv_defaultScene(&cam_scn_);
   mjr_defaultContext(&con_);
   mjv_makeScene(m, &scn_, std::max(2000, 2 * m->ngeom + 300));
-  mjv_makeScene(m, &cam_scn_, std::max(1000, 2 * m->ngeom + 100));
+  // The camera's scene as sim::Renderer draws it for sag run (no skybox, shadows, reflections or sites; the
+  // floor's texture per camera.textures).
+  cam_scene_ = std::make_unique<sim::CameraScene>(m, sim.camera_textures);
   mjr_makeContext(m, &con_, mjFONTSCALE_100);
   gl_made_ = true;
-  // Shadows and reflections cost extra passes on a CPU rasteriser; the camera's image has none (as
-  // sim::Renderer::renderCamera: no skybox, so the background reads far; no sites).
+  // Shadows and reflections cost extra passes on a CPU rasteriser.
   scn_.flags[mjRND_SHADOW] = 0;
   scn_.flags[mjRND_REFLECTION] = 0;
-  cam_scn_.flags[mjRND_SHADOW] = 0;
-  cam_scn_.flags[mjRND_REFLECTION] = 0;
-  cam_scn_.flags[mjRND_SKYBOX] = 0;
-  mjv_defaultOption(&cam_opt_);
-  for (int i = 0; i < mjNGROUP; ++i) cam_opt_.sitegroup[i] = 0;
   const size_t n = static_cast<size_t>(sim.camera_width) * sim.camera_height;
   cam_rgb_bottom_up_.assign(3 * n, 0);
   cam_depth_raw_.assign(n, 1.0f);
@@ -317,7 +313,7 @@ void Viewer::freeGl() {
   if (!gl_made_) return;
   mjr_freeContext(&con_);
   mjv_freeScene(&scn_);
-  mjv_freeScene(&cam_scn_);
+  cam_scene_.reset();
   gl_made_ = false;
 }
 
@@ -400,17 +396,10 @@ void Viewer::renderCamera() {
   Session& ss = *ss_;
   const mjModel* m = ss.world.model();
   const int w = s_.sim.camera_width, h = s_.sim.camera_height;
-  mjvCamera cam;
-  mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_FIXED;
-  cam.fixedcamid = ss.cam_id;
-  mjvPerturb none;
-  mjv_defaultPerturb(&none);
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
-  mjv_updateScene(m, const_cast<mjData*>(ss.world.data()), &cam_opt_, &none, &cam, mjCAT_ALL, &cam_scn_);
+  cam_scene_->update(ss.world.data(), ss.cam_id);
   const mjrRect vp{0, 0, w, h};
-  mjr_render(vp, &cam_scn_, &con_);
+  mjr_render(vp, &cam_scene_->mjv(), &con_);
   mjr_readPixels(cam_rgb_bottom_up_.data(), cam_depth_raw_.data(), vp, &con_);
   mjr_setBuffer(mjFB_WINDOW, &con_);
   sim::RgbdFrame& out = ss.cam_frame;

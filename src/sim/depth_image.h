@@ -1,6 +1,5 @@
-// Metric depth from MuJoCo's depth buffer, for a renderer that reads one back itself (the viewer renders the
-// eye-in-hand camera in its own window's GL context, app/viewer.cpp). The same conversion as
-// sim::Renderer::renderCamera (renderer.cpp), which keeps its own copy for now.
+// Metric depth and top-down rows from what mjr_readPixels returns: sim::Renderer's readback, and the viewer's, which
+// renders the eye-in-hand camera in its own window's GL context (app/viewer.cpp).
 #pragma once
 
 #include <mujoco/mujoco.h>

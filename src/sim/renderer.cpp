@@ -1,5 +1,7 @@
 #include "sim/renderer.h"
 
+#include "sim/depth_image.h"
+
 // No X11 types from the EGL headers: we only use the surfaceless platform.
 #ifndef EGL_NO_X11
 #define EGL_NO_X11
@@ -501,9 +503,7 @@ int Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height
 }
 
 void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
-  const size_t row = 3 * static_cast<size_t>(width);
-  for (int r = 0; r < height; ++r)
-    std::memcpy(dst + row * r, rgb_bottom_up_.data() + row * (height - 1 - r), row);
+  flipRows(rgb_bottom_up_.data(), width, height, dst);
 }
 
 CameraScene::CameraScene(const mjModel* m, bool textures) : m_(m), textures_(textures) {
@@ -583,18 +583,7 @@ void Renderer::renderCamera(CameraScene& scene, int width, int height, RgbdFrame
     out.depth_m.resize(n);
   }
   copyRgbTopDown(width, height, out.rgb.data());
-
-  // Perspective depth buffer d in [0, 1] -> eye-space z: z = near / (1 - d (1 - near/far)); d = 1 -> far.
-  const double near = m_->vis.map.znear * m_->stat.extent;
-  const double far = m_->vis.map.zfar * m_->stat.extent;
-  const float nearf = static_cast<float>(near), farf = static_cast<float>(far);
-  const float k = static_cast<float>(1.0 - near / far);
-  for (int r = 0; r < height; ++r) {
-    const float* src = depth_raw_.data() + static_cast<size_t>(height - 1 - r) * width;
-    float* dst = out.depth_m.data() + static_cast<size_t>(r) * width;
-    // Cleared pixels (d = 1) are set to far exactly, without the float round-off of the formula.
-    for (int c = 0; c < width; ++c) dst[c] = src[c] >= 1.0f ? farf : nearf / (1.0f - src[c] * k);
-  }
+  depthFromBuffer(m_, depth_raw_.data(), width, height, out.depth_m.data());
 }
 
 void Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,

@@ -92,6 +92,8 @@ class CameraScene {
   // mjData*): do not step d concurrently. Throws std::out_of_range for a camera the model does not have.
   void update(const mjData* d, int cam_id);
   int camId() const { return cam_id_; }
+  // The MuJoCo scene, for a renderer of its own (the viewer draws it in its window's context).
+  mjvScene& mjv() { return scn_; }
 
  private:
   friend class Renderer;
