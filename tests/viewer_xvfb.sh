@@ -122,15 +122,18 @@ tp0=$(sim_time)
 xdotool keydown ctrl
 xdotool mousedown 3
 for dx in 5 10 15 20; do xdotool mousemove "$((cx + dx))" "$cy"; sleep 0.2; done
-sleep 1.5
+# Held for 2.5 s of simulated time, whatever the wall time that takes on a loaded machine (slow motion).
+wait_sim "$(python3 -c "print($tp0 + 1.2)")" 120 || true
 pushmax=$(field "['push_max_n']")
-sleep 3
+wait_sim "$(python3 -c "print($tp0 + 2.5)")" 120 || true
+# Where the push has taken the trunk (read before the release: the trot walks it back afterwards).
+sleep 1.1
+p1=$(field "['base_pos']")
+tp1=$(sim_time)
 xdotool mouseup 3
 xdotool keyup ctrl
 sleep 1.5
 shot pushed
-p1=$(field "['base_pos']")
-tp1=$(sim_time)
 imp=$(field "['push_impulse_ns']")
 step=$(field "['max_tick_step_m']")
 python3 - "$p0" "$p1" "$pushmax" "$imp" "$step" "$tp0" "$tp1" <<'EOF' || fail "(c) the push"

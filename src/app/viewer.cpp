@@ -228,6 +228,7 @@ class Viewer {
   bool left_ = false, right_ = false, middle_ = false;
   double lastx_ = 0, lasty_ = 0, last_click_ = -1;
   int last_button_ = -1;
+  long polls_ = 0, last_click_poll_ = -10;  // event polls so far; the one that saw the last press
   // Pacing and what the overlay shows.
   double rtf_ = 0;  // achieved real-time factor over the last second
   double rtf_sim0_ = 0;
@@ -635,11 +636,15 @@ void Viewer::onButton(GLFWwindow* w, int button, int act, int mods) {
   v.pert_.active = pert;
   if (act == GLFW_PRESS && (button == GLFW_MOUSE_BUTTON_LEFT || button == GLFW_MOUSE_BUTTON_RIGHT)) {
     const double now = glfwGetTime();
-    if (button == v.last_button_ && now - v.last_click_ < 0.3) {
+    // Two presses within 0.3 s, or, when the frames are slower than that (GLFW hands over events only when
+    // polled and has no event times), in the same or the next poll.
+    if (button == v.last_button_ && (now - v.last_click_ < 0.3 || v.polls_ - v.last_click_poll_ <= 1)) {
       v.select(button == GLFW_MOUSE_BUTTON_LEFT, ctrl);
       v.last_click_ = -1;
+      v.last_click_poll_ = -10;
     } else {
       v.last_click_ = now;
+      v.last_click_poll_ = v.polls_;
     }
     v.last_button_ = button;
   }
@@ -693,6 +698,7 @@ int Viewer::run() {
   while (!glfwWindowShouldClose(win_) && !c_.quit && stopSignal() == 0) {
     const auto loop_start = Clock::now();
     glfwPollEvents();
+    ++polls_;
     if (c_.reset) {
       c_.reset = false;
       ++resets_;
@@ -726,7 +732,10 @@ int Viewer::run() {
       writeState(secondsSince(start));
     }
     const double left = frame_period - secondsSince(loop_start);
-    if (left > 0) glfwWaitEventsTimeout(left);
+    if (left > 0) {
+      glfwWaitEventsTimeout(left);
+      ++polls_;
+    }
   }
   if (!o_.state_file.empty()) writeState(secondsSince(start));
   return 0;
