@@ -331,10 +331,9 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     events.clear();
 
     const double tilt = metrics.tilt();
-    if (st.base_pos.z() < sim.fall_min_height_m || tilt > sim.fall_max_tilt_deg || !st.base_pos.allFinite()) {
+    if (const char* why = sim.fallReason(st.base_pos, tilt)) {
       fell = true;
-      fall_reason = st.base_pos.z() < sim.fall_min_height_m ? "trunk below fall.min_base_height_m"
-                                                            : "trunk tilt beyond fall.max_tilt_deg";
+      fall_reason = why;
       event(t, "fall", {{"reason", fall_reason}});
       break;
     }

@@ -59,6 +59,12 @@ struct SimSetup {
   sim::CameraSensorParams camera_sensor;
   double fall_min_height_m = 0.25, fall_max_tilt_deg = 60;  // a fall ends the run
   FaultSetup faults;
+  // Why the trunk counts as fallen (fall.*: too low, tilted too far, or not finite), or nullptr. One rule for
+  // `sag run` and `sag view`.
+  const char* fallReason(const Eigen::Vector3d& base_pos, double tilt_deg) const {
+    if (!(base_pos.z() < fall_min_height_m || tilt_deg > fall_max_tilt_deg || !base_pos.allFinite())) return nullptr;
+    return base_pos.z() < fall_min_height_m ? "trunk below fall.min_base_height_m" : "trunk tilt beyond fall.max_tilt_deg";
+  }
 };
 
 // The robot's controllers: perception and the whole-body controller (intrinsics are filled by the runner

@@ -366,10 +366,9 @@ bool Viewer::tick() {
   ss.last_base = st.base_pos;
   const Eigen::Matrix3d R = st.base_quat.toRotationMatrix();
   const double tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
-  if (st.base_pos.z() < sim.fall_min_height_m || tilt_deg > sim.fall_max_tilt_deg || !st.base_pos.allFinite()) {
+  if (const char* why = sim.fallReason(st.base_pos, tilt_deg)) {
     ss.stopped = true;
-    ss.stop_reason = st.base_pos.z() < sim.fall_min_height_m ? "FELL: trunk below fall.min_base_height_m"
-                                                            : "FELL: trunk tilt beyond fall.max_tilt_deg";
+    ss.stop_reason = std::string("FELL: ") + why;
     return false;
   }
 
