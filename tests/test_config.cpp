@@ -122,6 +122,18 @@ TEST(Scenario, FuzzFindingsAreClearErrors) {
                  "documented under it)");
   }
   c.set("throws.start_s={}");  // an empty mapping stays one: the scenario rejects it, with its key
+  // A control character (the \r of a Windows line ending) was accepted and dumped unquoted; the config.yaml
+  // read it back without: refused, from --set and from a file.
+  try {
+    c.set("throws.to=arm.mohol\r");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--set throws.to=arm.mohol\r: key 'throws.to': expected printable text, got a control "
+                           "character (0x0d) in the value");
+  }
+  EXPECT_EQ(errorOf("throws:\n  to: \"arm\\tx\"\n"),
+            "x.yaml:2: key 'throws.to': expected printable text, got a control character (0x09) in the value");
+  EXPECT_EQ(errorOf("throws:\r\n  to: arm\r\n"), "");  // Windows line endings in a file are line endings
 }
 
 TEST(Config, RangesAndNumberText) {

@@ -1,6 +1,7 @@
 #include "common/config.h"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -83,9 +84,42 @@ void Config::flatten(const YAML::Node& node, const std::string& prefix, const st
   }
 }
 
+namespace {
+// A value must load to itself from the run folder's config.yaml (Config::dump): yaml-cpp writes a scalar with
+// a control character unquoted and reads it back without (the \r of a Windows line ending in a --set argument
+// was lost), so such a value is refused. The walk is bounded: YAML aliases can nest a value in itself or
+// repeat it exponentially.
+void checkValueText(const YAML::Node& n, const std::string& key, const std::string& origin, int depth, long& budget) {
+  if (--budget < 0 || depth > kMaxKeyDepth) {
+    throw InputError(origin + ": key '" + key + "': the value is nested too deep or too large (over " +
+                     std::to_string(kMaxKeyDepth) + " levels or 100000 items)");
+  }
+  if (n.IsScalar()) {
+    for (const char c : n.Scalar()) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", u);
+        throw InputError(origin + ": key '" + key + "': expected printable text, got a control character (" + hex +
+                         ") in the value");
+      }
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) checkValueText(item, key, origin, depth + 1, budget);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) {
+      checkValueText(kv.first, key, origin, depth + 1, budget);
+      checkValueText(kv.second, key, origin, depth + 1, budget);
+    }
+  }
+}
+}  // namespace
+
 // Never `leaves_[key] = leaf`: YAML::Node's assignment writes through to the node it refers to, which the
 // copy of a Config this one came from (or another key, through a YAML alias) shares.
 void Config::put(const std::string& key, const Leaf& l) {
+  long budget = 100000;
+  checkValueText(l.value, key, l.origin, 0, budget);
   Leaf& mine = leaves_.at(key);
   mine.value.reset(l.value);
   mine.origin = l.origin;
