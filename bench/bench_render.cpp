@@ -1,5 +1,5 @@
 // Cost of one eye-in-hand RGB-D frame on scene_arena.xml: mjv_updateScene + mjr_render + readback + flip +
-// depth linearisation. Wall-clock time (UseRealTime): Mesa's llvmpipe rasterises on worker threads, so the
+// depth linearisation; and of one frame of the run's video view (960 x 540, skybox and textured floor). Wall-clock time (UseRealTime): Mesa's llvmpipe rasterises on worker threads, so the
 // CPU time of the calling thread would under-report.
 #include "sim/renderer.h"
 
@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -20,6 +21,7 @@ struct Arena {
   int cam = -1;
   std::unique_ptr<sag::sim::Renderer> renderer;       // the model's MSAA (offsamples, MuJoCo default 4)
   std::unique_ptr<sag::sim::Renderer> renderer_no_aa;  // multisamples = 0
+  std::unique_ptr<sag::sim::Renderer> video;           // the run's video view (its default size)
 
   Arena() {
     char err[1024] = "";
@@ -33,6 +35,7 @@ struct Arena {
     lookAtStool();
     renderer = std::make_unique<sag::sim::Renderer>(m, 640, 480);
     renderer_no_aa = std::make_unique<sag::sim::Renderer>(m, 640, 480, 0);
+    video = std::make_unique<sag::sim::Renderer>(m, 960, 540);
     std::fprintf(stderr, "render backend: %s\n", renderer->backend());
   }
   // A typical approach view instead of the default pose (arm straight up, camera seeing sky): turn the
@@ -57,6 +60,7 @@ struct Arena {
   ~Arena() {
     renderer.reset();  // GL resources before the model
     renderer_no_aa.reset();
+    video.reset();
     mj_deleteData(d);
     mj_deleteModel(m);
   }
@@ -84,6 +88,25 @@ void renderLoop(benchmark::State& state, sag::sim::Renderer& r) {
 void BM_EyeInHandRgbd(benchmark::State& state) { renderLoop(state, *arena().renderer); }
 void BM_EyeInHandRgbdNoMsaa(benchmark::State& state) { renderLoop(state, *arena().renderer_no_aa); }
 
+// The video's view (app/video_recorder.h draws it the same way): the robot and the stool from 3.2 m.
+void BM_VideoView(benchmark::State& state) {
+  Arena& a = arena();
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  sag::sim::FreeView v;
+  for (int i = 0; i < 3; ++i) v.lookat[i] = a.d->qpos[i];
+  v.distance = 3.2;
+  v.azimuth_deg = 135;
+  std::vector<uint8_t> rgb;
+  a.video->renderView(a.d, v, w, h, rgb);
+  for (auto _ : state) {
+    a.video->renderView(a.d, v, w, h, rgb);
+    benchmark::DoNotOptimize(rgb.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_VideoView)->Args({960, 540})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EyeInHandRgbd)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EyeInHandRgbdNoMsaa)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
 

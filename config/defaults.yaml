@@ -244,6 +244,8 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true
   fps: 30.0                       # (0, 240]
+  render_thread: true             # draw and encode the video on a thread of its own (false: on the physics
+                                  #   thread); the video is the same either way
   width: 960                      # [px], 1..1280 (rounded down to even)
   height: 540                     # [px], 1..720
   distance_m: 3.2                 # external view: distance to the trunk [m], (0, 100]

@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -196,6 +197,48 @@ TEST(Cli, TheNumberOfRenderThreadsAndTheMachinesLoadDoNotChangeTheLog) {
   }
   ASSERT_FALSE(logs[0].empty());
   for (int i = 1; i < 4; ++i) EXPECT_TRUE(logs[i] == logs[0]) << "run " << i << " differs";
+}
+
+TEST(Cli, TheVideoIsTheSameOnItsOwnThreadAndOnThePhysicsThread) {
+  // The video is drawn and encoded on a thread of its own (app/video_recorder.h), each frame from the snapshot
+  // the physics thread took at its time: on the physics thread, and on its own thread with the machine loaded,
+  // the frames (decoded from video.mp4: ffmpeg's MD5 of the raw pictures), the contact sheet and the log are
+  // the same, byte for byte.
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
+  const bool threaded[2] = {false, true};
+  std::string logs[2], sheets[2], frames[2];
+  for (int i = 0; i < 2; ++i) {
+    std::atomic<bool> spin{threaded[i]};
+    std::vector<std::thread> load;
+    for (int k = 0; k < 2 && spin; ++k) load.emplace_back([&] { while (spin.load()) {} });
+    const fs::path out = dir / ("video_thread_" + std::to_string(i));
+    fs::remove_all(out);
+    const Result r = sag(std::string("run visual-servo --duration 1.0 --seed 3 --set video.render_thread=") +
+                         (threaded[i] ? "true" : "false") + " --out " + out.string());
+    spin = false;
+    for (auto& th : load) th.join();
+    ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;  // 1 s is too short for the checks: a failed run
+    const auto j = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+    ASSERT_EQ(j["video"], "video.mp4") << j.dump(1);
+    EXPECT_EQ(j["timing"]["video_thread"], threaded[i]);
+    EXPECT_EQ(j["timing"]["video_frame_ms"]["samples"], 30);  // 30 frames a second
+    auto slurp = [](const fs::path& p) {
+      std::ifstream in(p, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    logs[i] = slurp(out / "log.csv");
+    sheets[i] = slurp(out / "contact_sheet.png");
+    const Result md5 = shell("ffmpeg -v error -i " + (out / "video.mp4").string() + " -f framemd5 -");
+    ASSERT_EQ(md5.code, 0) << md5.output;
+    frames[i] = md5.output;
+  }
+  ASSERT_FALSE(logs[0].empty());
+  ASSERT_FALSE(sheets[0].empty());
+  EXPECT_GE(std::count(frames[0].begin(), frames[0].end(), '\n'), 30) << frames[0];
+  EXPECT_TRUE(logs[1] == logs[0]);
+  EXPECT_TRUE(sheets[1] == sheets[0]);
+  EXPECT_EQ(frames[1], frames[0]);
 }
 
 TEST(Cli, TheProgressLineShowsTimeRateAndPhaseAtATerminalOnly) {

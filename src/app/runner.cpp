@@ -24,10 +24,10 @@
 #include "app/plots.h"
 #include "app/run_log.h"
 #include "app/video_overlay.h"
+#include "app/video_recorder.h"
 #include "sim/camera_sensor.h"
 #include "sim/rendered_camera.h"
 #include "sim/renderer.h"
-#include "sim/video_writer.h"
 #include "vision/camera_model.h"
 
 namespace fs = std::filesystem;
@@ -62,17 +62,6 @@ std::string defaultOutDir(const std::string& name) {
   const std::time_t t = std::time(nullptr);
   std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", std::localtime(&t));
   return "runs/" + name + "-" + stamp;
-}
-
-// Copies the camera image into the top-right corner of the scene frame (a 1/3-height inset).
-void composeInset(std::vector<uint8_t>& frame, int fw, int fh, const sim::RgbdFrame& cam) {
-  if (cam.rgb.empty()) return;
-  cv::Mat dst(fh, fw, CV_8UC3, frame.data());
-  cv::Mat src(cam.height, cam.width, CV_8UC3, const_cast<uint8_t*>(cam.rgb.data()));
-  const int ih = fh / 3, iw = ih * cam.width / cam.height;
-  cv::Mat roi = dst(cv::Rect(fw - iw - 8, 8, iw, ih));
-  cv::resize(src, roi, roi.size(), 0, 0, cv::INTER_AREA);
-  cv::rectangle(dst, cv::Rect(fw - iw - 9, 7, iw + 2, ih + 2), cv::Scalar(255, 255, 255), 1);
 }
 
 sim::FreeView viewOf(const Scenario& s, const Eigen::Vector3d& target) {
@@ -110,7 +99,7 @@ void recordPeople(const sim::People& people, double t, PeopleRecord& pr, Eigen::
 }
 
 // The external view that frames the robot, the object and the people (standing point and hand of each).
-sim::FreeView framedView(const Scenario& s, const sim::Renderer& r, const Eigen::Vector3d& base,
+sim::FreeView framedView(const Scenario& s, double fovy_deg, const Eigen::Vector3d& base,
                          const Eigen::Vector3d& object, const PeopleRecord& pr) {
   std::array<Eigen::Vector3d, 2 * PeopleRecord::kMax> extra;
   extra.fill(Eigen::Vector3d::Constant(NAN));  // NaN points are left out of the framing
@@ -119,7 +108,7 @@ sim::FreeView framedView(const Scenario& s, const sim::Renderer& r, const Eigen:
     extra[2 * i + 1] = pr.hand[i];
   }
   const double aspect = double(s.outputs.video_width) / s.outputs.video_height;
-  return frameBoth(base, object, viewOf(s, base), r.viewFovyDeg(), aspect, extra);
+  return frameBoth(base, object, viewOf(s, base), fovy_deg, aspect, extra);
 }
 
 // The estimate's error against the truth over the run (state faults on), RMS per quantity, for the summary; ticks
@@ -204,22 +193,25 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   }
 
   const bool want_video = o.video && outs.video_enabled;
-  // The camera renders on its own threads (sim/rendered_camera.h); the video view here, on its own renderer.
+  // The camera renders on its own threads (sim/rendered_camera.h), the video on its own (app/video_recorder.h).
   std::unique_ptr<sim::RenderedCamera> camera;
   if (sim.camera_enabled) {
     camera = std::make_unique<sim::RenderedCamera>(world.model(), cam_id, sim.camera_width, sim.camera_height,
                                                    sim.camera_render_threads, sim.camera_sensor, sim.camera_textures);
   }
-  std::unique_ptr<sim::Renderer> renderer;
-  if (want_video) renderer = std::make_unique<sim::Renderer>(world.model(), outs.video_width, outs.video_height);
-  sim::VideoWriter video;
+  std::unique_ptr<VideoRecorder> video;
   std::string video_error;
-  bool video_open = false;
   if (want_video) {
-    video_open = video.open((out / "video.mp4").string(), outs.video_width, outs.video_height, outs.video_fps,
-                            &video_error);
-    if (!video_open) std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
+    video = std::make_unique<VideoRecorder>(world.model(), outs.video_width, outs.video_height, outs.video_fps,
+                                            outs.video_thread);
+    video->reserveTimings(static_cast<size_t>(sim.duration_s * outs.video_fps) + 2);
+    if (!video->open((out / "video.mp4").string(), &video_error)) {
+      std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
+      video.reset();
+    }
   }
+  const bool video_open = video != nullptr;
+  const double view_fovy_deg = world.model()->vis.global.fovy;  // the external view's (sim::Renderer::viewFovyDeg)
 
   RunLog log((out / "log.csv").string());
   std::ofstream events_file(out / "events.jsonl");
@@ -239,14 +231,11 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   const double video_period = 1.0 / outs.video_fps;
   double next_video = 0;
   sim::RgbdFrame cam_frame;  // the video inset: the last frame the robot got
-  std::vector<uint8_t> inset_rgb;
   if (camera) camera->reserveTimings(static_cast<size_t>(sim.duration_s * sim.camera_sensor.rate_hz) + 2);
-  std::vector<uint8_t> view_rgb;
   // The video: a view that frames the robot, the object and the people, the force a person applies as an
   // arrow, a caption (time, phase), and a contact sheet of snapshots at the run's events.
   ViewFramer framer(1.0);
   SnapshotPicker picker({sim.duration_s, 12, 6, 0.5});
-  ContactSheet sheet(480);
   sim::ViewMarkers markers;
   const char* last_phase = "";
 
@@ -353,29 +342,25 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     if (video_open && t + 1e-9 >= next_video) {
       const PeopleRecord& pr = rec.people;
       const sim::FreeView& view =
-          framer.update(t, framedView(s, *renderer, st.base_pos, rec.object_truth_world, pr));
+          framer.update(t, framedView(s, view_fovy_deg, st.base_pos, rec.object_truth_world, pr));
       markers.clear();
       if (pr.push_on) addForceArrow(markers, pr.push_point, pr.push_force);
-      renderer->renderView(world.data(), view, outs.video_width, outs.video_height, view_rgb, markers);
-      inset_rgb = cam_frame.rgb;
-      if (rec.perception.everSeen() && rec.perception.det.valid) {
-        vision::drawDetection(inset_rgb.data(), cam_frame.width, cam_frame.height, rec.perception.det);
-      }
-      sim::RgbdFrame inset = cam_frame;
-      inset.rgb.swap(inset_rgb);
-      composeInset(view_rgb, outs.video_width, outs.video_height, inset);
-      inset_rgb.swap(inset.rgb);
       char caption[160], push[40] = "";
       if (pr.push_on) std::snprintf(push, sizeof(push), "   person's push %.1f N", pr.push_force.norm());
       std::snprintf(caption, sizeof(caption), "t = %5.1f s   %s%s%s", t, rec.phase[0] ? rec.phase : s.name.c_str(),
                     push, pr.object_in_flight ? "   bottle in flight" : "");
-      const char* lines[] = {caption};
-      drawCaption(view_rgb, outs.video_width, outs.video_height, lines, 1);
+      VideoFrameInput in;
+      in.t_s = t;
+      in.view = &view;
+      in.markers = &markers;
+      in.inset = &cam_frame;
+      if (rec.perception.everSeen() && rec.perception.det.valid) in.detection = &rec.perception.det;
+      in.caption = caption;
       if (picker.due(t)) {
-        sheet.add(view_rgb, outs.video_width, outs.video_height, t, picker.label(rec.phase));
+        in.snapshot_label = picker.label(rec.phase);
         picker.taken(t);
       }
-      video.write(view_rgb);
+      video->submit(world.data(), in);
       next_video += video_period;
     }
 
@@ -409,11 +394,15 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     event(t_end, "interrupted", {{"signal", signalName(stopped_by)}});
   }
   const double wall = elapsedUs(wall_start, Clock::now()) * 1e-6;
-  const bool video_ok = video_open ? video.close() : false;
+  const bool video_ok = video_open ? video->close() : false;
+  if (video_open && !video->error().empty()) {
+    video_error = video->error();
+    std::fprintf(stderr, "warning: video: %s\n", video_error.c_str());
+  }
   {
     std::error_code ec;  // ffmpeg's log is kept only when it says something
-    if (video_open && fs::exists(video.logPath(), ec) && fs::file_size(video.logPath(), ec) == 0) {
-      fs::remove(video.logPath(), ec);
+    if (video_open && fs::exists(video->logPath(), ec) && fs::file_size(video->logPath(), ec) == 0) {
+      fs::remove(video->logPath(), ec);
     }
   }
 
@@ -564,11 +553,15 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
                  {"detection_ms", stats(t_detect, "ms")},
                  // "egl" (surfaceless, Mesa's software rasteriser), "egl-gpu" (an EGL GPU device) or "osmesa".
                  {"render_backend", camera ? std::string(camera->backend()) + (camera->gpu() ? "-gpu" : "")
-                                    : renderer ? std::string(renderer->backend()) + (renderer->gpu() ? "-gpu" : "")
-                                               : std::string("none")},
-                 {"render_device", camera ? camera->device() : renderer ? renderer->device() : std::string()},
+                                    : video_open ? video->backend()
+                                                 : std::string("none")},
+                 {"render_device", camera ? camera->device() : video_open ? video->device() : std::string()},
                  {"render_threads", camera ? camera->threads() : 0},
-                 {"camera_wait_s", camera ? camera->waitedS() : 0.0}};
+                 {"camera_wait_s", camera ? camera->waitedS() : 0.0},
+                 // The video (app/video_recorder.h): on its own thread unless video.render_thread is false.
+                 {"video_thread", video_open && video->threaded()},
+                 {"video_frame_ms", stats(video_open ? video->frameMs() : std::vector<double>{}, "ms")},
+                 {"video_wait_s", video_open ? video->waitedS() : 0.0}};
   // Issue 12's measure of the loop's overhead: 1 when the run costs no more than rendering its camera frames
   // one after the other (real-time factor x frames per simulated second x median render time).
   if (camera && !camera->renderMs().empty()) {
@@ -584,9 +577,9 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   po.with_people = !s.sim.people.empty();
   po.with_push = m.contains("pushes");
   const auto plots = writePlots(out.string(), po, &plot_error);
-  if (sheet.size() > 0) {
+  if (video_open && video->sheet().size() > 0) {
     std::string sheet_error;
-    if (sheet.write((out / "contact_sheet.png").string(), 4, &sheet_error)) j["contact_sheet"] = "contact_sheet.png";
+    if (video->sheet().write((out / "contact_sheet.png").string(), 4, &sheet_error)) j["contact_sheet"] = "contact_sheet.png";
     else std::fprintf(stderr, "warning: no contact sheet: %s\n", sheet_error.c_str());
   }
   j["plots"] = plots;
@@ -674,7 +667,7 @@ void renderScenario(const Scenario& s, const std::string& out_dir) {
   if (const sim::People* people = world.people()) recordPeople(*people, 0.0, pr, attach);
   const int bottle = world.bodyId("bottle");
   const Eigen::Vector3d object = Eigen::Map<const Eigen::Vector3d>(world.data()->xpos + 3 * bottle);
-  renderer.renderView(world.data(), framedView(s, renderer, world.measure().state.base_pos, object, pr),
+  renderer.renderView(world.data(), framedView(s, renderer.viewFovyDeg(), world.measure().state.base_pos, object, pr),
                       outs.video_width, outs.video_height, rgb);
   sim::writePng((fs::path(out_dir) / "scene.png").string(), rgb, outs.video_width, outs.video_height);
   sim::RgbdFrame frame;

@@ -89,6 +89,7 @@ struct BehaviourSetup {
 struct OutputSetup {
   bool video_enabled = true;
   double video_fps = 30;
+  bool video_thread = true;  // video.render_thread: drawn and encoded off the physics thread (app/video_recorder.h)
   int video_width = 960, video_height = 540;
   double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
   double log_rate_hz = 100;

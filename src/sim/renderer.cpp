@@ -345,21 +345,9 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
                                ". OSMesa: " + osm_err + ".");
   }
 
-  mjv_defaultOption(&opt_);
-  // Sites are markers (the TCP dot), not things a real camera sees.
-  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
-  mjv_defaultPerturb(&pert_);
-  mjv_defaultScene(&scn_);
   mjr_defaultContext(&con_);
   try {
     MujocoErrorsThrow trap;
-    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
-    scene_made_ = true;
-    // The external views (the camera's scene is a CameraScene): no shadows or reflections either, the extra
-    // passes cost on a CPU rasteriser; the skybox on.
-    scn_.flags[mjRND_SHADOW] = 0;
-    scn_.flags[mjRND_REFLECTION] = 0;
-
     if (multisamples >= 0 && multisamples != m->vis.quality.offsamples) {
       // mjr_makeContext takes the sample count from the model: hand it a shallow copy (it keeps no pointer).
       auto tweaked = std::make_unique<mjModel>(*m);
@@ -378,7 +366,6 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
     // A throwing constructor skips the destructor: free by hand.
     const std::string which = backend();
     if (context_made_) mjr_freeContext(&con_);
-    if (scene_made_) mjv_freeScene(&scn_);
     gl_->release();
     throw std::runtime_error("Renderer (" + which + "): " + e.what());
   }
@@ -402,7 +389,6 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
 Renderer::~Renderer() {
   if (gl_ && gl_->kind != Gl::Kind::None) gl_->makeCurrent();  // mjr_freeContext deletes GL objects
   if (context_made_) mjr_freeContext(&con_);
-  if (scene_made_) mjv_freeScene(&scn_);
   if (gl_) gl_->release();
 }
 
@@ -449,11 +435,12 @@ bool ViewMarkers::addSphere(const double pos[3], double radius_m, const float rg
   return true;
 }
 
-int Renderer::addMarkers(const ViewMarkers& mk) {
+namespace {
+int addMarkers(mjvScene& scn, const ViewMarkers& mk) {
   // Appended to the geoms mjv_updateScene just made (decor category, no model object), as MuJoCo's own
   // decorations are. camdist (the transparency sort key) is the distance to the head position, the mean of
   // the two eyes (world = model space: the scene is not scaled or translated).
-  const mjvGLCamera* eye = scn_.camera;
+  const mjvGLCamera* eye = scn.camera;
   const float head[3] = {0.5f * (eye[0].pos[0] + eye[1].pos[0]), 0.5f * (eye[0].pos[1] + eye[1].pos[1]),
                          0.5f * (eye[0].pos[2] + eye[1].pos[2])};
   const mjtNum zero[3] = {0, 0, 0};
@@ -464,16 +451,16 @@ int Renderer::addMarkers(const ViewMarkers& mk) {
     const float dx = g.pos[0] - head[0], dy = g.pos[1] - head[1], dz = g.pos[2] - head[2];
     g.camdist = std::sqrt(dx * dx + dy * dy + dz * dz);
     g.transparent = g.rgba[3] < 1.0f;
-    ++scn_.ngeom;
+    ++scn.ngeom;
     ++drawn;
   };
   const int n_arrows = std::clamp(mk.n_arrows, 0, ViewMarkers::kMaxArrows);
   const int n_spheres = std::clamp(mk.n_spheres, 0, ViewMarkers::kMaxSpheres);
-  for (int i = 0; i < n_arrows && scn_.ngeom < scn_.maxgeom; ++i) {
+  for (int i = 0; i < n_arrows && scn.ngeom < scn.maxgeom; ++i) {
     const ViewArrow& a = mk.arrows[i];
     const double dx = a.to[0] - a.from[0], dy = a.to[1] - a.from[1], dz = a.to[2] - a.from[2];
     if (!(dx * dx + dy * dy + dz * dz >= 1e-6)) continue;  // degenerate (also when set by hand)
-    mjvGeom& g = scn_.geoms[scn_.ngeom];
+    mjvGeom& g = scn.geoms[scn.ngeom];
     mjv_initGeom(&g, mjGEOM_ARROW, zero, zero, eye3, a.rgba);
     mjv_makeConnector(&g, mjGEOM_ARROW, a.width_m, a.from[0], a.from[1], a.from[2], a.to[0], a.to[1], a.to[2]);
     // MuJoCo 2.2's renderer draws an arrow over half of size[2] (render_gl3.c: the shaft over 2/6 of it, the
@@ -481,25 +468,48 @@ int Renderer::addMarkers(const ViewMarkers& mk) {
     g.size[2] *= 2.0f;
     finish(g);
   }
-  for (int i = 0; i < n_spheres && scn_.ngeom < scn_.maxgeom; ++i) {
+  for (int i = 0; i < n_spheres && scn.ngeom < scn.maxgeom; ++i) {
     const ViewSphere& s = mk.spheres[i];
     const mjtNum size[3] = {s.radius_m, s.radius_m, s.radius_m};
-    mjvGeom& g = scn_.geoms[scn_.ngeom];
+    mjvGeom& g = scn.geoms[scn.ngeom];
     mjv_initGeom(&g, mjGEOM_SPHERE, size, s.pos, eye3, s.rgba);
     finish(g);
   }
   return drawn;
 }
 
-int Renderer::renderScene(const mjData* d, mjvCamera& cam, int width, int height, const ViewMarkers* markers) {
-  gl_->makeCurrent();
+}  // namespace
+
+ViewScene::ViewScene(const mjModel* m) : m_(m) {
+  if (!m) throw std::invalid_argument("ViewScene: null mjModel");
+  mjv_defaultOption(&opt_);
+  // Sites are markers (the TCP dot): the view draws its own (ViewMarkers).
+  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
+  mjv_defaultPerturb(&pert_);
+  mjv_defaultScene(&scn_);
+  {
+    MujocoErrorsThrow trap;
+    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
+  }
+  // No shadows or reflections: the extra passes cost on a CPU rasteriser. The skybox on.
+  scn_.flags[mjRND_SHADOW] = 0;
+  scn_.flags[mjRND_REFLECTION] = 0;
+}
+
+ViewScene::~ViewScene() { mjv_freeScene(&scn_); }
+
+int ViewScene::update(const mjData* d, const FreeView& v, const ViewMarkers* markers) {
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = v.lookat[i];
+  cam.distance = v.distance;
+  cam.azimuth = v.azimuth_deg;
+  cam.elevation = v.elevation_deg;
   // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
   mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
-  const int drawn = markers ? addMarkers(*markers) : 0;
-  const mjrRect vp{0, 0, width, height};
-  mjr_render(vp, &scn_, &con_);
-  mjr_readPixels(rgb_bottom_up_.data(), nullptr, vp, &con_);
-  return drawn;
+  updated_ = true;
+  return markers ? addMarkers(scn_, *markers) : 0;
 }
 
 void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
@@ -599,17 +609,22 @@ int Renderer::renderView(const mjData* d, const FreeView& v, int width, int heig
 int Renderer::renderViewImpl(const mjData* d, const FreeView& v, int width, int height,
                              std::vector<uint8_t>& rgb_top_down, const ViewMarkers* markers) {
   checkSize(width, height, "renderView");
-  mjvCamera cam;
-  mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_FREE;
-  for (int i = 0; i < 3; ++i) cam.lookat[i] = v.lookat[i];
-  cam.distance = v.distance;
-  cam.azimuth = v.azimuth_deg;
-  cam.elevation = v.elevation_deg;
-  const int drawn = renderScene(d, cam, width, height, markers);
+  if (!view_scene_) view_scene_ = std::make_unique<ViewScene>(m_);
+  const int drawn = view_scene_->update(d, v, markers);
+  renderView(*view_scene_, width, height, rgb_top_down);
+  return drawn;
+}
+
+void Renderer::renderView(ViewScene& scene, int width, int height, std::vector<uint8_t>& rgb_top_down) {
+  checkSize(width, height, "renderView");
+  if (scene.m_ != m_ || !scene.updated_)
+    throw std::invalid_argument("Renderer::renderView: the scene is of another model or was never updated");
+  gl_->makeCurrent();
+  const mjrRect vp{0, 0, width, height};
+  mjr_render(vp, &scene.scn_, &con_);
+  mjr_readPixels(rgb_bottom_up_.data(), nullptr, vp, &con_);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
   copyRgbTopDown(width, height, rgb_top_down.data());
-  return drawn;
 }
 
 namespace {

@@ -106,6 +106,30 @@ class CameraScene {
   mjvPerturb pert_;
 };
 
+// What an external view (FreeView) shows at one instant, with its markers, taken from mjData without any GL
+// call, so that the physics thread can take it and a render thread draw it later
+// (Renderer::renderView(ViewScene&, ...); the run's video, app/video_recorder.h). The options of the external
+// views: the skybox on, no shadows or reflections (extra passes on a CPU rasteriser), sites hidden. Allocated
+// once (mjv_makeScene); update() allocates nothing. m must outlive it.
+class ViewScene {
+ public:
+  explicit ViewScene(const mjModel* m);
+  ~ViewScene();
+  ViewScene(const ViewScene&) = delete;
+  ViewScene& operator=(const ViewScene&) = delete;
+  // The view v of the state d (mj_forward or mj_kinematics done), with markers (nullptr: none). d is only
+  // read: do not step it concurrently. Returns how many markers were drawn (see Renderer::renderView).
+  int update(const mjData* d, const FreeView& v, const ViewMarkers* markers = nullptr);
+
+ private:
+  friend class Renderer;
+  const mjModel* m_;
+  bool updated_ = false;
+  mjvScene scn_;
+  mjvOption opt_;
+  mjvPerturb pert_;
+};
+
 class Renderer {
  public:
   // m must outlive the Renderer. max_width x max_height must fit the model's offscreen buffer
@@ -147,6 +171,8 @@ class Renderer {
   // when the scene's geom buffer is full, or for arrows too short to draw).
   int renderView(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
                  const ViewMarkers& markers);
+  // The same from a scene taken earlier (possibly on another thread: render on this renderer's thread).
+  void renderView(ViewScene& scene, int width, int height, std::vector<uint8_t>& rgb_top_down);
 
   // Vertical field of view of the external view [deg]: the model's <visual><global fovy> (MuJoCo's free
   // camera); the horizontal one follows from the image's aspect ratio (square pixels).
@@ -157,9 +183,6 @@ class Renderer {
 
  private:
   void checkSize(int width, int height, const char* what) const;
-  // markers: drawn after mjv_updateScene (nullptr: none); returns how many were drawn.
-  int renderScene(const mjData* d, mjvCamera& cam, int width, int height, const ViewMarkers* markers = nullptr);
-  int addMarkers(const ViewMarkers& markers);
   int renderViewImpl(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
                      const ViewMarkers* markers);
   void copyRgbTopDown(int width, int height, uint8_t* dst) const;
@@ -168,12 +191,10 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   const mjModel* m_;
   int max_w_, max_h_;
-  mjvScene scn_;                           // the external views'
+  std::unique_ptr<ViewScene> view_scene_;   // renderView(d, ...)'s
   std::unique_ptr<CameraScene> cam_scene_;  // renderCamera(d, ...)'s
   mjrContext con_;
-  mjvOption opt_;
-  mjvPerturb pert_;
-  bool scene_made_ = false, context_made_ = false;
+  bool context_made_ = false;
   std::vector<uint8_t> rgb_bottom_up_;  // readback scratch, max size, allocated once
   std::vector<float> depth_raw_;        // non-linear depth buffer in [0, 1], bottom-up
   std::string device_;
