@@ -160,6 +160,11 @@ TEST(ScenarioFaults, ALateralKickOf1MpsWhileTrottingDoesNotTopple) {
   EXPECT_EQ(r.summary["metrics"]["supervisor"], "none");
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
   EXPECT_NEAR(r.summary["faults"]["world"]["kicks"][0]["impulse_ns"].get<double>(), 140, 10);
+  // A kick counts as a disturbance for `recovered`: 2 s after it the trunk is back to the commanded motion
+  // (|v - v_cmd| < 0.3 m/s, tilt < 5 deg).
+  ASSERT_TRUE(r.summary["metrics"].contains("recovered")) << r.summary["metrics"].dump(2);
+  EXPECT_TRUE(r.summary["metrics"]["recovered"].get<bool>()) << r.summary["metrics"].dump(2);
+  EXPECT_LT(r.summary["metrics"]["speed_error_after_push_mps"].get<double>(), 0.3);
   EXPECT_TRUE(r.success) << r.summary.dump(2);
 }
 

@@ -22,6 +22,10 @@ RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
     push_end_ = std::max(push_end_, p.start_s + p.duration_s);
     if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s + p.duration_s});
   }
+  // A velocity kick of the trunk (faults.world.kicks) is a disturbance as a push is: recovered is measured
+  // after the last of either.
+  for (const auto& k : s.sim.faults.kicks) push_end_ = std::max(push_end_, k.start_s + k.window_s);
+  disturbed_ = !s.sim.pushes.empty() || !s.sim.faults.kicks.empty();
 }
 
 void RunMetrics::onTick(const TickRecord& r) {
@@ -52,7 +56,7 @@ void RunMetrics::onTick(const TickRecord& r) {
     t_speed0_ = t;
     p_speed0_ = st.base_pos;
   }
-  if (!s_.sim.pushes.empty() && t >= push_end_ + 2.0) {
+  if (disturbed_ && t >= push_end_ + 2.0) {
     tilt_after_push_ = std::max(tilt_after_push_, tilt_);
     // Back to the commanded motion: the base velocity against the trunk's reference (the rate-limited command),
     // not against zero, so that a push while walking can count as recovered.
@@ -149,11 +153,12 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     mean_speed = (rotZ(s_.sim.base_yaw_rad).transpose() * (p_end - p_speed0_)).x() / (t_end - t_speed0_);
   }
   m["mean_forward_speed"] = mean_speed;
-  const bool recovered = !fell && !s_.sim.pushes.empty() && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
+  const bool recovered = !fell && disturbed_ && t_end >= push_end_ + 2.5 && tilt_after_push_ < 5.0 &&
                          speed_after_push_ < 0.3;
-  if (!s_.sim.pushes.empty()) {
+  if (disturbed_) {
     m["recovered"] = recovered;
-    m["speed_error_after_push_mps"] = speed_after_push_;  // the largest |v - v_cmd| from 2 s after the last push
+    // the largest |v - v_cmd| from 2 s after the last push or kick
+    m["speed_error_after_push_mps"] = speed_after_push_;
   }
 
   // Arm: stiffness K = |F| / (displacement along F), per axis of the pushes at the wrist.

@@ -44,7 +44,8 @@ class RunMetrics {
   bool z_ref_set_ = false;
   double t_speed0_ = -1, yaw_prev_ = 0, yaw_unwrapped_ = 0;
   Eigen::Vector3d p_speed0_ = Eigen::Vector3d::Zero();
-  double push_end_ = 0, tilt_after_push_ = 0, speed_after_push_ = 0;
+  bool disturbed_ = false;  // pushes or kicks
+  double push_end_ = 0, tilt_after_push_ = 0, speed_after_push_ = 0;  // after the last push or kick
   double max_torque_step_ = 0;
   ActuatorVector prev_ = ActuatorVector::Zero();
   bool first_ = true;
