@@ -478,22 +478,26 @@ int addMarkers(mjvScene& scn, const ViewMarkers& mk) {
   return drawn;
 }
 
+// The options and scene both scene kinds share: sites hidden (markers such as the TCP dot, not things a camera
+// sees; the video draws its own), no shadows or reflections (extra passes on a CPU rasteriser).
+void makeScene(const mjModel* m, mjvOption& opt, mjvPerturb& pert, mjvScene& scn) {
+  mjv_defaultOption(&opt);
+  for (int i = 0; i < mjNGROUP; ++i) opt.sitegroup[i] = 0;
+  mjv_defaultPerturb(&pert);
+  mjv_defaultScene(&scn);
+  {
+    MujocoErrorsThrow trap;
+    mjv_makeScene(m, &scn, std::max(1000, 2 * m->ngeom + 100));
+  }
+  scn.flags[mjRND_SHADOW] = 0;
+  scn.flags[mjRND_REFLECTION] = 0;
+}
+
 }  // namespace
 
 ViewScene::ViewScene(const mjModel* m) : m_(m) {
   if (!m) throw std::invalid_argument("ViewScene: null mjModel");
-  mjv_defaultOption(&opt_);
-  // Sites are markers (the TCP dot): the view draws its own (ViewMarkers).
-  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
-  mjv_defaultPerturb(&pert_);
-  mjv_defaultScene(&scn_);
-  {
-    MujocoErrorsThrow trap;
-    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
-  }
-  // No shadows or reflections: the extra passes cost on a CPU rasteriser. The skybox on.
-  scn_.flags[mjRND_SHADOW] = 0;
-  scn_.flags[mjRND_REFLECTION] = 0;
+  makeScene(m, opt_, pert_, scn_);  // the skybox on
 }
 
 ViewScene::~ViewScene() { mjv_freeScene(&scn_); }
@@ -529,20 +533,9 @@ CameraScene::CameraScene(const mjModel* m, bool textures) : m_(m), textures_(tex
       for (int c = 0; c < 3; ++c) tex_mean_[i][c] = n > 0 ? static_cast<float>(sum[c] / (255.0 * n)) : 1.0f;
     }
   }
-  mjv_defaultOption(&opt_);
-  // Sites are markers (the TCP dot), not things a real camera sees.
-  for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;
-  mjv_defaultPerturb(&pert_);
-  mjv_defaultScene(&scn_);
-  {
-    MujocoErrorsThrow trap;
-    mjv_makeScene(m, &scn_, std::max(1000, 2 * m->ngeom + 100));
-  }
-  // Nothing the colour segmentation needs: shadows and reflections cost extra passes on a CPU rasteriser. The
-  // skybox is a textured box at ~0.7 far that writes depth: off, so that the background reads exactly far (and
-  // one full-screen pass less).
-  scn_.flags[mjRND_SHADOW] = 0;
-  scn_.flags[mjRND_REFLECTION] = 0;
+  makeScene(m, opt_, pert_, scn_);
+  // The skybox is a textured box at ~0.7 far that writes depth: off, so that the background reads exactly far
+  // (and one full-screen pass less).
   scn_.flags[mjRND_SKYBOX] = 0;
 }
 
