@@ -134,6 +134,19 @@ TEST(Scenario, FuzzFindingsAreClearErrors) {
   EXPECT_EQ(errorOf("throws:\n  to: \"arm\\tx\"\n"),
             "x.yaml:2: key 'throws.to': expected printable text, got a control character (0x09) in the value");
   EXPECT_EQ(errorOf("throws:\r\n  to: arm\r\n"), "");  // Windows line endings in a file are line endings
+  // A multi-line description keeps its newlines through the run folder's config.yaml.
+  const Config multi = Config::fromText("scenario:\n  description: |\n    two\n    lines\n", "x.yaml", defaults());
+  EXPECT_EQ(multi.getString("scenario.description"), "two\nlines\n");
+  const Config again = Config::fromText(multi.dump(), "config.yaml", defaults());
+  EXPECT_EQ(again.getString("scenario.description"), "two\nlines\n");
+  EXPECT_EQ(again.dump(), multi.dump());
+  for (const char* v : {"\"\\n\"", "\"a\\n\"", "\"\\na\"", "\" \\n \"", "\"a \\n\"", "\"\\n\\n\"", "\"a\\n\\nb\"",
+                        "\"- a\\nb\"", "\"a:\\n b\"", "\"#\\n\"", "'\\n'"}) {
+    Config c2 = defaults();
+    c2.set(std::string("scenario.description=") + v);
+    const std::string d = c2.dump();
+    EXPECT_EQ(Config::fromText(d, "config.yaml", defaults()).dump(), d) << v;
+  }
 }
 
 TEST(Config, RangesAndNumberText) {

@@ -86,8 +86,8 @@ void Config::flatten(const YAML::Node& node, const std::string& prefix, const st
 
 namespace {
 // A value must load to itself from the run folder's config.yaml (Config::dump): yaml-cpp writes a scalar with
-// a control character unquoted and reads it back without (the \r of a Windows line ending in a --set argument
-// was lost), so such a value is refused. The walk is bounded: YAML aliases can nest a value in itself or
+// a control character other than a newline unquoted and reads it back without (the \r of a Windows line
+// ending in a --set argument was lost), so such a value is refused. The walk is bounded: YAML aliases can nest a value in itself or
 // repeat it exponentially.
 void checkValueText(const YAML::Node& n, const std::string& key, const std::string& origin, int depth, long& budget) {
   if (--budget < 0 || depth > kMaxKeyDepth) {
@@ -97,7 +97,7 @@ void checkValueText(const YAML::Node& n, const std::string& key, const std::stri
   if (n.IsScalar()) {
     for (const char c : n.Scalar()) {
       const auto u = static_cast<unsigned char>(c);
-      if (u < 0x20 || u == 0x7f) {
+      if ((u < 0x20 && c != '\n') || u == 0x7f) {  // a newline (a multi-line description) is written quoted
         char hex[8];
         std::snprintf(hex, sizeof hex, "0x%02x", u);
         throw InputError(origin + ": key '" + key + "': expected printable text, got a control character (" + hex +
