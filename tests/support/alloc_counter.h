@@ -1,7 +1,17 @@
 // Heap allocation counting for the real-time tests (glibc): operator new is replaced to catch std
 // containers, and malloc & co. are interposed because Eigen allocates with std::malloc (glibc's own
 // allocator stays underneath, reached through its __libc_ aliases). Include in ONE file per test binary.
+// Under AddressSanitizer (scripts/sanitize.sh) ASan owns malloc and new: replacing them would bypass its checks
+// (and crashed at its start-up), so the same counts come from its allocator hooks instead.
 #pragma once
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SAG_ALLOC_COUNTER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SAG_ALLOC_COUNTER_ASAN 1
+#endif
+#endif
 
 #include <atomic>
 #include <cerrno>
@@ -15,6 +25,18 @@ std::atomic<long> g_news{0};
 std::atomic<long> g_mallocs{0};
 }  // namespace
 
+#ifdef SAG_ALLOC_COUNTER_ASAN
+// From sanitizer/allocator_interface.h (clang ships the header, GCC only the runtime).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void countingMallocHook(const volatile void*, std::size_t) {
+  if (g_counting.load(std::memory_order_relaxed)) ++g_mallocs;
+}
+void noFreeHook(const volatile void*) {}
+[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(countingMallocHook, noFreeHook);
+}  // namespace
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -86,6 +108,7 @@ void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+#endif  // SAG_ALLOC_COUNTER_ASAN
 
 
 // Counts heap allocations (new + malloc) made while alive.
