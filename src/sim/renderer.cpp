@@ -282,10 +282,11 @@ struct Renderer::Gl {
         g_egl.DestroyContext(dpy, ctx);
       }
       ctx = EGL_NO_CONTEXT;
-      if (egl_initialised && --g_egl_users == 0) {
-        g_egl.Terminate(dpy);
-        g_egl.ReleaseThread();
-      }
+      // The display stays initialised when its last user goes (no eglTerminate): terminating unloads Mesa's
+      // driver, which the next Renderer of the process loads again, and the driver's per-thread allocations then
+      // belong to an unloaded library that LeakSanitizer can neither name nor suppress (scripts/asan.supp).
+      if (egl_initialised) --g_egl_users;
+      g_egl.ReleaseThread();
       egl_initialised = false;
       dpy = EGL_NO_DISPLAY;
     } else if (kind == Kind::OsMesa) {

@@ -1,8 +1,9 @@
 // Heap allocation counting for the real-time tests (glibc): operator new is replaced to catch std
 // containers, and malloc & co. are interposed because Eigen allocates with std::malloc (glibc's own
 // allocator stays underneath, reached through its __libc_ aliases). Include in ONE file per test binary.
-// Under AddressSanitizer (scripts/sanitize.sh) ASan owns malloc and new: replacing them would bypass its checks
-// (and crashed at its start-up), so the same counts come from its allocator hooks instead.
+// Under AddressSanitizer (scripts/sanitize.sh) ASan owns malloc: replacing it crashed at ASan's start-up and
+// would bypass its checks, so mallocs are counted by ASan's allocator hook (which also sees what new allocates);
+// operator new is still replaced and counted, on top of the intercepted malloc.
 #pragma once
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -35,6 +36,15 @@ void countingMallocHook(const volatile void*, std::size_t) {
 }
 void noFreeHook(const volatile void*) {}
 [[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(countingMallocHook, noFreeHook);
+}  // namespace
+namespace {
+// ASan intercepts these: its checks stay on for what new allocates.
+void* rawAlloc(std::size_t n, std::size_t align) {
+  void* p = nullptr;
+  if (align > alignof(std::max_align_t)) return posix_memalign(&p, align, n) == 0 ? p : nullptr;
+  return std::malloc(n);
+}
+void rawFree(void* p) { std::free(p); }
 }  // namespace
 #else
 extern "C" {
@@ -69,10 +79,17 @@ void free(void* p) noexcept { __libc_free(p); }
 }
 
 namespace {
+void* rawAlloc(std::size_t n, std::size_t align) {
+  return align > alignof(std::max_align_t) ? __libc_memalign(align, n) : __libc_malloc(n);
+}
+void rawFree(void* p) { __libc_free(p); }
+}  // namespace
+#endif  // SAG_ALLOC_COUNTER_ASAN
+
+namespace {
 void* countedNew(std::size_t n, std::size_t align) {
   if (g_counting.load(std::memory_order_relaxed)) ++g_news;
-  void* p = align > alignof(std::max_align_t) ? __libc_memalign(align, n ? n : 1)
-                                              : __libc_malloc(n ? n : 1);
+  void* p = rawAlloc(n ? n : 1, align);
   if (!p) throw std::bad_alloc();
   return p;
 }
@@ -100,15 +117,14 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
     return nullptr;
   }
 }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-#endif  // SAG_ALLOC_COUNTER_ASAN
+void operator delete(void* p) noexcept { rawFree(p); }
+void operator delete[](void* p) noexcept { rawFree(p); }
+void operator delete(void* p, std::size_t) noexcept { rawFree(p); }
+void operator delete[](void* p, std::size_t) noexcept { rawFree(p); }
+void operator delete(void* p, std::align_val_t) noexcept { rawFree(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { rawFree(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { rawFree(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { rawFree(p); }
 
 
 // Counts heap allocations (new + malloc) made while alive.
