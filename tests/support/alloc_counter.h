@@ -88,8 +88,12 @@ void rawFree(void* p) { __libc_free(p); }
 
 namespace {
 void* countedNew(std::size_t n, std::size_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_news;
+  const bool counting = g_counting.load(std::memory_order_relaxed);
+  if (counting) ++g_news;
   void* p = rawAlloc(n ? n : 1, align);
+#ifdef SAG_ALLOC_COUNTER_ASAN
+  if (counting && p) --g_mallocs;  // ASan's hook counted the malloc underneath this new: one allocation
+#endif
   if (!p) throw std::bad_alloc();
   return p;
 }
