@@ -12,7 +12,6 @@
 #include <memory>
 
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "app/experiment_metrics.h"
 #include "app/interrupt.h"

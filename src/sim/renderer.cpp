@@ -44,7 +44,6 @@ struct EglApi {
   PFNEGLGETPLATFORMDISPLAYPROC GetPlatformDisplay = nullptr;
   PFNEGLGETDISPLAYPROC GetDisplay = nullptr;
   PFNEGLINITIALIZEPROC Initialize = nullptr;
-  PFNEGLTERMINATEPROC Terminate = nullptr;
   PFNEGLBINDAPIPROC BindAPI = nullptr;
   PFNEGLCHOOSECONFIGPROC ChooseConfig = nullptr;
   PFNEGLCREATECONTEXTPROC CreateContext = nullptr;
@@ -81,13 +80,12 @@ void* openFirst(std::initializer_list<const char*> names, int flags, std::string
   return nullptr;
 }
 
-// All state below is process-wide and guarded by g_mutex: EGL displays are per-process singletons (and
-// eglTerminate() kills every context on them), and MuJoCo binds GL entry points once per process, so the
+// All state below is process-wide and guarded by g_mutex: EGL displays are per-process singletons (never
+// terminated: see releaseLocked), and MuJoCo binds GL entry points once per process, so the
 // first backend that works is kept for every later Renderer.
 std::mutex g_mutex;
 EglApi g_egl;
 OsMesaApi g_osm;
-int g_egl_users = 0;
 const char* g_backend_in_use = nullptr;  // "egl" / "osmesa" once a context worked
 int g_gpu = 0;                           // an EGL GPU device: 0 not tried yet, 1 in use, -1 none that works
 
@@ -119,7 +117,7 @@ std::string loadEgl() {
   EglApi a;
   a.lib = lib;
   const bool ok = loadSym(lib, "eglGetDisplay", a.GetDisplay) && loadSym(lib, "eglInitialize", a.Initialize) &&
-                  loadSym(lib, "eglTerminate", a.Terminate) && loadSym(lib, "eglBindAPI", a.BindAPI) &&
+                  loadSym(lib, "eglBindAPI", a.BindAPI) &&
                   loadSym(lib, "eglChooseConfig", a.ChooseConfig) &&
                   loadSym(lib, "eglCreateContext", a.CreateContext) &&
                   loadSym(lib, "eglDestroyContext", a.DestroyContext) &&
@@ -174,7 +172,6 @@ struct Renderer::Gl {
   enum class Kind { None, Egl, OsMesa } kind = Kind::None;
   EGLDisplay dpy = EGL_NO_DISPLAY;
   EGLContext ctx = EGL_NO_CONTEXT;
-  bool egl_initialised = false;
   OSMesaContext osm = nullptr;
   bool gpu = false;  // an EGL GPU device, not the surfaceless (software) platform
   std::vector<uint8_t> osm_buffer;  // OSMesa needs a colour buffer to bind; MuJoCo renders into its own FBO
@@ -216,8 +213,6 @@ struct Renderer::Gl {
   std::string contextOn() {
     EGLint major = 0, minor = 0;
     if (!g_egl.Initialize(dpy, &major, &minor)) return eglErrorString("eglInitialize");
-    egl_initialised = true;
-    ++g_egl_users;  // balanced in release()
     if (!g_egl.BindAPI(EGL_OPENGL_API)) return eglErrorString("eglBindAPI(EGL_OPENGL_API)");
     // No surface is ever created, so the surface type is irrelevant (0 matches every config).
     const EGLint cfg_attr[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
@@ -282,12 +277,10 @@ struct Renderer::Gl {
         g_egl.DestroyContext(dpy, ctx);
       }
       ctx = EGL_NO_CONTEXT;
-      // The display stays initialised when its last user goes (no eglTerminate): terminating unloads Mesa's
-      // driver, which the next Renderer of the process loads again, and the driver's per-thread allocations then
-      // belong to an unloaded library that LeakSanitizer can neither name nor suppress (scripts/asan.supp).
-      if (egl_initialised) --g_egl_users;
+      // The display stays initialised for the process (no eglTerminate): terminating unloads Mesa's driver,
+      // which the next Renderer loads again, and the driver's per-thread allocations then belong to an unloaded
+      // library that LeakSanitizer can neither name nor suppress (scripts/asan.supp).
       g_egl.ReleaseThread();
-      egl_initialised = false;
       dpy = EGL_NO_DISPLAY;
     } else if (kind == Kind::OsMesa) {
       if (osm) {
