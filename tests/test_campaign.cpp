@@ -771,3 +771,86 @@ TEST(CampaignCli, CompareShardsMergeIntoOneRun) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("a shard of another campaign"), std::string::npos) << r.output;
 }
+
+// --resume: a campaign stopped part-way (a trial killed before its record was written, a torn trial.json) runs
+// only the trials it lacks, and the result is the uninterrupted campaign's; another campaign, another executable
+// or an interrupted trial is never kept.
+TEST(CampaignCli, ResumeRunsOnlyTheTrialsItLacks) {
+  const fs::path dir = tempDir("resume");
+  const fs::path fake = writeFakeTrial(dir);
+  const fs::path order = dir / "order.txt";
+  const std::string env = "SAG_CAMPAIGN_EXE=" + fake.string() + " FAKE_ORDER=" + order.string() + " ";
+  const std::string args = " campaign " + kCompareTrial + " --compare arm.mode=hold,velocity --jobs 1 ";
+  const fs::path out = dir / "out";
+  Result r = shell(env + SAG_BINARY + args + "--out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto whole = readJson(out / "campaign.json");
+  for (const char* t : {"arm.mode=hold/trial-0000", "arm.mode=velocity/trial-0002"}) {
+    const auto kept = readJson(out / t / "trial.json");
+    EXPECT_EQ(kept["campaign_id"], whole["campaign_id"]);
+    EXPECT_EQ(kept["record"]["dir"], t);
+  }
+
+  // Trial 1 of hold killed before its record (no trial.json); trial 2 of velocity's record torn.
+  fs::remove(out / "arm.mode=hold/trial-0001/trial.json");
+  { std::ofstream(out / "arm.mode=velocity/trial-0002/trial.json") << "{\"campaign_id\": \"" ; }
+  fs::remove(order);
+  r = shell(env + SAG_BINARY + args + "--resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readText(order), "11 hold\n12 velocity\n");  // only those two ran
+  const auto resumed = readJson(out / "campaign.json");
+  EXPECT_EQ(resumed["resumed_trials"].get<int>(), 4);
+  EXPECT_EQ(resumed["completed_trials"], whole["completed_trials"]);
+  EXPECT_EQ(resumed["paired"], whole["paired"]);
+  for (int k = 0; k < 2; ++k) {
+    const auto& a = whole["configurations"][k];
+    const auto& b = resumed["configurations"][k];
+    for (const char* key : {"completed_trials", "successes", "success_rate_ci95", "metrics", "failure_reasons"}) {
+      EXPECT_EQ(b[key], a[key]) << k << " " << key;
+    }
+    for (int i = 0; i < 3; ++i) {
+      for (const char* key : {"index", "seed", "dir", "values", "rerun", "success", "failure", "metrics"}) {
+        EXPECT_EQ(b["trials"][i][key], a["trials"][i][key]) << k << " " << i << " " << key;
+      }
+    }
+  }
+
+  // Everything is kept now: nothing runs.
+  fs::remove(order);
+  r = shell(env + SAG_BINARY + args + "--resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(order)) << readText(order);
+  EXPECT_EQ(readJson(out / "campaign.json")["resumed_trials"].get<int>(), 6);
+
+  // An interrupted trial is run again.
+  {
+    auto j = readJson(out / "arm.mode=hold/trial-0002/trial.json");
+    j["record"]["interrupted"] = true;
+    std::ofstream(out / "arm.mode=hold/trial-0002/trial.json") << j.dump();
+  }
+  r = shell(env + SAG_BINARY + args + "--resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readText(order), "12 hold\n");
+
+  // Another executable (the same script with one more line) or another campaign (one more --set): all six run.
+  const fs::path other_exe = dir / "fake_trial_v2.sh";
+  std::ofstream(other_exe) << readText(fake) << "# v2\n";
+  fs::permissions(other_exe, fs::perms::owner_all);
+  fs::remove(order);
+  r = shell("SAG_CAMPAIGN_EXE=" + other_exe.string() + " FAKE_ORDER=" + order.string() + " " + SAG_BINARY + args +
+            "--resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readText(order), "10 hold\n10 velocity\n11 hold\n11 velocity\n12 hold\n12 velocity\n");
+  fs::remove(order);
+  r = shell(env + SAG_BINARY + args + "--set 'arm.shelbow_kp=[100,50,50]' --resume --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string ran = readText(order);
+  EXPECT_EQ(std::count(ran.begin(), ran.end(), '\n'), 6) << ran;
+
+  // Without --resume every trial runs again.
+  fs::remove(order);
+  r = shell(env + SAG_BINARY + args + "--out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(readText(order), "10 hold\n10 velocity\n11 hold\n11 velocity\n12 hold\n12 velocity\n");
+  EXPECT_FALSE(readJson(out / "campaign.json").contains("resumed_trials"));
+}

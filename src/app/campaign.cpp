@@ -105,6 +105,21 @@ std::vector<std::string> randomSets(const std::vector<RandomizeSpec>& specs, con
   return out;
 }
 
+constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
+std::uint64_t fnv1a(const char* p, size_t n, std::uint64_t h = kFnvOffset) {  // FNV-1a 64
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string hex16(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 std::string trialDir(int index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "trial-%04d", index);
@@ -251,14 +266,16 @@ ojson compareJson(const CampaignPlan& plan) {
 // without --compare the statistics, wall times and trials as before; with it (c["compare"] set) the totals, one
 // block per configuration (a single campaign's statistics and its trials) and the paired comparison.
 // slot_time: the job slots' time (J x total wall time) for the parallel efficiency.
-void addResults(ojson& c, std::vector<ojson> trials, double total_wall, double slot_time) {
+// resumed_wall: the wall time of the trials kept by --resume (run before this campaign's clock started).
+void addResults(ojson& c, std::vector<ojson> trials, double total_wall, double slot_time, double resumed_wall = 0) {
   if (!c.contains("compare")) {
     ojson tl = ojson::array();
     for (auto& t : trials) tl.push_back(std::move(t));
     const ojson stats = campaignStatistics(tl);
     for (const auto& [k, v] : stats.items()) c[k] = v;
     c["total_wall_time_s"] = total_wall;
-    c["parallel_efficiency"] = slot_time > 0 ? c["trial_wall_time_sum_s"].get<double>() / slot_time : 0.0;
+    c["parallel_efficiency"] =
+        slot_time > 0 ? (c["trial_wall_time_sum_s"].get<double>() - resumed_wall) / slot_time : 0.0;
     c["trials"] = tl;
     return;
   }
@@ -273,7 +290,7 @@ void addResults(ojson& c, std::vector<ojson> trials, double total_wall, double s
   c["completed_trials"] = trials.size();
   c["trial_wall_time_sum_s"] = wall_sum;
   c["total_wall_time_s"] = total_wall;
-  c["parallel_efficiency"] = slot_time > 0 ? wall_sum / slot_time : 0.0;
+  c["parallel_efficiency"] = slot_time > 0 ? (wall_sum - resumed_wall) / slot_time : 0.0;
   ojson configs = ojson::array();
   for (size_t k = 0; k < n_configs; ++k) {
     ojson b;
@@ -506,14 +523,18 @@ std::string campaignId(const std::string& scenario, int trials, std::int64_t see
   for (const auto& r : randomize) text += "\nrandomize=" + r;
   for (const auto& s : sets) text += "\nset=" + s;
   if (!compare.empty()) text += "\ncompare=" + compare;  // absent without --compare: the ids stay as they were
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 1099511628211ull;
+  return hex16(fnv1a(text.data(), text.size()));
+}
+
+std::string fileFingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::uint64_t h = kFnvOffset;
+  std::vector<char> buf(1 << 16);
+  while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0) {
+    h = fnv1a(buf.data(), static_cast<size_t>(in.gcount()), h);
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return hex16(h);
 }
 
 std::string shellQuote(const std::string& s) {
@@ -976,6 +997,7 @@ ojson runCampaign(const CampaignOptions& o) {
   const std::string sag = selfExe();
   const char* env_exe = std::getenv("SAG_CAMPAIGN_EXE");
   const std::string exe = env_exe && *env_exe ? env_exe : sag;
+  const std::string exe_id = fileFingerprint(exe);  // trial.json: a trial kept by --resume ran this executable
 
   using Clock = std::chrono::steady_clock;
   struct Running {
@@ -985,7 +1007,8 @@ ojson runCampaign(const CampaignOptions& o) {
   std::map<pid_t, Running> running;
   std::vector<ojson> records(mine.size());
   const auto t0 = Clock::now();
-  size_t next = 0, done = 0;
+  size_t next = 0, done = 0, resumed = 0;
+  double resumed_wall = 0;
   int ok = 0;
   // --compare: done and ok per configuration, and the trials per configuration in this shard.
   const size_t n_configs = std::max<size_t>(1, plan.configs.size());
@@ -995,20 +1018,21 @@ ojson runCampaign(const CampaignOptions& o) {
   auto report = [&] {
     if (!progress) return;
     const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-    const std::string eta = done > 0 ? ", eta " + etaText(el / done * (mine.size() - done)) : "";
+    const size_t ran = done - resumed;  // the ETA from the trials run now
+    const std::string eta = ran > 0 ? ", eta " + etaText(el / ran * (mine.size() - done)) : "";
+    const std::string kept_text = resumed > 0 ? ", " + std::to_string(resumed) + " resumed" : "";
     std::string per;  // e.g. " (impedance 3/10 2 ok, velocity 4/10 4 ok)"
     for (size_t k = 0; k < plan.configs.size(); ++k) {
       per += (k ? ", " : " (") + plan.configs[k].value + " " + std::to_string(c_done[k]) + "/" +
              std::to_string(c_total) + " " + std::to_string(c_ok[k]) + " ok";
     }
     if (!per.empty()) per += ")";
-    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s   ", done, mine.size(), ok, per.c_str(), eta.c_str());
+    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s%s   ", done, mine.size(), ok, per.c_str(), kept_text.c_str(),
+                 eta.c_str());
     std::fflush(stderr);
   };
-  auto finish = [&](size_t slot, int status, bool spawned, const std::string& err, double wall) {
+  auto count = [&](size_t slot) {
     const TrialPlan& t = *mine[slot];
-    records[slot] = trialRecord(t, plan.randomize, t.config >= 0 ? plan.configs[t.config].set : std::string(),
-                                rerunCommand(sag, plan.scenario, t), out / t.dir, status, spawned, err, wall);
     ++done;
     const bool success = records[slot]["success"].get<bool>();
     if (success) ++ok;
@@ -1017,6 +1041,39 @@ ojson runCampaign(const CampaignOptions& o) {
       if (success) ++c_ok[t.config];
     }
     report();
+  };
+  auto finish = [&](size_t slot, int status, bool spawned, const std::string& err, double wall) {
+    const TrialPlan& t = *mine[slot];
+    records[slot] = trialRecord(t, plan.randomize, t.config >= 0 ? plan.configs[t.config].set : std::string(),
+                                rerunCommand(sag, plan.scenario, t), out / t.dir, status, spawned, err, wall);
+    if (spawned) {
+      const ojson keep = {{"campaign_id", plan.id}, {"executable", exe}, {"executable_fnv1a", exe_id},
+                          {"record", records[slot]}};
+      std::ofstream(out / t.dir / "trial.json") << keep.dump(2) << "\n";
+    }
+    count(slot);
+  };
+  // --resume: the record of a finished trial of this very campaign, trial and executable, or null.
+  auto kept = [&](const TrialPlan& t) -> ojson {
+    std::ifstream in(out / t.dir / "trial.json");
+    if (!in || exe_id.empty()) return nullptr;
+    ojson j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception&) {
+      return nullptr;  // a torn write (the campaign killed while writing it): run the trial again
+    }
+    if (!j.is_object() || j.value("campaign_id", "") != plan.id || j.value("executable_fnv1a", "") != exe_id ||
+        !j.contains("record") || !j["record"].is_object()) {
+      return nullptr;
+    }
+    const ojson& r = j["record"];
+    if (r.value("index", -1) != t.index || r.value("dir", "") != t.dir ||
+        r.value("rerun", "") != rerunCommand(sag, plan.scenario, t) || r.value("interrupted", false) ||
+        !fs::exists(out / t.dir / "summary.json")) {
+      return nullptr;
+    }
+    return r;
   };
   report();
   // SIGINT/SIGTERM (main's StopSignals): forwarded to the running trials, which stop at the end of a tick and write
@@ -1035,6 +1092,16 @@ ojson runCampaign(const CampaignOptions& o) {
       const size_t slot = next++;
       const TrialPlan& t = *mine[slot];
       const fs::path dir = out / t.dir;
+      if (o.resume) {
+        ojson r = kept(t);
+        if (!r.is_null()) {
+          if (r.contains("wall_time_s") && r["wall_time_s"].is_number()) resumed_wall += r["wall_time_s"].get<double>();
+          records[slot] = std::move(r);
+          ++resumed;
+          count(slot);
+          continue;
+        }
+      }
       fs::remove_all(dir, ec);  // a trial folder of an earlier campaign in the same place
       fs::create_directories(dir, ec);
       std::vector<std::string> args{exe, "run", plan.scenario, "--out", dir.string(),
@@ -1106,6 +1173,7 @@ ojson runCampaign(const CampaignOptions& o) {
   if (!plan.configs.empty()) c["compare"] = compareJson(plan);
   c["sag"] = sag;
   c["jobs"] = jobs;
+  if (o.resume) c["resumed_trials"] = resumed;  // kept from an earlier run (trial.json), not run again
   // Stopped by a signal: the statistics are those of the trials that finished; the stopped ones (their folders
   // hold what they reached) and the number never started are listed apart.
   std::vector<ojson> finished;
@@ -1121,7 +1189,7 @@ ojson runCampaign(const CampaignOptions& o) {
   }
   // Efficiency over the job slots that could be busy (a shard of 3 trials on 8 cores keeps at most 3).
   const int slots = std::max<int>(1, std::min<int>(jobs, static_cast<int>(mine.size())));
-  addResults(c, std::move(finished), total, slots * total);
+  addResults(c, std::move(finished), total, slots * total, resumed_wall);
   writeOutputs(out, c);
   return c;
 }

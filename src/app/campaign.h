@@ -1,6 +1,6 @@
 // Campaigns: many seeded runs of one scenario, J at a time, and the statistics of their outcome.
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
-//                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
+//                [--compare KEY=V1,V2,...] [--shard I/K] [--resume] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
 // Why separate processes: a trial is exactly `sag run` (same code path, same run folder, same exit codes), a
 // trial that crashes cannot take the campaign with it, and a trial is rerun from its seed and --set values
@@ -13,6 +13,10 @@
 // --set KEY=Vc after the campaign's own --set values, into DIR/<KEY=Vc>/trial-XXXX/; campaign.json holds one
 // block per configuration (the statistics and trials of a single campaign) and the paired comparison of
 // every configuration with the first (the baseline), seed by seed; campaign.md puts them side by side.
+// Each finished trial also leaves its record in DIR/.../trial-XXXX/trial.json, with the campaign's id and the
+// trial executable's fingerprint: --resume keeps the trials whose trial.json matches (same campaign, same trial,
+// same executable, not interrupted) and runs only the others, so a campaign stopped by a signal, a kill or the
+// end of a session goes on where it was.
 #pragma once
 
 #include <cstdint>
@@ -82,6 +86,7 @@ struct CampaignOptions {
   std::string out_dir;
   std::string command_line;  // for the record
   bool progress = true;      // a progress line on stderr when it is a terminal
+  bool resume = false;       // keep the matching finished trials already in out_dir (trial.json)
 };
 
 // One trial as planned: its seed, its draws and the exact `sag run` arguments (without --out).
@@ -125,6 +130,10 @@ CampaignPlan planCampaign(const CampaignOptions& options);
 std::string campaignId(const std::string& scenario, int trials, std::int64_t seed,
                        const std::vector<std::string>& randomize, const std::vector<std::string>& sets,
                        const std::string& compare = "");
+
+// FNV-1a 64 of a file's bytes as 16 hex digits (the trial executable's fingerprint in trial.json); empty when
+// the file cannot be read.
+std::string fileFingerprint(const std::string& path);
 
 // `sag run SCENARIO --seed N --set ...` quoted for a POSIX shell.
 std::string rerunCommand(const std::string& sag, const std::string& scenario, const TrialPlan& trial);

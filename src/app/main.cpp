@@ -5,7 +5,7 @@
 //   sag view [SCENARIO] [--seed N] [--set key=value ...] [--state-file PATH] [--fps HZ] [--speed F]
 //   sag tree FILE | sag tree --nodes
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
-//                [--compare KEY=V1,V2,...] [--shard I/K] --out DIR
+//                [--compare KEY=V1,V2,...] [--shard I/K] [--resume] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
 // Exit codes (app/interrupt.h, README): 0 the run completed and met its success criteria; 1 it completed (or fell,
 // or the supervisor tripped) and failed them; 2 bad input (command line, unknown scenario, malformed YAML, unknown
@@ -165,6 +165,9 @@ int main(int argc, char** argv) {
                        "KEY=V1,V2,...: run the same trials once per value (--set KEY=V), side by side")
       ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
   campaign->add_option("--shard", co.shard, "I/K: run only the trials with index % K == I");
+  campaign->add_flag("--resume", co.resume,
+                     "Keep the finished trials of an earlier run of this campaign in --out (their trial.json: same "
+                     "campaign, trial and executable) and run only the others");
   campaign->add_option("--out", co.out_dir,
                        "Campaign folder (trial-XXXX/ or KEY=V/trial-XXXX/, campaign.json, campaign.md)")
       ->required();
