@@ -19,7 +19,7 @@ BASE=(--trials 50 --jobs "$JOBS" --seed 0 --duration 10 --set camera.enabled=fal
 camp() {  # NAME ARGS...: one campaign of trot-in-place into OUT/NAME
   local name=$1
   shift
-  "$SAG" campaign trot-in-place "${BASE[@]}" "$@" --out "$OUT/$name"
+  "$SAG" campaign trot-in-place "${BASE[@]}" "$@" --resume --out "$OUT/$name"
 }
 
 # Model mismatch: the world's robot differs, the controller's model stays nominal.

@@ -43,12 +43,20 @@ def rows(out: Path):
             yield name, b.get("set", ""), cj.parent, b["trials"]
 
 
+def summary(folder: Path, trial):
+    """A trial's summary.json; a trial that left none (it crashed) as a run that neither stood nor succeeded."""
+    p = folder / trial["dir"] / "summary.json"
+    if not p.exists():
+        return {"fell": True, "mujoco_reset": False, "success": False, "mujoco_warnings": 0, "metrics": {}}
+    return json.loads(p.read_text())
+
+
 def summarise(folder: Path, trials):
     n = len(trials)
     stood = ok = warn = resets = 0
     tilts, drifts, mon = [], [], []
     for t in trials:
-        s = json.loads((folder / t["dir"] / "summary.json").read_text())
+        s = summary(folder, t)
         trip = s.get("supervisor", {}).get("state") == "damping"
         stood += (not s["fell"]) and not trip and not s["mujoco_reset"]
         ok += bool(s["success"])
@@ -64,7 +72,7 @@ def summarise(folder: Path, trials):
 def vision_columns(folder: Path, trials):
     delivered, dropped, inview, err, grasped, t_grasp = [], [], [], [], 0, []
     for t in trials:
-        s = json.loads((folder / t["dir"] / "summary.json").read_text())
+        s = summary(folder, t)
         m, cf = s["metrics"], s.get("camera_frames", {})
         delivered.append(cf.get("delivered", 0))
         dropped.append(cf.get("dropped", 0))
