@@ -13,6 +13,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "app/closed_loop.h"
 #include "app/experiment_metrics.h"
 #include "app/interrupt.h"
 #include "app/metrics.h"
@@ -258,17 +259,15 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   // Faults (sim/faults.h): the controllers get an estimate of the state and their command reaches the motors
   // through the actuator faults; both are skipped when off (the nominal run, bit for bit). The metrics and the
   // log keep the truth: with an estimate, a second model follows the true state for the record.
-  sim::StateFaults state_faults(sim.faults.state);
-  sim::ActuatorFaults actuator_faults(sim.faults.actuator);
+  ClosedLoop loop(sim.faults, world, model, robot);
   std::unique_ptr<RobotModel> truth_model;
-  if (state_faults.active()) truth_model = std::make_unique<RobotModel>(model.path());
+  if (loop.estimated()) truth_model = std::make_unique<RobotModel>(model.path());
   EstimateError estimate_error;
   for (; tick < n_ticks; ++tick) {
-    const sim::Measurements meas = world.measure();
+    const sim::Measurements& meas = loop.measure();
     const RobotState& st = meas.state;  // the truth
     const double t = st.time_s;
-    const RobotState& est = state_faults.active() ? state_faults.estimate(st) : st;
-    if (state_faults.active()) estimate_error.add(st, est);
+    if (loop.estimated()) estimate_error.add(st, loop.estimate());
 
     // The robot's computer: state estimate => perception (frames arrive after the camera's latency) =>
     // behaviour => whole-body controller.
@@ -279,11 +278,9 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
       cam_frame.rgb.assign(frame->image.rgb.begin(), frame->image.rgb.end());
     }
     const auto c0 = Clock::now();
-    model.update(est);
-    const ActuatorVector& tau = robot.tick(model, est, frame, dt);
+    saturated += loop.control(frame);
     const auto c1 = Clock::now();
     (frame ? t_detect : t_control).push_back(elapsedUs(c0, c1) * (frame ? 1e-3 : 1.0));
-    saturated += world.setCommand(actuator_faults.active() ? actuator_faults.apply(t, tau) : tau);
 
     // The record of the tick, for the metrics and the log.
     rec.t_s = t;
@@ -507,7 +504,7 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   j["fall_reason"] = fall_reason;
   j["mujoco_reset"] = mujoco_reset;
   j["faults"] = faultsSummary(sim);
-  if (state_faults.active()) j["faults"]["state"]["estimate_rms"] = estimate_error.json();
+  if (loop.estimated()) j["faults"]["state"]["estimate_rms"] = estimate_error.json();
   if (!sim.faults.kicks.empty()) {  // the impulse each kick gave: the world's robot mass x dv
     for (size_t k = 0; k < sim.faults.kicks.size(); ++k) {
       j["faults"]["world"]["kicks"][k]["impulse_ns"] = world.robotMass() * sim.faults.kicks[k].delta_v_mps.norm();

@@ -21,6 +21,7 @@
 
 #include "app/interrupt.h"
 #include "app/setup.h"
+#include "app/closed_loop.h"
 #include "app/stages.h"
 #include "app/viewer_controls.h"
 #include "behavior/sag_motion.h"
@@ -117,8 +118,7 @@ struct Session {
   RobotModel model;
   RobotStages robot;
   sim::CameraSensor camera;
-  sim::StateFaults state_faults;
-  sim::ActuatorFaults actuator_faults;
+  ClosedLoop loop;
   TickRecord rec;
   sim::RgbdFrame cam_frame;  // the last rendered camera image (top-down)
   int cam_id = -1;
@@ -133,8 +133,7 @@ struct Session {
         model(robotModelPath()),
         robot(s, model),
         camera(s.sim.camera_sensor),
-        state_faults(s.sim.faults.state),
-        actuator_faults(s.sim.faults.actuator) {
+        loop(s.sim.faults, world, model, robot) {
     setUpWorld(s, world);
     robot.setTeleop(teleop);
     cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
@@ -329,22 +328,18 @@ void Viewer::rebuild() {
   rtf_wall0_ = Clock::now();
 }
 
-// One tick, as runner.cpp's runInFolder: measure => (state faults) => camera delivery => model => stages =>
-// (actuator faults) => command => camera capture at its rate => the viewer's push => step.
+// One tick, as runner.cpp's runInFolder: the closed loop (app/closed_loop.h) on the frame delivered now =>
+// camera capture at its rate => the viewer's push => step.
 bool Viewer::tick() {
   Session& ss = *ss_;
   if (ss.stopped) return false;
   sim::World& world = ss.world;
   const SimSetup& sim = s_.sim;
   const double dt = world.timestep();
-  const sim::Measurements meas = world.measure();
+  const sim::Measurements& meas = ss.loop.measure();
   const RobotState& st = meas.state;
   const double t = st.time_s;
-  const RobotState& est = ss.state_faults.active() ? ss.state_faults.estimate(st) : st;
-  const sim::CameraFrame* frame = sim.camera_enabled ? ss.camera.deliver(t) : nullptr;
-  ss.model.update(est);
-  const ActuatorVector& tau = ss.robot.tick(ss.model, est, frame, dt);
-  world.setCommand(ss.actuator_faults.active() ? ss.actuator_faults.apply(t, tau) : tau);
+  ss.loop.control(sim.camera_enabled ? ss.camera.deliver(t) : nullptr);
 
   TickRecord& rec = ss.rec;
   rec.t_s = t;
