@@ -1027,8 +1027,8 @@ ojson runCampaign(const CampaignOptions& o) {
              std::to_string(c_total) + " " + std::to_string(c_ok[k]) + " ok";
     }
     if (!per.empty()) per += ")";
-    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s%s   ", done, mine.size(), ok, per.c_str(), kept_text.c_str(),
-                 eta.c_str());
+    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s%s   ", done, mine.size(), ok, per.c_str(),
+                 kept_text.c_str(), eta.c_str());
     std::fflush(stderr);
   };
   auto count = [&](size_t slot) {
@@ -1049,7 +1049,11 @@ ojson runCampaign(const CampaignOptions& o) {
     if (spawned) {
       const ojson keep = {{"campaign_id", plan.id}, {"executable", exe}, {"executable_fnv1a", exe_id},
                           {"record", records[slot]}};
-      std::ofstream(out / t.dir / "trial.json") << keep.dump(2) << "\n";
+      // Written aside and renamed: a campaign killed meanwhile leaves no torn record.
+      const fs::path tmp = out / t.dir / "trial.json.tmp";
+      std::ofstream(tmp) << keep.dump(2) << "\n";
+      std::error_code rename_ec;
+      fs::rename(tmp, out / t.dir / "trial.json", rename_ec);
     }
     count(slot);
   };
@@ -1061,7 +1065,7 @@ ojson runCampaign(const CampaignOptions& o) {
     try {
       in >> j;
     } catch (const nlohmann::json::exception&) {
-      return nullptr;  // a torn write (the campaign killed while writing it): run the trial again
+      return nullptr;  // not a record (e.g. edited by hand): run the trial again
     }
     if (!j.is_object() || j.value("campaign_id", "") != plan.id || j.value("executable_fnv1a", "") != exe_id ||
         !j.contains("record") || !j["record"].is_object()) {
