@@ -854,3 +854,33 @@ TEST(CampaignCli, ResumeRunsOnlyTheTrialsItLacks) {
   EXPECT_EQ(readText(order), "10 hold\n10 velocity\n11 hold\n11 velocity\n12 hold\n12 velocity\n");
   EXPECT_FALSE(readJson(out / "campaign.json").contains("resumed_trials"));
 }
+
+// Progress where stderr is not a terminal (a log file, as under nohup or a batch system): whole lines, at most
+// one per log_every_s, so that a long campaign's log shows how far it is without a line per trial.
+TEST(CampaignProgress, ALogFileGetsWholeLinesAtTheGivenInterval) {
+  const fs::path dir = tempDir("progress");
+  const fs::path fake = writeFakeTrial(dir);
+  ASSERT_EQ(setenv("SAG_CAMPAIGN_EXE", fake.c_str(), 1), 0);
+  CampaignOptions o;
+  o.scenario = "stand";
+  o.trials = 3;
+  o.jobs = 1;
+  o.seed = 10;
+  o.sets = {"camera.enabled=false"};
+  o.out_dir = (dir / "every").string();
+  o.log_every_s = 0;  // a line at every trial
+  testing::internal::CaptureStderr();
+  (void)sag::app::runCampaign(o);
+  const std::string every = testing::internal::GetCapturedStderr();
+  EXPECT_NE(every.find("[campaign] 1/3 done, 1 ok"), std::string::npos) << every;  // seed 10 succeeds (hold)
+  EXPECT_NE(every.find("[campaign] 3/3 done, 2 ok"), std::string::npos) << every;
+  EXPECT_EQ(every.find('\r'), std::string::npos) << every;  // no terminal redraws in a file
+
+  o.out_dir = (dir / "hourly").string();
+  o.log_every_s = 3600;
+  testing::internal::CaptureStderr();
+  (void)sag::app::runCampaign(o);
+  const std::string hourly = testing::internal::GetCapturedStderr();
+  unsetenv("SAG_CAMPAIGN_EXE");
+  EXPECT_EQ(hourly.find("[campaign]"), std::string::npos) << hourly;  // the campaign took less than an hour
+}

@@ -1014,10 +1014,15 @@ ojson runCampaign(const CampaignOptions& o) {
   const size_t n_configs = std::max<size_t>(1, plan.configs.size());
   std::vector<int> c_done(n_configs, 0), c_ok(n_configs, 0);
   const size_t c_total = mine.size() / n_configs;
-  const bool progress = o.progress && isatty(STDERR_FILENO);
+  // On a terminal, one line redrawn at each trial; otherwise (a log file) a line a minute at most.
+  const bool tty = isatty(STDERR_FILENO);
+  const bool progress = o.progress;
+  double last_line = 0;
   auto report = [&] {
     if (!progress) return;
     const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!tty && (done == 0 || el - last_line < o.log_every_s)) return;
+    last_line = el;
     const size_t ran = done - resumed;  // the ETA from the trials run now
     const std::string eta = ran > 0 ? ", eta " + etaText(el / ran * (mine.size() - done)) : "";
     const std::string kept_text = resumed > 0 ? ", " + std::to_string(resumed) + " resumed" : "";
@@ -1027,8 +1032,8 @@ ojson runCampaign(const CampaignOptions& o) {
              std::to_string(c_total) + " " + std::to_string(c_ok[k]) + " ok";
     }
     if (!per.empty()) per += ")";
-    std::fprintf(stderr, "\r[campaign] %zu/%zu done, %d ok%s%s%s   ", done, mine.size(), ok, per.c_str(),
-                 kept_text.c_str(), eta.c_str());
+    std::fprintf(stderr, tty ? "\r[campaign] %zu/%zu done, %d ok%s%s%s   " : "[campaign] %zu/%zu done, %d ok%s%s%s\n",
+                 done, mine.size(), ok, per.c_str(), kept_text.c_str(), eta.c_str());
     std::fflush(stderr);
   };
   auto count = [&](size_t slot) {
@@ -1151,7 +1156,7 @@ ojson runCampaign(const CampaignOptions& o) {
     running.erase(it);
     finish(slot, status, true, "", wall);
   }
-  if (progress) std::fprintf(stderr, "\n");
+  if (progress && tty) std::fprintf(stderr, "\n");
   const double total = std::chrono::duration<double>(Clock::now() - t0).count();
 
   ojson c;

@@ -85,7 +85,8 @@ struct CampaignOptions {
   std::string shard;                   // "I/K" or empty
   std::string out_dir;
   std::string command_line;  // for the record
-  bool progress = true;      // a progress line on stderr when it is a terminal
+  bool progress = true;      // progress on stderr: a line redrawn on a terminal, else one per log_every_s
+  double log_every_s = 60;   // the progress lines' interval when stderr is not a terminal (a log file) [s]
   bool resume = false;       // keep the matching finished trials already in out_dir (trial.json)
 };
 
