@@ -798,6 +798,7 @@ TEST(CampaignCli, ResumeRunsOnlyTheTrialsItLacks) {
   r = shell(env + SAG_BINARY + args + "--resume --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(readText(order), "11 hold\n12 velocity\n");  // only those two ran
+  EXPECT_NE(r.output.find(": 4 trial(s) kept from an earlier run of this campaign"), std::string::npos) << r.output;
   const auto resumed = readJson(out / "campaign.json");
   EXPECT_EQ(resumed["resumed_trials"].get<int>(), 4);
   EXPECT_EQ(resumed["completed_trials"], whole["completed_trials"]);

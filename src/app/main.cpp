@@ -78,6 +78,10 @@ std::string durationSet(double s) {
 }
 
 void printCampaign(const nlohmann::ordered_json& c, const std::string& out) {
+  if (c.contains("resumed_trials")) {  // --resume: how many were kept, so that "none" is never a surprise
+    std::printf("%s: %d trial(s) kept from an earlier run of this campaign (trial.json), the others run now\n",
+                out.c_str(), c["resumed_trials"].get<int>());
+  }
   if (c.contains("compare")) {  // one line per configuration
     std::printf("%s: %d trials x %zu configurations of %s, %.1f s, parallel efficiency %.2f -> %s/campaign.json, "
                 "campaign.md\n",
