@@ -16,7 +16,7 @@
 # sagfaults: SAG success under every fault and level of scripts/reliability.sh and the camera faults of `servo`:
 #   `sag-bottle`, 50 seeds each, heading and depth noise drawn as in `sag`; a fault with an onset strikes at
 #   t = 15 s, while the robot walks to the bottle (Search ~0-7 s, Approach ~7-19 s, Grasp ~19-35 s). About
-#   20 s of the machine per trial with 2 jobs (a trial is ~40 s simulated): ~7.5 h for the 30 levels.
+#   20 s of this machine per trial on 2 jobs (a trial is ~40 s simulated): ~9 h for the 32 levels (1600 runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-runs/reliability-vision}
