@@ -294,6 +294,8 @@ TEST(CampaignCli, FourTrialsRerunAndShardsMerged) {
     EXPECT_LE(z, 0.52);
     EXPECT_TRUE(fs::exists(out / t["dir"].get<std::string>() / "summary.json"));
     EXPECT_EQ(readJson(out / t["dir"].get<std::string>() / "summary.json")["seed"].get<int>(), i);
+    EXPECT_EQ(readJson(out / t["dir"].get<std::string>() / "summary.json")["plots"], nlohmann::json::array());
+    EXPECT_FALSE(fs::exists(out / t["dir"].get<std::string>() / "base_track.png"));  // trials: --no-plots
     wall_sum += t["wall_time_s"].get<double>();
     height_sum += t["metrics"]["final_base_height_m"].get<double>();
   }

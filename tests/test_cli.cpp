@@ -152,6 +152,29 @@ TEST(Cli, ShortRunWritesTheRunFolder) {
   EXPECT_EQ(again.code, 0) << again.output;
 }
 
+// --no-plots (what campaign trials run with): the folder without the PNG plots and plots.gp, the log the same.
+TEST(Cli, NoPlotsLeavesThePlotsOutAndTheLogAsItIs) {
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli" / "no_plots";
+  fs::remove_all(dir);
+  const std::string args = "run stand --no-video --duration 0.4 --set camera.enabled=false --out ";
+  Result r = sag(args + (dir / "with").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = sag(args + (dir / "without").string() + " --no-plots");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto plotsOf = [](const fs::path& d) {
+    std::ifstream in(d / "summary.json");
+    return nlohmann::json::parse(in)["plots"];
+  };
+  const auto with = plotsOf(dir / "with"), without = plotsOf(dir / "without");
+  ASSERT_GE(with.size(), 3u) << with.dump();
+  for (const auto& p : with) EXPECT_TRUE(fs::exists(dir / "with" / p.get<std::string>())) << p;
+  EXPECT_EQ(without, nlohmann::json::array());
+  for (const auto& p : with) EXPECT_FALSE(fs::exists(dir / "without" / p.get<std::string>())) << p;
+  EXPECT_FALSE(fs::exists(dir / "without" / "plots.gp"));
+  std::ifstream a(dir / "with" / "log.csv"), b(dir / "without" / "log.csv");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
+}
+
 TEST(Cli, TheSameScenarioAndSeedGiveTheSameLog) {
   // Depth noise and frame drops are random: the seed fixes them, and everything else is deterministic.
   const fs::path dir = fs::temp_directory_path() / "sag_test_cli";

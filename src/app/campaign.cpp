@@ -1114,7 +1114,7 @@ ojson runCampaign(const CampaignOptions& o) {
       fs::remove_all(dir, ec);  // a trial folder of an earlier campaign in the same place
       fs::create_directories(dir, ec);
       std::vector<std::string> args{exe, "run", plan.scenario, "--out", dir.string(),
-                                    "--seed", std::to_string(t.seed), "--no-video"};
+                                    "--seed", std::to_string(t.seed), "--no-video", "--no-plots"};
       for (const auto& s : t.sets) {
         args.push_back("--set");
         args.push_back(s);

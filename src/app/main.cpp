@@ -1,6 +1,6 @@
 // sag: Search, Approach and Grasp on a simulated torque-controlled quadruped manipulator.
 //   sag info [--json]
-//   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video]
+//   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video] [--no-plots]
 //   sag render SCENARIO --out DIR
 //   sag view [SCENARIO] [--seed N] [--set key=value ...] [--state-file PATH] [--fps HZ] [--speed F]
 //   sag tree FILE | sag tree --nodes
@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "Random seed");
   run->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
   run->add_flag("--no-video", no_video, "Do not write video.mp4");
+  bool no_plots = false;
+  run->add_flag("--no-plots", no_plots, "Do not draw the PNG plots (log.csv holds their data)");
 
   auto* render = app.add_subcommand("render", "Render the scenario's initial state to PNG files");
   std::string render_scenario, render_out;
@@ -212,6 +214,7 @@ int main(int argc, char** argv) {
       sag::app::RunOptions opts;
       opts.out_dir = out;
       opts.video = !no_video;
+      opts.plots = !no_plots;
       const sag::app::StopSignals stop;  // SIGINT/SIGTERM: the run ends at the end of the tick, the folder written
       const auto r = sag::app::runScenario(s, opts);
       const auto& j = r.summary;

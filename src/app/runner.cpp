@@ -572,7 +572,8 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
   po.with_tree = s.behaviour.kind == BehaviourSetup::Kind::Tree;
   po.with_people = !s.sim.people.empty();
   po.with_push = m.contains("pushes");
-  const auto plots = writePlots(out.string(), po, &plot_error);
+  const std::vector<std::string> plots =
+      o.plots ? writePlots(out.string(), po, &plot_error) : std::vector<std::string>{};
   if (video_open && video->sheet().size() > 0) {
     std::string sheet_error;
     if (video->sheet().write((out / "contact_sheet.png").string(), 4, &sheet_error)) j["contact_sheet"] = "contact_sheet.png";

@@ -13,6 +13,7 @@ namespace sag::app {
 struct RunOptions {
   std::string out_dir;  // empty: runs/<scenario>-<timestamp>
   bool video = true;    // --no-video turns it off
+  bool plots = true;    // --no-plots turns the PNG plots off (log.csv keeps what they show)
   bool progress = true; // on a terminal only
 };
 
