@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,13 +26,21 @@ namespace {
 
 // `sh -c cmd` in a process group of its own from its first instruction (posix_spawn's SETPGROUP, set before the
 // exec): a second Ctrl-C on the terminal while a stopped run writes its folder (app/interrupt.h) goes to the
-// run's group and never reaches gnuplot (setsid inside the command left the shell's start-up exposed). Returns
-// the exit status as std::system does (-1: not started).
+// run's group and never reaches gnuplot (setsid inside the command left the shell's start-up exposed). One window
+// is left: glibc's child starts with every signal blocked and joins its new group only then, so a Ctrl-C to the
+// run's group in between stays pending in the child and, once the mask is restored, would kill the shell (seen
+// under load: no plots). SIGINT and SIGTERM therefore stay blocked in the child and in gnuplot. Returns the exit
+// status as std::system does (-1: not started).
 int runOutsideTheProcessGroup(const std::string& cmd) {
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
   posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setsigmask(&attr, &stop_signals);
   const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
