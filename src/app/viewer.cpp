@@ -19,9 +19,9 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/closed_loop.h"
 #include "app/interrupt.h"
 #include "app/setup.h"
-#include "app/closed_loop.h"
 #include "app/stages.h"
 #include "app/viewer_controls.h"
 #include "behavior/sag_motion.h"

@@ -36,8 +36,6 @@ void countingMallocHook(const volatile void*, std::size_t) {
 }
 void noFreeHook(const volatile void*) {}
 [[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(countingMallocHook, noFreeHook);
-}  // namespace
-namespace {
 // ASan intercepts these: its checks stay on for what new allocates.
 void* rawAlloc(std::size_t n, std::size_t align) {
   void* p = nullptr;
