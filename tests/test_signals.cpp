@@ -23,6 +23,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/spawn.h"
+#include "sim/video_writer.h"
+#include "support/scratch.h"
+
 extern char** environ;
 
 namespace fs = std::filesystem;
@@ -176,7 +180,8 @@ void expectCompleteInterruptedFolder(const fs::path& out, const std::string& sig
 
   // Plots, each listed one written.
   ASSERT_TRUE(j["plots"].is_array());
-  EXPECT_GE(j["plots"].size(), 3u) << j["plots"].dump();
+  EXPECT_GE(j["plots"].size(), 3u) << j["plots"].dump() << "\nthe run's output:\n" << readFile(out.string() + ".log")
+                                   << "\nplots.log:\n" << readFile(out / "plots.log");
   for (const auto& p : j["plots"]) EXPECT_TRUE(nonEmpty(out / p.get<std::string>())) << p;
 
   if (!video) return;
@@ -195,6 +200,45 @@ void expectCompleteInterruptedFolder(const fs::path& out, const std::string& sig
   // 30 frames per simulated second: the video covers the run up to the signal.
   EXPECT_NEAR(secs, t, 0.1) << probe;
   std::printf("[ signals  ] sim time reached %.3f s, video %d frames, %.3f s\n", t, frames, secs);
+}
+
+// The helpers a stopped run still needs (gnuplot's shell, ffmpeg) start in a group of their own with SIGINT and
+// SIGTERM blocked: a stop signal that reaches one anyway (it was sent to the run's group in the instant before
+// the child left it, as seen under load) stays pending instead of killing it. Without the blocked mask the shell
+// below dies of its own SIGINT (status: signalled), and its group check fails without SETPGROUP (exit 3).
+TEST(HelperProcess, StartsInItsOwnGroupAndOutlivesTheStopSignals) {
+  const char* argv[] = {"sh", "-c",
+                        "read -r pid comm state ppid pgrp rest < /proc/$$/stat; [ \"$pgrp\" = \"$$\" ] || exit 3; "
+                        "kill -INT $$; kill -TERM $$; exit 7",
+                        nullptr};
+  pid_t pid = -1;
+  ASSERT_EQ(sag::spawnHelper(&pid, "/bin/sh", const_cast<char* const*>(argv), nullptr), 0);
+  const int status = sag::waitHelper(pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the helper was killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 7);
+}
+
+// ffmpeg itself: SIGINT and SIGTERM sent straight to it do not end the file (ffmpeg would stop reading and exit
+// 255, and close() would report a failed video); the file ends when the pipe closes.
+TEST(HelperProcess, FfmpegFinishesTheVideoThoughItWasSentStopSignals) {
+  const fs::path dir = sag::test::scratchDir();
+  sag::sim::VideoWriter vw;
+  std::string err;
+  if (!vw.open((dir / "v.mp4").string(), 64, 48, 25.0, &err)) GTEST_SKIP() << err;
+  ASSERT_GT(vw.ffmpegPid(), 0);
+  ASSERT_EQ(::kill(vw.ffmpegPid(), SIGINT), 0);
+  ASSERT_EQ(::kill(vw.ffmpegPid(), SIGTERM), 0);
+  std::vector<uint8_t> frame(64 * 48 * 3);
+  for (int i = 0; i < 25; ++i) {
+    std::fill(frame.begin(), frame.end(), static_cast<uint8_t>(i * 9));
+    vw.write(frame);
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));  // ffmpeg has time to act on a signal it received
+  }
+  EXPECT_EQ(vw.framesWritten(), 25);
+  EXPECT_TRUE(vw.close()) << "ffmpeg's log: " << vw.logPath();
+  const fs::path video = dir / "v.mp4";
+  EXPECT_TRUE(fs::exists(video) && fs::file_size(video) > 0) << video;
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "app/plots.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,12 +10,7 @@
 #include <string>
 #include <utility>
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-extern char** environ;
+#include "common/spawn.h"
 
 namespace fs = std::filesystem;
 
@@ -24,33 +18,13 @@ namespace sag::app {
 
 namespace {
 
-// `sh -c cmd` in a process group of its own from its first instruction (posix_spawn's SETPGROUP, set before the
-// exec): a second Ctrl-C on the terminal while a stopped run writes its folder (app/interrupt.h) goes to the
-// run's group and never reaches gnuplot (setsid inside the command left the shell's start-up exposed). One window
-// is left: glibc's child starts with every signal blocked and joins its new group only then, so a Ctrl-C to the
-// run's group in between stays pending in the child and, once the mask is restored, would kill the shell (seen
-// under load: no plots). SIGINT and SIGTERM therefore stay blocked in the child and in gnuplot. Returns the exit
-// status as std::system does (-1: not started).
+// `sh -c cmd` outside the run's process group, safe from a second Ctrl-C while a stopped run writes its folder
+// (common/spawn.h). Returns the exit status as std::system does (-1: not started).
 int runOutsideTheProcessGroup(const std::string& cmd) {
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
-  posix_spawnattr_setpgroup(&attr, 0);
-  posix_spawnattr_setsigmask(&attr, &stop_signals);
   const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, "/bin/sh", nullptr, &attr, const_cast<char* const*>(argv), environ);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;  // a signal (the run's stop handler) interrupted the wait: wait on
-  }
-  return status;
+  if (spawnHelper(&pid, "/bin/sh", const_cast<char* const*>(argv), nullptr) != 0) return -1;
+  return waitHelper(pid);
 }
 
 // One element of a gnuplot `plot` command. Unless raw, body follows "'log.csv' " and `needs` lists the

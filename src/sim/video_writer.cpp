@@ -13,7 +13,7 @@
 #include <cstring>
 #include <vector>
 
-extern char** environ;
+#include "common/spawn.h"
 
 namespace sag::sim {
 
@@ -69,21 +69,8 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
   posix_spawn_file_actions_adddup2(&fa, fds[0], STDIN_FILENO);  // dup2 clears FD_CLOEXEC on the copy
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGINT);
-  sigaddset(&defaults, SIGTERM);
-  sigaddset(&defaults, SIGPIPE);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  posix_spawnattr_setpgroup(&attr, 0);  // its own group (see the header)
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
+  const int rc = spawnHelper(&pid, "ffmpeg", argv.data(), &fa);  // its own group (see the header)
   posix_spawn_file_actions_destroy(&fa);
   ::close(fds[0]);
   if (rc != 0) {
@@ -137,12 +124,9 @@ bool VideoWriter::close() {
   if (fd_ < 0) return false;
   ::close(fd_);  // ffmpeg reads the end of its input and finishes the file
   fd_ = -1;
-  int status = 0;
-  pid_t r;
-  while ((r = ::waitpid(pid_, &status, 0)) < 0 && errno == EINTR) {
-  }
+  const int status = waitHelper(pid_);
   pid_ = -1;
-  const bool exited_ok = r > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const bool exited_ok = status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   return exited_ok && !failed_;
 }
 

@@ -1,6 +1,7 @@
 // H.264 mp4 writer that pipes raw RGB frames into an ffmpeg process (no libav* link dependency).
 // ffmpeg runs in its own process group: a Ctrl-C on the terminal (SIGINT to the foreground group) reaches sag,
-// which ends the run and then closes the pipe, and not ffmpeg, which would end the file on its own and exit 255.
+// which ends the run and then closes the pipe, and not ffmpeg, which would end the file on its own and exit 255;
+// SIGINT and SIGTERM stay blocked in ffmpeg (common/spawn.h says why), so not even one sent to it ends the file.
 // If sag dies, ffmpeg reads the end of its input and finishes the file.
 #pragma once
 
@@ -36,6 +37,7 @@ class VideoWriter {
   bool isOpen() const { return fd_ >= 0; }
   long framesWritten() const { return frames_; }
   const std::string& logPath() const { return log_path_; }
+  pid_t ffmpegPid() const { return pid_; }  // -1 when not open
 
  private:
   int fd_ = -1;     // the write end of ffmpeg's stdin
