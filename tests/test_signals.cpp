@@ -14,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -216,6 +217,25 @@ TEST(HelperProcess, StartsInItsOwnGroupAndOutlivesTheStopSignals) {
   const int status = sag::waitHelper(pid);
   ASSERT_TRUE(WIFEXITED(status)) << "the helper was killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 7);
+}
+
+// The check for gnuplot and ffmpeg runs no shell (a shell in the run's group dies of a repeated Ctrl-C: a run
+// without plots, "gnuplot not found"); it finds what posix_spawnp would run.
+TEST(HelperProcess, OnPathFindsExecutablesWithoutAShell) {
+  EXPECT_TRUE(sag::onPath("sh"));
+  EXPECT_FALSE(sag::onPath("sag-no-such-tool"));
+  EXPECT_FALSE(sag::onPath(""));
+  const std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+  const fs::path dir = sag::test::scratchDir();
+  const fs::path tool = dir / "sag-test-tool";
+  std::ofstream(tool) << "#!/bin/sh\n";
+  fs::permissions(tool, fs::perms::owner_read | fs::perms::owner_write);
+  setenv("PATH", ("/nonexistent::" + dir.string()).c_str(), 1);
+  EXPECT_FALSE(sag::onPath("sag-test-tool")) << "not executable";
+  fs::permissions(tool, fs::perms::owner_all);
+  EXPECT_TRUE(sag::onPath("sag-test-tool"));
+  setenv("PATH", saved.c_str(), 1);
+  fs::remove_all(dir);
 }
 
 // ffmpeg itself: SIGINT and SIGTERM sent straight to it do not end the file (ffmpeg would stop reading and exit

@@ -390,7 +390,7 @@ bool seriesHasData(const Series& s, const LogScan& scan) {
 
 std::vector<std::string> writePlots(const std::string& run_dir, const PlotOptions& options, std::string* error) {
   std::vector<std::string> written;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+  if (!onPath("gnuplot")) {
     if (error) *error = "gnuplot not found (scripts/install-deps.sh installs gnuplot-nox)";
     return written;
   }

@@ -2,6 +2,7 @@
 
 #include <GLFW/glfw3.h>
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <array>
@@ -242,7 +243,27 @@ class Viewer {
   cv::Mat inset_scaled_;
 };
 
+// Under LeakSanitizer (the sanitized build, scripts/sanitize.sh): glfwTerminate unloads the GLX driver, and the
+// few allocations the driver keeps from MuJoCo's texture upload are then reported from an unnamed module, which
+// scripts/asan.supp cannot match (seen in ViewerXvfb). Every loaded library is marked never to be unloaded, so
+// the leak report names it. A normal build does nothing here.
+void keepLibrariesLoadedForTheLeakCheck() {
+#if defined(__SANITIZE_ADDRESS__)
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* out) {
+        auto* v = static_cast<std::vector<std::string>*>(out);
+        if (info->dlpi_name && info->dlpi_name[0]) v->push_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  // Outside dl_iterate_phdr, which holds the loader's lock.
+  for (const std::string& n : names) dlopen(n.c_str(), RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
+}
+
 Viewer::~Viewer() {
+  keepLibrariesLoadedForTheLeakCheck();
   freeGl();
   if (win_) glfwDestroyWindow(win_);
   if (glfw_) glfwTerminate();

@@ -2,12 +2,30 @@
 
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <cstring>
 
 extern char** environ;
 
 namespace sag {
+
+bool onPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  if (!path || name.empty()) return false;
+  std::string candidate;
+  for (const char* p = path;; ++p) {
+    const char* end = std::strchr(p, ':');
+    const size_t len = end ? static_cast<size_t>(end - p) : std::strlen(p);
+    candidate.assign(p, len);  // an empty entry means the current directory
+    candidate += len ? "/" + name : "./" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return true;
+    if (!end) return false;
+    p = end;
+  }
+}
 
 int spawnHelper(pid_t* pid, const char* file, char* const argv[], const posix_spawn_file_actions_t* file_actions) {
   posix_spawnattr_t attr;

@@ -5,7 +5,14 @@
 #include <spawn.h>
 #include <sys/types.h>
 
+#include <string>
+
 namespace sag {
+
+// True if an executable `name` is on $PATH (as posix_spawnp would find it). No shell: a `sh -c 'command -v ...'`
+// would run in the run's process group, where a Ctrl-C while a stopped run writes its folder kills it (seen under
+// load: "gnuplot not found", no plots).
+bool onPath(const std::string& name);
 
 // posix_spawnp(file, argv) with the child in a process group of its own from its first instruction (a Ctrl-C on
 // the terminal goes to the run's group, not to the helper) and with SIGINT and SIGTERM blocked in it and in what

@@ -9,32 +9,12 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <vector>
 
 #include "common/spawn.h"
 
 namespace sag::sim {
-
-namespace {
-
-bool ffmpegOnPath() {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::string candidate;
-  for (const char* p = path;; ++p) {
-    const char* end = std::strchr(p, ':');
-    const size_t len = end ? static_cast<size_t>(end - p) : std::strlen(p);
-    candidate.assign(p, len);  // an empty entry means the current directory
-    candidate += len ? "/ffmpeg" : "./ffmpeg";
-    if (::access(candidate.c_str(), X_OK) == 0) return true;
-    if (!end) return false;
-    p = end;
-  }
-}
-
-}  // namespace
 
 VideoWriter::~VideoWriter() {
   if (fd_ >= 0) close();
@@ -50,7 +30,7 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
     return fail("size " + std::to_string(width) + "x" + std::to_string(height) +
                 " must be positive and even (yuv420p)");
   if (!(fps > 0.0)) return fail("fps must be positive");
-  if (!ffmpegOnPath()) return fail("ffmpeg not found on PATH; no video will be written (apt-get install ffmpeg)");
+  if (!onPath("ffmpeg")) return fail("ffmpeg not found on PATH; no video will be written (apt-get install ffmpeg)");
 
   log_path_ = path + ".log";
   char fps_s[32];
