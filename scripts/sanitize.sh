@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer: scripts/sanitize.sh [CTEST_ARGS...]
 #   e.g. scripts/sanitize.sh -L unit          (the unit tests only, ~10 min here)
-#        scripts/sanitize.sh                  (everything, the scenario runs included: ~1.5 h on 2 cores)
+#        scripts/sanitize.sh                  (everything, the scenario runs included: ~45 min of tests on 2 cores)
 # Builds in build-asan/ (SAG_SANITIZE_BUILD to change it; the compiler: CXX, default g++), Debug-free -O1 with
 # frame pointers; any ASan or UBSan report aborts the process (halt_on_error, -fno-sanitize-recover), so the test
 # that triggers it fails and its output names the report. Leak checking is on; the only suppressions are for
