@@ -204,9 +204,9 @@ void expectCompleteInterruptedFolder(const fs::path& out, const std::string& sig
 }
 
 // The helpers a stopped run still needs (gnuplot's shell, ffmpeg) start in a group of their own with SIGINT and
-// SIGTERM blocked: a stop signal that reaches one anyway (it was sent to the run's group in the instant before
-// the child left it, as seen under load) stays pending instead of killing it. Without the blocked mask the shell
-// below dies of its own SIGINT (status: signalled), and its group check fails without SETPGROUP (exit 3).
+// SIGTERM blocked: a stop signal that reaches one anyway (sent to the run's group in the instant before the
+// child left it) stays pending instead of killing it. Without the blocked mask the shell below dies of its own
+// SIGINT (status: signalled), and its group check fails without SETPGROUP (exit 3).
 TEST(HelperProcess, StartsInItsOwnGroupAndOutlivesTheStopSignals) {
   const char* argv[] = {"sh", "-c",
                         "read -r pid comm state ppid pgrp rest < /proc/$$/stat; [ \"$pgrp\" = \"$$\" ] || exit 3; "

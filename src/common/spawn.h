@@ -18,8 +18,8 @@ bool onPath(const std::string& name);
 // the terminal goes to the run's group, not to the helper) and with SIGINT and SIGTERM blocked in it and in what
 // it execs. Why blocked: glibc's child starts with every signal blocked and joins its new group only then, so a
 // signal sent to the run's group in that instant stays pending in the child and, once the mask is restored,
-// would kill the helper (seen under load: a run without plots). SIGPIPE is reset to its default. file_actions
-// may be null. Returns posix_spawnp's error code (0: started, *pid set).
+// would kill the helper. SIGPIPE is reset to its default. file_actions may be null. Returns posix_spawnp's error
+// code (0: started, *pid set).
 int spawnHelper(pid_t* pid, const char* file, char* const argv[], const posix_spawn_file_actions_t* file_actions);
 
 // waitpid(pid) resumed after EINTR (the run's stop handler may interrupt it). The exit status as std::system
