@@ -222,6 +222,9 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   metrics_start_s: 0.5            # feature error statistics from here [s], [0, 86400]
   object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
                                   #   0: the visible surface's centre is the position [m], [0, 1]
+  object_height_m: 0.20           # the height of its colour (the bottle's blue body), for the target selection's
+                                  #   extent check (a blob's box against the target's projected silhouette);
+                                  #   0: not checked [m], [0, 10]
   target_feedforward: false       # beyond the paper: a Kalman filter on the 3-D detections (constant velocity, or
                                   #   ballistic once the object flies) predicts the target's image motion, fed
                                   #   forward in the IBVS (xi_c = -lambda L^+ e - L^+ de/dt) and bridging lost frames

@@ -134,6 +134,26 @@ TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
 }
 
+TEST(SagDistractor, TheCrateSeenOverTheTrunkIsNotTakenForTheBottle) {
+  // A reliability campaign's seed (issue 11, docs/reliability.md): heading 12 deg, depth noise 1.87x. Early in
+  // the scan the crate's top shows over the robot's own trunk as a strip as low as a bottle is wide; taken by
+  // the smaller box side alone, it was approached, lost when the trunk no longer hid its sides, found again
+  // by the next scan, eight times until every attempt was used. Its box is six bottle silhouettes wide: the
+  // extent check rejects it, and the bottle is found and grasped.
+  bool ok = false;
+  const auto j = run({"scenario.seed=1", "robot.base_yaw_deg=11.9616739", "camera.depth_noise_scale=1.868007",
+                      "objects.distractor_enabled=true", "objects.distractor_position=[1.0,1.732,0.125]"},
+                     &ok);
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+  EXPECT_EQ(m["grasp_attempts"].get<int>(), 1);
+  // Every detection taken is within the size bounds of vision.select (size_ratio_max = 2).
+  EXPECT_LE(m["target_selection"]["extent_ratio_max"].get<double>(), 2.0);
+  EXPECT_GT(m["target_selection"]["frames_wrong_size"].get<long>(), 0);
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+}
+
 // ---- End to end ---------------------------------------------------------------------------------------------------
 
 struct Placement {

@@ -41,14 +41,19 @@ struct Frame {
   std::vector<uint8_t> rgb = std::vector<uint8_t>(kW * kH * 3, 128);
   std::vector<float> depth = std::vector<float>(kW * kH, 0.0f);
   double stamp_s = 0;
+  bool rolled = false;  // the camera rolled by 90 deg about its optical axis: image right is world down
   CameraImage image() const {
     CameraImage f;
     f.stamp_s = stamp_s;
     f.rgb = rgb.data();
     f.depth_m = depth.data();
     f.cam_pos = Vector3d(0, 0, 1.0);
-    // world <- optical: optical z along world x, optical x along world -y, optical y along world -z.
-    f.cam_rot << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    // world <- optical: optical z along world x, optical x along world -y, optical y along world -z (rolled:
+    // optical x along world -z, optical y along world +y).
+    if (rolled)
+      f.cam_rot << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    else
+      f.cam_rot << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     return f;
   }
   // A blue rectangle w x h [px] centred at pixel (u, v), its pixels at z-depth z [m].
@@ -79,6 +84,7 @@ PerceptionParams params() {
   p.width = kW;
   p.height = kH;
   p.object_radius_m = kR;
+  p.object_height_m = kHeight;
   return p;
 }
 
@@ -124,6 +130,51 @@ TEST(TargetSelection, ACrateAloneIsRejectedAsTheWrongSize) {
   EXPECT_FALSE(o.det.valid);
   EXPECT_FALSE(o.seen);
   EXPECT_FALSE(o.everSeen());
+}
+
+// The crate seen through a slit: its top behind the robot's own trunk (the arena's failure mode, issue 11) is a
+// strip as low as a bottle is wide, so the smaller box side passes, but six bottle widths long. The extent
+// check (the box against the bottle's projected silhouette along each image axis) rejects it; without the
+// target's height it would be taken.
+TEST(TargetSelection, ACrateSeenThroughASlitIsRejectedByItsExtent) {
+  const double z_front = 2.5 - 0.5 * std::sqrt(3.0) * kR;
+  const int w_bottle = static_cast<int>(std::lround(kF * 2 * kR / 2.5));  // 8 px
+  Frame strip;
+  strip.blob(0.5 * (kW - 1), 0.5 * (kH - 1), static_cast<int>(std::lround(kF * kCrate / 2.5)),
+             static_cast<int>(std::lround(1.5 * w_bottle)), z_front);  // 30 x 12 px
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(strip.image());
+  EXPECT_EQ(o.selection, TargetSelection::WrongSize);
+  EXPECT_FALSE(o.det.valid);
+  EXPECT_FALSE(o.everSeen());
+
+  PerceptionParams no_height = params();
+  no_height.object_height_m = 0;
+  Perception lax(no_height);
+  EXPECT_EQ(lax.onFrame(strip.image()).selection, TargetSelection::Single);
+  EXPECT_TRUE(std::isnan(lax.out().det.extent_ratio));
+}
+
+// The silhouette is projected with the camera's pose: with the camera rolled by 90 deg the upright bottle lies
+// across the image (as wide as it is tall), and it is still the target; the same box with a level camera is a
+// bottle lying down, two and a half of its silhouettes wide: rejected.
+TEST(TargetSelection, TheExtentCheckFollowsTheCameraRoll) {
+  const double z_axis = 2.0, z_front = z_axis - 0.5 * std::sqrt(3.0) * kR;
+  const int along = static_cast<int>(std::lround(kF * kHeight / z_axis));   // 30 px
+  const int across = static_cast<int>(std::lround(kF * 2 * kR / z_axis));  // 10 px
+  Frame fr;
+  fr.rolled = true;
+  fr.blob(0.5 * (kW - 1), 0.5 * (kH - 1), along, across, z_front);
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(fr.image());
+  EXPECT_EQ(o.selection, TargetSelection::Single);
+  // The box's sides against the silhouette's (plus a pixel): 30 / 31 and 10 / 11.
+  EXPECT_NEAR(o.det.extent_ratio, 30.0 / 31.0, 0.05);
+  expectAt(o, z_axis, 0.0);
+
+  fr.rolled = false;
+  Perception level(params());
+  EXPECT_EQ(level.onFrame(fr.image()).selection, TargetSelection::WrongSize);
 }
 
 // Two bottles of the same size 1 m apart: at first sight nothing tells which is the target (ambiguous, none

@@ -123,6 +123,7 @@ void RunMetrics::onFrame(const TickRecord& r) {
     size_ratio_min_ = std::min(size_ratio_min_, d.size_ratio);
     size_ratio_max_ = std::max(size_ratio_max_, d.size_ratio);
   }
+  if (d.valid && std::isfinite(d.extent_ratio)) extent_ratio_max_ = std::max(extent_ratio_max_, d.extent_ratio);
   if (!r.wbc.servoing) return;
   if (window) {
     ++servo_frames_;
@@ -240,6 +241,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     const bool sized = size_ratio_min_ <= size_ratio_max_;
     ts["size_ratio_min"] = sized ? nlohmann::json(size_ratio_min_) : nlohmann::json(nullptr);
     ts["size_ratio_max"] = sized ? nlohmann::json(size_ratio_max_) : nlohmann::json(nullptr);
+    ts["extent_ratio_max"] = std::isfinite(extent_ratio_max_) ? nlohmann::json(extent_ratio_max_) : nlohmann::json(nullptr);
     m["target_selection"] = ts;
   }
   if (s_.behaviour.kind == BehaviourSetup::Kind::Tree) {

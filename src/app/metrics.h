@@ -59,6 +59,7 @@ class RunMetrics {
   long servo_frames_ = 0, servo_frames_seen_ = 0;  // those while servoing (the in_view check)
   std::array<long, 7> selection_{};                // frames per vision::TargetSelection
   double size_ratio_min_ = INFINITY, size_ratio_max_ = -INFINITY;  // of the detections taken
+  double extent_ratio_max_ = -INFINITY;                             // of the detections taken
   double feat_sq_ = 0, feat_max_ = 0, feat_last_ = NAN;
   long feat_n_ = 0;
   // SAG: time per phase, and the grasp hold (both pads on the object, lifted by min_lift_m from where they

@@ -192,6 +192,7 @@ void loadVision(const Config& c, Scenario& s) {
   ibvs.lost_timeout_s = c.getInRange("vision.lost_timeout_s", kDuration);
   ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
   s.control.object_radius_m = c.getInRange("vision.object_radius_m", Range::closed(0, 1));
+  s.control.object_height_m = c.getInRange("vision.object_height_m", Range::closed(0, 10));
   s.control.target_feedforward = c.getBool("vision.target_feedforward");
   s.control.target_bridge_s = c.getInRange("vision.target_bridge_s", Range::closed(0, 10));
   s.control.target_meas_noise_m = c.getInRange("vision.target_meas_noise_m", Range::leftOpen(0, 10));

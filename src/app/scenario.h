@@ -73,6 +73,7 @@ struct ControlSetup {
   control::WholeBodyParams wbc;
   vision::SegmentationParams segmentation;
   double object_radius_m = 0;  // the target's radius, for its 3-D position (vision.object_radius_m)
+  double object_height_m = 0;  // its height, for the target selection's extent check (vision.object_height_m)
   bool target_feedforward = false;  // vision.target_feedforward (beyond the paper)
   double target_bridge_s = 0.2, target_meas_noise_m = 0.01;
   vision::TargetSelectParams select;  // vision.select.*: the target among the blobs of its colour

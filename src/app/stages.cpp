@@ -35,6 +35,7 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   pp.width = s.sim.camera_width;
   pp.height = s.sim.camera_height;
   pp.object_radius_m = s.control.object_radius_m;
+  pp.object_height_m = s.control.object_height_m;
   pp.target_feedforward = s.control.target_feedforward;
   pp.bridge_s = s.control.target_bridge_s;
   pp.estimator.meas_noise_m = s.control.target_meas_noise_m;

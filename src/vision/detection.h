@@ -22,6 +22,9 @@ struct Detection {
   // The blob's smaller box side over the target's expected width at its depth (vision/perception.h, target
   // selection); NaN when not known (no depth, no target radius, or not computed).
   double size_ratio = std::numeric_limits<double>::quiet_NaN();
+  // The larger of the box's sides over the target's silhouette along the same image axis, its box projected
+  // from the blob's 3-D position (vision/perception.h, target selection); NaN when not computed.
+  double extent_ratio = std::numeric_limits<double>::quiet_NaN();
   bool hasDepth() const { return depth_samples > 0 && std::isfinite(depth_m); }
 };
 

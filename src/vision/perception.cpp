@@ -48,6 +48,25 @@ Eigen::Vector3d Perception::objectWorld(const Detection& d, const CameraImage& f
   return p;
 }
 
+Eigen::Vector2d Perception::silhouette(const Eigen::Vector3d& p_world, const CameraImage& f) const {
+  constexpr int kRim = 16;        // points per rim: the circle's extent to within 1 - cos(pi / 16) = 2% of r
+  constexpr double kMinZ = 0.05;  // [m]
+  const double r = p_.object_radius_m, half_h = 0.5 * p_.object_height_m;
+  const Eigen::Matrix3d optical_world = f.cam_rot.transpose();
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int k = 0; k < kRim; ++k) {
+    const double a = 2.0 * M_PI * k / kRim;
+    for (const double z : {-half_h, half_h}) {
+      const Eigen::Vector3d pc = optical_world * (p_world + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z) - f.cam_pos);
+      if (!(pc.z() > kMinZ)) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+      const Eigen::Vector2d uv(p_.K.fx * pc.x() / pc.z(), p_.K.fy * pc.y() / pc.z());
+      lo = lo.cwiseMin(uv);
+      hi = hi.cwiseMax(uv);
+    }
+  }
+  return hi - lo;
+}
+
 const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   PerceptionOut& o = out_;
   const double t_delivery = std::isfinite(now_s_) ? now_s_ : f.stamp_s;
@@ -106,11 +125,19 @@ void Perception::selectTarget(const CameraImage& f) {
     if (!d.hasDepth()) continue;
     ++with_depth;
     bool size_ok = true;
+    pos[i] = objectWorld(d, f);
     if (p_.object_radius_m > 0) {
       const double z_axis = d.depth_m + 0.5 * std::sqrt(3.0) * p_.object_radius_m;
       const double w_px = 2.0 * p_.object_radius_m * p_.K.fx / z_axis;
       d.size_ratio = std::min(d.bbox_w, d.bbox_h) / w_px;
       size_ok = d.size_ratio <= sp.size_ratio_max && (d.at_border || d.size_ratio * sp.size_ratio_max >= 1.0);
+      if (p_.object_height_m > 0) {
+        const Eigen::Vector2d ext = silhouette(pos[i], f);  // NaN (behind the camera): no bound from it
+        if (ext.allFinite()) {
+          d.extent_ratio = std::max(d.bbox_w / (ext.x() + 1.0), d.bbox_h / (ext.y() + 1.0));
+          size_ok = size_ok && d.extent_ratio <= sp.size_ratio_max;
+        }
+      }
       // A blob cut by the border has no size to go by (a sliver of anything is as narrow as the target): it is
       // taken only as the continuation of a sighting, near where the target is expected.
       if (d.at_border && !expected) {
@@ -119,7 +146,6 @@ void Perception::selectTarget(const CameraImage& f) {
       }
     }
     sized += size_ok;
-    pos[i] = objectWorld(d, f);
     ok[i] = size_ok && (!expected || (pos[i] - p_exp).norm() <= gate);
     o.candidates_sized += ok[i];
   }

@@ -12,6 +12,13 @@
 //             upright cylinder does not depend on the view); of the target's size when s_px / w_px lies in
 //             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border: only not larger, and
 //             only near where the target is expected: a sliver of anything is as narrow as the target);
+//   extent    (with object_height_m) neither box side more than size_ratio_max times the target's silhouette
+//             along the same image axis: the box of the upright cylinder (r, object_height_m) standing at the
+//             blob's 3-D position, its rims projected with the frame's camera pose, plus a pixel for the
+//             box's quantisation. The smaller side alone misses an object much larger than the target seen
+//             through a slit: the crate's top behind the robot's own trunk is a strip as low as a bottle
+//             is wide but six times wider (issue 11). Cut by the border or by a nearer surface, a blob is
+//             only smaller than its object, so the bound holds for every blob;
 //   position  its 3-D position (as the object's, below) against where the target is expected: the target
 //             estimator's prediction (vision.target_feedforward) or else its last sighting, for memory_s after
 //             that sighting, within gate_m + gate_speed_mps x the time since.
@@ -73,6 +80,9 @@ struct PerceptionParams {
   // sqrt(3)/2 r in front of its axis (half the visible points are within r/2 of the silhouette's middle), so
   // the object's position is that point moved back horizontally by sqrt(3)/2 r along the view.
   double object_radius_m = 0.0;   // [m]
+  // The target's height (its colour's part: the bottle's blue body), for the extent check of the target
+  // selection (0: not checked; needs object_radius_m).
+  double object_height_m = 0.0;   // [m]
   // Moving-target estimation (beyond the paper, vision.target_feedforward): a Kalman filter on the 3-D
   // detections (target_estimator.h) predicts the target's image motion for the IBVS feed-forward, and a frame
   // without the object within bridge_s of the last sighting is replaced, for the servo only, by the
@@ -146,6 +156,9 @@ class Perception {
   // The object's position (world) from a detection with depth: the visible surface's centre moved back by
   // sqrt(3)/2 r along the horizontal view (see object_radius_m).
   Eigen::Vector3d objectWorld(const Detection& d, const CameraImage& f) const;
+  // The image box (width, height) [px] of the upright target cylinder with its axis centred at p_world, seen
+  // from the frame's camera; NaN when a rim point is not in front of the camera.
+  Eigen::Vector2d silhouette(const Eigen::Vector3d& p_world, const CameraImage& f) const;
   void updateTiming(double t);
 
   PerceptionParams p_;
