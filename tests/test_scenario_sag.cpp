@@ -148,8 +148,6 @@ TEST(SagDistractor, TheCrateSeenOverTheTrunkIsNotTakenForTheBottle) {
   EXPECT_TRUE(ok) << j.dump(2);
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
   EXPECT_EQ(m["grasp_attempts"].get<int>(), 1);
-  // Every detection taken is within the size bounds of vision.select (size_ratio_max = 2).
-  EXPECT_LE(m["target_selection"]["extent_ratio_max"].get<double>(), 2.0);
   EXPECT_GT(m["target_selection"]["frames_wrong_size"].get<long>(), 0);
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
 }

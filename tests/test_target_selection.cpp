@@ -177,6 +177,29 @@ TEST(TargetSelection, TheExtentCheckFollowsTheCameraRoll) {
   EXPECT_EQ(level.onFrame(fr.image()).selection, TargetSelection::WrongSize);
 }
 
+// The extent is checked at first sight only: the target followed from one frame to the next may tip over (a
+// bottle in flight), and is kept apart from other objects by the position gate. The bottle lying across the
+// view (0.20 x 0.066 m, three upright silhouettes wide) right after an upright sighting at the same place is
+// still the target; the same box at first sight is not. (Tipped part of the way, its box is squarer and the
+// smaller-side check bounds it as before: it passes 2x only past a 20 deg tilt.)
+TEST(TargetSelection, ATargetBeingFollowedMayTipOver) {
+  const double z_axis = 2.0, z_front = z_axis - 0.5 * std::sqrt(3.0) * kR;
+  Frame upright, lying;
+  upright.bottle(z_axis, 0.0);
+  lying.stamp_s = kPeriod;
+  lying.blob(0.5 * (kW - 1), 0.5 * (kH - 1), static_cast<int>(std::lround(kF * kHeight / z_axis)),
+             static_cast<int>(std::lround(kF * 2 * kR / z_axis)), z_front);
+  Perception per(params());
+  ASSERT_EQ(per.onFrame(upright.image()).selection, TargetSelection::Single);
+  const PerceptionOut& o = per.onFrame(lying.image());
+  EXPECT_EQ(o.selection, TargetSelection::Single);
+  EXPECT_GT(o.det.extent_ratio, 2.0);
+  expectAt(o, z_axis, 0.0);
+
+  Perception fresh(params());
+  EXPECT_EQ(fresh.onFrame(lying.image()).selection, TargetSelection::WrongSize);
+}
+
 // Two bottles of the same size 1 m apart: at first sight nothing tells which is the target (ambiguous, none
 // taken); once one was seen alone, the one near that sighting is the target.
 TEST(TargetSelection, TwoBottlesAreAmbiguousAtFirstSightThenToldApartByPosition) {

@@ -135,7 +135,9 @@ void Perception::selectTarget(const CameraImage& f) {
         const Eigen::Vector2d ext = silhouette(pos[i], f);  // NaN (behind the camera): no bound from it
         if (ext.allFinite()) {
           d.extent_ratio = std::max(d.bbox_w / (ext.x() + 1.0), d.bbox_h / (ext.y() + 1.0));
-          size_ok = size_ok && d.extent_ratio <= sp.size_ratio_max;
+          // At first sight only: a target being followed may tilt (in flight, in a hand) and keeps its
+          // place by the position gate.
+          if (!expected) size_ok = size_ok && d.extent_ratio <= sp.size_ratio_max;
         }
       }
       // A blob cut by the border has no size to go by (a sliver of anything is as narrow as the target): it is

@@ -12,13 +12,15 @@
 //             upright cylinder does not depend on the view); of the target's size when s_px / w_px lies in
 //             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border: only not larger, and
 //             only near where the target is expected: a sliver of anything is as narrow as the target);
-//   extent    (with object_height_m) neither box side more than size_ratio_max times the target's silhouette
-//             along the same image axis: the box of the upright cylinder (r, object_height_m) standing at the
-//             blob's 3-D position, its rims projected with the frame's camera pose, plus a pixel for the
-//             box's quantisation. The smaller side alone misses an object much larger than the target seen
-//             through a slit: the crate's top behind the robot's own trunk is a strip as low as a bottle
-//             is wide but six times wider (issue 11). Cut by the border or by a nearer surface, a blob is
-//             only smaller than its object, so the bound holds for every blob;
+//   extent    (with object_height_m, at first sight: no target expected) neither box side more than
+//             size_ratio_max times the target's silhouette along the same image axis: the box of the upright
+//             cylinder (r, object_height_m) standing at the blob's 3-D position, its rims projected with the
+//             frame's camera pose, plus a pixel for the box's quantisation. The smaller side alone misses an
+//             object much larger than the target seen through a slit: the crate's top behind the robot's own
+//             trunk is a strip as low as a bottle is wide but six times wider (issue 11). A blob cut by the
+//             border or by a nearer surface is only smaller than its object, so the bound holds for it too. A
+//             target already followed is not held to it: it may tilt (a bottle in flight or in a hand), and
+//             the position gate keeps it apart from other objects;
 //   position  its 3-D position (as the object's, below) against where the target is expected: the target
 //             estimator's prediction (vision.target_feedforward) or else its last sighting, for memory_s after
 //             that sighting, within gate_m + gate_speed_mps x the time since.
