@@ -219,6 +219,9 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   compensate_ego_motion: false    # also cancel the image motion caused by base, legs and Shelbow (not in the paper)
   hsv_min: [100, 120, 40]         # colour segmentation thresholds, OpenCV HSV (H 0-180, S, V 0-255), min <= max
   hsv_max: [130, 255, 255]
+  occluder_margin_m: 0.2          # a blob whose outline borders a surface this much nearer than it on one side
+                                  #   (the robot's own trunk in front) is cut, as at the image border: at first
+                                  #   sight not taken for the target; 0: not checked [m], [0, 10]
   metrics_start_s: 0.5            # feature error statistics from here [s], [0, 86400]
   object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
                                   #   0: the visible surface's centre is the position [m], [0, 1]

@@ -74,6 +74,11 @@ struct Frame {
     blob(0.5 * (kW - 1) - kF * y / z_axis, 0.5 * (kH - 1), static_cast<int>(std::lround(kF * width / z_axis)),
          static_cast<int>(std::lround(kF * height / z_axis)), z_front);
   }
+  // A grey surface (not the target's colour) over the rows v0 .. v0 + h - 1, at z-depth z [m].
+  void surface(int v0, int h, double z) {
+    for (int y = std::max(0, v0); y < std::min(kH, v0 + h); ++y)
+      for (int x = 0; x < kW; ++x) depth[y * kW + x] = static_cast<float>(z);
+  }
   void bottle(double x, double y) { object(x, y, 2 * kR, kHeight); }
   void crate(double x, double y) { object(x, y, kCrate, kCrate); }
 };
@@ -198,6 +203,48 @@ TEST(TargetSelection, ATargetBeingFollowedMayTipOver) {
 
   Perception fresh(params());
   EXPECT_EQ(fresh.onFrame(lying.image()).selection, TargetSelection::WrongSize);
+}
+
+// Part of an object seen over a nearer surface (the crate's top over the robot's own trunk) has no size to go
+// by: a blob of a bottle's width whose lower side borders a surface 1 m nearer is `occluded`, and at first
+// sight not taken; right after a sighting of the bottle there, it is the bottle going behind the trunk. A
+// surface touching the blob (a stool's seat 5 cm nearer) is not an occluder, nor are two noisy depth pixels.
+TEST(TargetSelection, ABlobHiddenInPartByANearerSurfaceIsTakenOnlyToContinueASighting) {
+  const double z_axis = 2.0, z_front = z_axis - 0.5 * std::sqrt(3.0) * kR;
+  const int w = static_cast<int>(std::lround(kF * 2 * kR / z_axis));  // 10 px: a bottle's width
+  const int v0 = 100, h = 16;  // rows 100 .. 115: the visible top 0.11 m
+  auto peek = [&](double surface_z) {
+    Frame fr;
+    fr.blob(0.5 * (kW - 1), v0 + 0.5 * (h - 1), w, h, z_front);
+    fr.surface(v0 + h, kH - v0 - h, surface_z);  // from the first row under the blob down
+    return fr;
+  };
+  Frame over_trunk = peek(1.0), on_seat = peek(z_front - 0.05);
+  // Two outliers of the depth noise 1 m nearer under the blob on the seat: fewer than 3 probes, no occluder.
+  for (const int u : {kW / 2 - 2, kW / 2 + 1}) on_seat.depth[(v0 + h + 2) * kW + u] = 1.0f;
+  Perception per(params());
+  const PerceptionOut& o = per.onFrame(over_trunk.image());
+  EXPECT_EQ(o.candidates, 1);
+  EXPECT_EQ(o.selection, TargetSelection::Partial);
+  EXPECT_FALSE(o.det.valid);
+
+  Perception seat(params());
+  const PerceptionOut& os = seat.onFrame(on_seat.image());
+  EXPECT_EQ(os.selection, TargetSelection::Single);
+  EXPECT_FALSE(os.det.occluded);
+
+  Frame full;
+  full.bottle(z_axis, 0.0);
+  ASSERT_EQ(per.onFrame(full.image()).selection, TargetSelection::Single);
+  over_trunk.stamp_s = kPeriod;
+  const PerceptionOut& o2 = per.onFrame(over_trunk.image());
+  EXPECT_TRUE(o2.det.occluded);
+  EXPECT_EQ(o2.selection, TargetSelection::Single);
+
+  PerceptionParams unchecked = params();
+  unchecked.segmentation.occluder_margin_m = 0;
+  Perception lax(unchecked);
+  EXPECT_EQ(lax.onFrame(over_trunk.image()).selection, TargetSelection::Single);
 }
 
 // Two bottles of the same size 1 m apart: at first sight nothing tells which is the target (ambiguous, none

@@ -222,6 +222,7 @@ void loadVision(const Config& c, Scenario& s) {
   seg.h_max = static_cast<int>(hi[0]);
   seg.s_max = static_cast<int>(hi[1]);
   seg.v_max = static_cast<int>(hi[2]);
+  seg.occluder_margin_m = c.getInRange("vision.occluder_margin_m", Range::closed(0, 10));
   const bool vision = s.behaviour.script.visual_servo;
   if (vision && !c.getBool("camera.enabled")) {
     throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs camera.enabled: true");

@@ -15,6 +15,8 @@ struct Detection {
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // centre of the bounding box (u, v) [px]
   double area_px = 0;            // blob area [px^2]
   bool at_border = false;        // the box touches the image border: the centre is biased inwards
+  bool occluded = false;         // a side of the blob borders a nearer surface: cut, like at the border
+                                 // (vision/segmentation.h, occluder_margin_m)
   double depth_m = std::numeric_limits<double>::quiet_NaN();  // median z-depth of valid blob pixels [m]
   int depth_samples = 0;         // valid depth pixels used
   Eigen::Vector3d p_optical = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());

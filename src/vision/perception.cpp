@@ -14,7 +14,7 @@ const char* toString(TargetSelection s) {
     case TargetSelection::WrongSize: return "wrong size";
     case TargetSelection::OutsideGate: return "outside the gate";
     case TargetSelection::Ambiguous: return "ambiguous";
-    case TargetSelection::Partial: return "cut by the border";
+    case TargetSelection::Partial: return "cut by the border or a nearer surface";
   }
   return "?";
 }
@@ -130,7 +130,8 @@ void Perception::selectTarget(const CameraImage& f) {
       const double z_axis = d.depth_m + 0.5 * std::sqrt(3.0) * p_.object_radius_m;
       const double w_px = 2.0 * p_.object_radius_m * p_.K.fx / z_axis;
       d.size_ratio = std::min(d.bbox_w, d.bbox_h) / w_px;
-      size_ok = d.size_ratio <= sp.size_ratio_max && (d.at_border || d.size_ratio * sp.size_ratio_max >= 1.0);
+      const bool cut = d.at_border || d.occluded;  // only part of the object in view: only not larger
+      size_ok = d.size_ratio <= sp.size_ratio_max && (cut || d.size_ratio * sp.size_ratio_max >= 1.0);
       if (p_.object_height_m > 0) {
         const Eigen::Vector2d ext = silhouette(pos[i], f);  // NaN (behind the camera): no bound from it
         if (ext.allFinite()) {
@@ -140,9 +141,10 @@ void Perception::selectTarget(const CameraImage& f) {
           if (!expected) size_ok = size_ok && d.extent_ratio <= sp.size_ratio_max;
         }
       }
-      // A blob cut by the border has no size to go by (a sliver of anything is as narrow as the target): it is
-      // taken only as the continuation of a sighting, near where the target is expected.
-      if (d.at_border && !expected) {
+      // A blob cut by the border or hidden in part by something nearer has no size to go by (a sliver of
+      // anything is as narrow as the target): it is taken only as the continuation of a sighting, near where
+      // the target is expected.
+      if (cut && !expected) {
         size_ok = false;
         ++partial;
       }

@@ -10,7 +10,8 @@
 //   size      its smaller box side s_px against the target's width at its depth, w_px = 2 r f_x / Z_axis
 //             (r = object_radius_m, Z_axis = median depth + sqrt(3)/2 r, the cylinder's axis; the width of an
 //             upright cylinder does not depend on the view); of the target's size when s_px / w_px lies in
-//             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border: only not larger, and
+//             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border, or `occluded`, hidden in
+//             part by a nearer surface such as the robot's own trunk (segmentation.h): only not larger, and
 //             only near where the target is expected: a sliver of anything is as narrow as the target);
 //   extent    (with object_height_m, at first sight: no target expected) neither box side more than
 //             size_ratio_max times the target's silhouette along the same image axis: the box of the upright
@@ -65,7 +66,8 @@ enum class TargetSelection {
   WrongSize,    // no blob of the target's size: none taken
   OutsideGate,  // blobs of the target's size, none near where the target is expected: none taken
   Ambiguous,    // several blobs of the target's size, nothing tells which is the target: none taken
-  Partial,      // only blobs cut by the image border and no sighting to continue: none taken (yet)
+  Partial,      // only blobs cut by the image border or a nearer surface and no sighting to continue: none
+                // taken (yet)
 };
 const char* toString(TargetSelection s);
 // A rejection: the frame had blobs of the target colour but none was taken.

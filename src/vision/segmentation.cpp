@@ -241,8 +241,65 @@ void ColorSegmenter::describe(int best, const float* depth_m, const CameraIntrin
       const double med = median(depth_buf_.data(), k, hist_.data(), bins);
       out.depth_m = med;
       out.p_optical = K.deproject(out.center_px.x(), out.center_px.y(), med);
+      if (p_.occluder_margin_m > 0) out.occluded = occludedSide(best, depth_m, med);
     }
   }
+}
+
+bool ColorSegmenter::occludedSide(int l, const float* depth_m, double depth) const {
+  // Probe beyond the closing's reach, so that a probe lands on what the closing may have bridged over.
+  const int reach = std::max(p_.close_px, 1) / 2 + 1;
+  const float nearer_than = static_cast<float>(depth - p_.occluder_margin_m);
+  int probes[4] = {0, 0, 0, 0}, nearer[4] = {0, 0, 0, 0};  // top, bottom, left, right
+  auto probe = [&](int u, int v, int side) {
+    if (u < 0 || v < 0 || u >= w_ || v >= h_) return;  // beyond the image: the border flag's business
+    const float d = depth_m[static_cast<size_t>(v) * static_cast<size_t>(w_) + static_cast<size_t>(u)];
+    if (!(d > 0.0f) || !std::isfinite(d)) return;  // no depth there (too near, too far, a hole): unknown
+    ++probes[side];
+    nearer[side] += d < nearer_than;
+  };
+  const int u0 = x0_[l], u1 = x1_[l], v0 = y0_[l], v1 = y1_[l];
+  for (int u = u0; u <= u1; ++u) {  // each column's first and last pixel of the blob
+    int top = -1, bottom = -1;
+    for (int v = v0; v <= v1; ++v) {
+      if (labels_.at<int>(v, u) == l) {
+        top = v;
+        break;
+      }
+    }
+    if (top < 0) continue;
+    for (int v = v1; v >= top; --v) {
+      if (labels_.at<int>(v, u) == l) {
+        bottom = v;
+        break;
+      }
+    }
+    probe(u, top - reach, 0);
+    probe(u, bottom + reach, 1);
+  }
+  for (int v = v0; v <= v1; ++v) {  // each row's first and last pixel
+    const int* lab = labels_.ptr<int>(v);
+    int left = -1, right = -1;
+    for (int u = u0; u <= u1; ++u) {
+      if (lab[u] == l) {
+        left = u;
+        break;
+      }
+    }
+    if (left < 0) continue;
+    for (int u = u1; u >= left; --u) {
+      if (lab[u] == l) {
+        right = u;
+        break;
+      }
+    }
+    probe(left - reach, v, 2);
+    probe(right + reach, v, 3);
+  }
+  for (int side = 0; side < 4; ++side) {
+    if (nearer[side] >= kOccludedMinProbes && nearer[side] >= kOccludedFraction * probes[side]) return true;
+  }
+  return false;
 }
 
 bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,

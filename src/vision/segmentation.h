@@ -74,6 +74,13 @@ struct SegmentationParams {
   // Depth pixels outside [depth_min_m, depth_max_m] (or non-finite) are not used for the depth statistic;
   // the background reads the far plane, which lies beyond depth_max_m by default.
   double depth_min_m = 0.1, depth_max_m = 10.0;
+  // A blob is `occluded` (vision/detection.h) when one side of its outline borders a surface more than this
+  // nearer than its median depth (0: not checked) [m]. The robot's own trunk or arm in front of an object
+  // leaves only part of it in view, as the image border does. The margin is well above the depth noise of a
+  // blob's neighbourhood (the D435i law at 3 m, 2x: 7 cm per pixel) and below the gap between the trunk and
+  // what the camera sees past it (0.4 m and more); a hand holding the bottle, or the stool's seat below it,
+  // touches it and is within the margin.
+  double occluder_margin_m = 0.2;
 };
 
 // Every blob of the target colour in one frame with at least min_area_px pixels, largest first (equal areas in
@@ -128,8 +135,14 @@ class ColorSegmenter {
   // Steps 1-3 (colour, clean-up, blobs) into mask_/labels_ and the per-label statistics; the number of labels
   // (background included), 0 without a pixel of the colour. roi_ is the labelled region.
   int segment(const uint8_t* rgb);
-  // Box, centre, border flag and median depth of label l into `out` (valid).
+  // Box, centre, border flag, median depth and occlusion flag of label l into `out` (valid).
   void describe(int l, const float* depth_m, const CameraIntrinsics& K, Detection& out);
+  // Whether a side of label l's outline is hidden by a nearer surface: probed just outside each column's top
+  // and bottom pixel and each row's leftmost and rightmost one, a side is cut when at least
+  // kOccludedMinProbes and kOccludedFraction of its probes with a depth read nearer than depth - margin.
+  bool occludedSide(int l, const float* depth_m, double depth) const;
+  static constexpr int kOccludedMinProbes = 3;       // a few noisy pixels are not an occluder
+  static constexpr double kOccludedFraction = 0.3;   // of the side's probes with a depth
   cv::Rect roi_;
 };
 
