@@ -118,8 +118,9 @@ TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
 
 TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
   // The arena's blue crate (0.25 m, the bottle's colour) on the floor 2 m away at 60 deg, between the initial
-  // view and the bottle at 120 deg: the search sweeps over it first. It is about four bottle widths wide at
-  // any depth: rejected by its size (target_rejected events, frames_wrong_size), and the bottle is grasped.
+  // view and the bottle at 120 deg: the search sweeps over it first. In full view it is about four bottle
+  // widths wide at any depth: rejected by its size (target_rejected events, frames_wrong_size); seen in part
+  // over the robot's trunk, as cut (the next test). The bottle is grasped.
   bool ok = false;
   const auto j = run(with({"objects.distractor_enabled=true", "objects.distractor_position=[1.0,1.732,0.125]"},
                           placeBottle(2.5, 120)),
@@ -136,10 +137,10 @@ TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
 
 TEST(SagDistractor, TheCrateSeenOverTheTrunkIsNotTakenForTheBottle) {
   // A reliability campaign's seed (issue 11, docs/reliability.md): heading 12 deg, depth noise 1.87x. Early in
-  // the scan the crate's top shows over the robot's own trunk as a strip as low as a bottle is wide; taken by
-  // the smaller box side alone, it was approached, lost when the trunk no longer hid its sides, found again
-  // by the next scan, eight times until every attempt was used. Its box is six bottle silhouettes wide: the
-  // extent check rejects it, and the bottle is found and grasped.
+  // the scan the crate's top shows over the robot's own trunk, a strip as low as a bottle is wide or a corner
+  // of a bottle's size. Taken for the bottle, it was approached, lost when more of it came into view, found
+  // again by the next scan, eight times until every attempt was used. Bordering the nearer trunk, it is now
+  // cut (as at the image border: not taken at first sight), and the bottle is found and grasped.
   bool ok = false;
   const auto j = run({"scenario.seed=1", "robot.base_yaw_deg=11.9616739", "camera.depth_noise_scale=1.868007",
                       "objects.distractor_enabled=true", "objects.distractor_position=[1.0,1.732,0.125]"},

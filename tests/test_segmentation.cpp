@@ -4,6 +4,7 @@
 // half-height 0.10 m, scene_arena.xml), the camera pose (mjData cam_xpos/cam_xmat) and the intrinsics. No
 // renderer segmentation is used anywhere.
 #include "vision/segmentation.h"
+#include "vision/self_mask.h"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -205,6 +206,28 @@ TEST_F(Arena, HomePoseCameraLooksForwardSlightlyDown) {
 // Every pixel where the rendered depth is the bottle's body (analytic ray/cylinder hit) falls inside the
 // default HSV box, and no other pixel does: the thresholds select the bottle and nothing else, on the lit
 // and on the shaded side, near and far, whichever way the robot faces (the sun comes from one direction).
+// The self mask computed from the model (rays against the geoms carried with the camera, fingers open) is where
+// the rendered camera sees its own gripper nearer than the D435i's 0.2 m minimum depth: the two agree but for
+// the silhouettes' pixels (rasterised coverage against one ray through the pixel centre).
+TEST_F(Arena, TheSelfMaskIsWhereTheCameraSeesItsOwnGripperTooNearForADepth) {
+  constexpr double kMinDepth = 0.2;
+  RgbdFrame f;
+  render(f);
+  const std::vector<uint8_t> mask = sag::vision::gripperSelfMask(world_->model(), cam_, K_, kMinDepth);
+  ASSERT_EQ(mask.size(), static_cast<size_t>(kW * kH));
+  int both = 0, only_mask = 0, only_render = 0;
+  for (int i = 0; i < kW * kH; ++i) {
+    const bool rendered = f.depth_m[i] < kMinDepth;
+    both += rendered && mask[i];
+    only_mask += !rendered && mask[i];
+    only_render += rendered && !mask[i];
+  }
+  EXPECT_GT(both, 1000);  // the fingers are in view
+  // Intersection over union: the outline's pixels are at most ~2 per row of each finger.
+  EXPECT_GT(static_cast<double>(both) / (both + only_mask + only_render), 0.97)
+      << both << " both, " << only_mask << " mask only, " << only_render << " rendered only";
+}
+
 TEST_F(Arena, DefaultHsvBoxSelectsExactlyTheBottleBody) {
   const SegmentationParams p;
   cv::Mat hsv;

@@ -6,6 +6,7 @@
 #include "behavior/script_behaviour.h"
 #include "behavior/tree_behaviour.h"
 #include "model/robot_layout.h"
+#include "vision/self_mask.h"
 
 namespace sag::app {
 
@@ -43,6 +44,10 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   pp.timing = s.control.wbc.ibvs.frames;
   pp.K = vision::cameraIntrinsics(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
                                   pp.width, pp.height);
+  if (pp.segmentation.occluder_margin_m > 0) {
+    pp.self_mask = vision::gripperSelfMask(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
+                                           pp.K, s.sim.camera_sensor.min_depth_m);
+  }
   perception_ = std::make_unique<vision::Perception>(pp);
   behaviour_ = makeBehaviour(s, model, events_);
   control::WholeBodyParams wp = s.control.wbc;

@@ -23,7 +23,10 @@ Perception::Perception(const PerceptionParams& p)
     : p_(p),
       segmenter_(std::make_unique<ColorSegmenter>(p.segmentation, p.width, p.height)),
       timing_(p.timing),
-      estimator_(p.estimator) {}
+      estimator_(p.estimator) {
+  segmenter_->setSelfMask(p.self_mask);
+  p_.self_mask.clear();  // the segmenter holds it
+}
 
 void Perception::updateTiming(double t) {
   PerceptionOut& o = out_;

@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -96,6 +97,8 @@ struct PerceptionParams {
   TargetEstimatorParams estimator;
   TargetSelectParams select;
   FrameTimingParams timing;  // the camera's frame period and when a frame counts as missing
+  // Where the camera sees its own gripper too near for a depth (vision/self_mask.h; width x height, empty: none).
+  std::vector<uint8_t> self_mask;
 };
 
 // One RGB-D frame and the poses of its capture time (world frame).

@@ -246,6 +246,14 @@ void ColorSegmenter::describe(int best, const float* depth_m, const CameraIntrin
   }
 }
 
+void ColorSegmenter::setSelfMask(const std::vector<uint8_t>& mask) {
+  if (!mask.empty() && mask.size() != static_cast<size_t>(w_) * static_cast<size_t>(h_)) {
+    throw std::invalid_argument("ColorSegmenter::setSelfMask: expected " + std::to_string(w_) + " x " +
+                                std::to_string(h_) + " bytes, got " + std::to_string(mask.size()));
+  }
+  self_ = mask;
+}
+
 bool ColorSegmenter::occludedSide(int l, const float* depth_m, double depth) const {
   // Probe beyond the closing's reach, so that a probe lands on what the closing may have bridged over.
   const int reach = std::max(p_.close_px, 1) / 2 + 1;
@@ -253,8 +261,14 @@ bool ColorSegmenter::occludedSide(int l, const float* depth_m, double depth) con
   int probes[4] = {0, 0, 0, 0}, nearer[4] = {0, 0, 0, 0};  // top, bottom, left, right
   auto probe = [&](int u, int v, int side) {
     if (u < 0 || v < 0 || u >= w_ || v >= h_) return;  // beyond the image: the border flag's business
-    const float d = depth_m[static_cast<size_t>(v) * static_cast<size_t>(w_) + static_cast<size_t>(u)];
-    if (!(d > 0.0f) || !std::isfinite(d)) return;  // no depth there (too near, too far, a hole): unknown
+    const size_t i = static_cast<size_t>(v) * static_cast<size_t>(w_) + static_cast<size_t>(u);
+    if (!self_.empty() && self_[i]) {  // the robot's own gripper, too near for a depth
+      ++probes[side];
+      ++nearer[side];
+      return;
+    }
+    const float d = depth_m[i];
+    if (!(d > 0.0f) || !std::isfinite(d)) return;  // no depth there (out of range, a hole): unknown
     ++probes[side];
     nearer[side] += d < nearer_than;
   };

@@ -112,6 +112,11 @@ class ColorSegmenter {
   int detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
                 Candidates& out);
 
+  // Pixels where the robot sees its own body too near for a depth (vision/self_mask.h): width x height bytes,
+  // non-zero there. A probe of the occlusion check on such a pixel is a nearer surface. Empty: none. Set-up
+  // only (copies); throws std::invalid_argument for a wrong size.
+  void setSelfMask(const std::vector<uint8_t>& mask);
+
   // The cleaned-up binary mask (CV_8UC1, 255 = target colour) of the last detect(), for overlays/debugging.
   const cv::Mat& mask() const { return mask_; }
   const SegmentationParams& params() const { return p_; }
@@ -131,6 +136,7 @@ class ColorSegmenter {
   std::vector<float> depth_buf_;  // w*h, the blob's valid depths for the median
   std::vector<uint8_t> col_any_;  // w, 255 where a column holds a selected pixel
   std::vector<int> hist_;         // depth histogram for the median
+  std::vector<uint8_t> self_;     // w*h, the robot's own body too near for a depth; empty: none
 
   // Steps 1-3 (colour, clean-up, blobs) into mask_/labels_ and the per-label statistics; the number of labels
   // (background included), 0 without a pixel of the colour. roi_ is the labelled region.
