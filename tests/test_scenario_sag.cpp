@@ -119,8 +119,9 @@ TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
 TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
   // The arena's blue crate (0.25 m, the bottle's colour) on the floor 2 m away at 60 deg, between the initial
   // view and the bottle at 120 deg: the search sweeps over it first. In full view it is about four bottle
-  // widths wide at any depth: rejected by its size (target_rejected events, frames_wrong_size); seen in part
-  // over the robot's trunk, as cut (the next test). The bottle is grasped.
+  // widths wide at any depth: rejected by its size (frames_wrong_size); seen in part over the robot's trunk
+  // or beside the gripper's finger, as cut (frames_partial, the next test). Either way a target_rejected
+  // event says so, the crate is never taken (no object loss) and the bottle is grasped.
   bool ok = false;
   const auto j = run(with({"objects.distractor_enabled=true", "objects.distractor_position=[1.0,1.732,0.125]"},
                           placeBottle(2.5, 120)),
@@ -129,8 +130,10 @@ TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
   EXPECT_TRUE(ok) << j.dump(2);
   EXPECT_GE(m["held_for_s"].get<double>(), 2.0);
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);  // the bottle (the crate is static)
-  EXPECT_GT(m["target_selection"]["frames_wrong_size"].get<long>(), 0) << m["target_selection"].dump();
+  const auto& ts = m["target_selection"];
+  EXPECT_GT(ts["frames_wrong_size"].get<long>() + ts["frames_partial"].get<long>(), 0) << ts.dump();
   EXPECT_GE(countEvents(j, "target_rejected"), 1);
+  EXPECT_EQ(m["object_losses"].get<int>(), 0);
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
 }
@@ -149,7 +152,8 @@ TEST(SagDistractor, TheCrateSeenOverTheTrunkIsNotTakenForTheBottle) {
   EXPECT_TRUE(ok) << j.dump(2);
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
   EXPECT_EQ(m["grasp_attempts"].get<int>(), 1);
-  EXPECT_GT(m["target_selection"]["frames_wrong_size"].get<long>(), 0);
+  EXPECT_EQ(m["object_losses"].get<int>(), 0);  // before: 8, each a loss of the crate
+  EXPECT_GT(m["target_selection"]["frames_partial"].get<long>(), 0);
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
 }
 

@@ -17,7 +17,10 @@
 //      LARGEST one (detect()); none: no detection
 //   -> bounding box, its centre, and the median z-depth of each kept component's pixels with a valid depth
 //      (exact; std::nth_element on the values of the histogram bins that hold the middle, so that a blob
-//      filling the image costs no more than a pass over its depths).
+//      filling the image costs no more than a pass over its depths)
+//   -> the occlusion flag (occluder_margin_m): a depth probe just outside each column's and row's end pixels,
+//      beyond the closing's reach; a side whose probes read a surface nearer than the blob (or the robot's
+//      own gripper, setSelfMask()) is cut, as at the image border.
 //
 // Border: the morphology treats outside the image as neutral (as OpenCV's default border does), so the
 // closing joins a blob that comes within close_px/2 pixels of an edge to that edge; at_border is then set.
