@@ -18,8 +18,9 @@ namespace sag::vision {
 
 // width x height bytes, row-major, 255 where the open gripper is seen at a z-depth in [K.near_m, min_depth_m)
 // (drawn, no depth), else 0. The geoms are those rendered by default (groups 0-2) of the bodies in the subtree of
-// the camera body's parent; the joints in that subtree (the fingers' slides, 0 = closed) are set to the upper end
-// of their range (open), the others to qpos0 (they do not move the subtree relative to the camera).
+// the camera body's parent; the limited joints of that subtree (the fingers' slides, 0 = closed, and the parent's
+// own joint, which moves the camera with it) are set to the upper end of their range (open), the others to qpos0
+// (they do not move the subtree relative to the camera).
 std::vector<uint8_t> gripperSelfMask(const mjModel* m, int cam_id, const CameraIntrinsics& K, double min_depth_m);
 
 }  // namespace sag::vision
