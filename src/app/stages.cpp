@@ -42,11 +42,10 @@ RobotStages::RobotStages(const Scenario& s, const RobotModel& model) {
   pp.estimator.meas_noise_m = s.control.target_meas_noise_m;
   pp.select = s.control.select;
   pp.timing = s.control.wbc.ibvs.frames;
-  pp.K = vision::cameraIntrinsics(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
-                                  pp.width, pp.height);
+  const int cam_id = mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName);
+  pp.K = vision::cameraIntrinsics(model.mjmodel(), cam_id, pp.width, pp.height);
   if (pp.segmentation.occluder_margin_m > 0) {
-    pp.self_mask = vision::gripperSelfMask(model.mjmodel(), mj_name2id(model.mjmodel(), mjOBJ_CAMERA, kCameraName),
-                                           pp.K, s.sim.camera_sensor.min_depth_m);
+    pp.self_mask = vision::gripperSelfMask(model.mjmodel(), cam_id, pp.K, s.sim.camera_sensor.min_depth_m);
   }
   perception_ = std::make_unique<vision::Perception>(pp);
   behaviour_ = makeBehaviour(s, model, events_);

@@ -25,7 +25,7 @@ Perception::Perception(const PerceptionParams& p)
       timing_(p.timing),
       estimator_(p.estimator) {
   segmenter_->setSelfMask(p.self_mask);
-  p_.self_mask.clear();  // the segmenter holds it
+  std::vector<uint8_t>().swap(p_.self_mask);  // the segmenter holds it: free this copy
 }
 
 void Perception::updateTiming(double t) {
@@ -62,7 +62,7 @@ Eigen::Vector2d Perception::silhouette(const Eigen::Vector3d& p_world, const Cam
     for (const double z : {-half_h, half_h}) {
       const Eigen::Vector3d pc = optical_world * (p_world + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z) - f.cam_pos);
       if (!(pc.z() > kMinZ)) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-      const Eigen::Vector2d uv(p_.K.fx * pc.x() / pc.z(), p_.K.fy * pc.y() / pc.z());
+      const Eigen::Vector2d uv = p_.K.project(pc);
       lo = lo.cwiseMin(uv);
       hi = hi.cwiseMax(uv);
     }

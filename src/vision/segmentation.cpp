@@ -272,43 +272,27 @@ bool ColorSegmenter::occludedSide(int l, const float* depth_m, double depth) con
     ++probes[side];
     nearer[side] += d < nearer_than;
   };
+  // The first and last index in [lo, hi] whose pixel is of label l (at(i) gives its label); false if none.
+  auto ends = [l](int lo, int hi, auto at, int& first, int& last) {
+    first = lo;
+    while (first <= hi && at(first) != l) ++first;
+    if (first > hi) return false;
+    last = hi;
+    while (at(last) != l) --last;
+    return true;
+  };
   const int u0 = x0_[l], u1 = x1_[l], v0 = y0_[l], v1 = y1_[l];
-  for (int u = u0; u <= u1; ++u) {  // each column's first and last pixel of the blob
-    int top = -1, bottom = -1;
-    for (int v = v0; v <= v1; ++v) {
-      if (labels_.at<int>(v, u) == l) {
-        top = v;
-        break;
-      }
-    }
-    if (top < 0) continue;
-    for (int v = v1; v >= top; --v) {
-      if (labels_.at<int>(v, u) == l) {
-        bottom = v;
-        break;
-      }
-    }
-    probe(u, top - reach, 0);
-    probe(u, bottom + reach, 1);
+  int first = 0, last = 0;
+  for (int u = u0; u <= u1; ++u) {  // each column's top and bottom pixel of the blob
+    if (!ends(v0, v1, [&](int v) { return labels_.at<int>(v, u); }, first, last)) continue;
+    probe(u, first - reach, 0);
+    probe(u, last + reach, 1);
   }
-  for (int v = v0; v <= v1; ++v) {  // each row's first and last pixel
+  for (int v = v0; v <= v1; ++v) {  // each row's leftmost and rightmost pixel
     const int* lab = labels_.ptr<int>(v);
-    int left = -1, right = -1;
-    for (int u = u0; u <= u1; ++u) {
-      if (lab[u] == l) {
-        left = u;
-        break;
-      }
-    }
-    if (left < 0) continue;
-    for (int u = u1; u >= left; --u) {
-      if (lab[u] == l) {
-        right = u;
-        break;
-      }
-    }
-    probe(left - reach, v, 2);
-    probe(right + reach, v, 3);
+    if (!ends(u0, u1, [lab](int u) { return lab[u]; }, first, last)) continue;
+    probe(first - reach, v, 2);
+    probe(last + reach, v, 3);
   }
   for (int side = 0; side < 4; ++side) {
     if (nearer[side] >= kOccludedMinProbes && nearer[side] >= kOccludedFraction * probes[side]) return true;
