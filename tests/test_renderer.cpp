@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -478,6 +479,75 @@ TEST_F(EyeInHand, ExternalViewOfTheRobotRenders) {
     hi = std::max<int>(hi, c);
   }
   EXPECT_GT(hi - lo, 50);
+}
+
+// Turn the whole robot (free base) so that the eye-in-hand camera looks along heading yaw, tilt below the
+// horizon, and put the bottle upright 1 m ahead, straddling the image's left edge (its axis 0.53 m to the left
+// of the optical axis, where the edge lies at 320 / fx = 0.525 m).
+void pointCameraWithBottleAtLeftEdge(const mjModel* m, mjData* d, int cam, double yaw, double tilt) {
+  mj_resetData(m, d);
+  mj_forward(m, d);
+  const double* Rc = d->cam_xmat + 9 * cam;
+  const double fwd[3] = {std::cos(tilt) * std::cos(yaw), std::cos(tilt) * std::sin(yaw), -std::sin(tilt)};
+  const double x[3] = {std::sin(yaw), -std::cos(yaw), 0}, z[3] = {-fwd[0], -fwd[1], -fwd[2]};
+  double y[3];
+  mju_cross(y, z, x);
+  const double Rd[9] = {x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]};
+  double Q[9];
+  mju_mulMatMatT(Q, Rd, Rc, 3, 3, 3);  // the base starts unrotated: its orientation is Rd Rc^T
+  mju_mat2Quat(d->qpos + 3, Q);
+  mj_forward(m, d);
+  const int jnt = mj_name2id(m, mjOBJ_JOINT, "bottle");
+  double* q = d->qpos + m->jnt_qposadr[jnt];
+  for (int i = 0; i < 3; ++i) q[i] = d->cam_xpos[3 * cam + i] + fwd[i] - 0.53 * x[i];
+  q[3] = 1, q[4] = q[5] = q[6] = 0;
+  mj_forward(m, d);
+}
+
+// Frustum culling and the direct readback are speed-ups that must not change a pixel: the arena from 12
+// headings and 2 tilts, with the bottle straddling the left edge, gives bit-identical colour and depth with each
+// of them off. And culling does drop geoms (people, walls, furniture behind or beside the camera).
+TEST_F(EyeInHand, DroppingTheGeomsOutsideTheViewAndTheDirectReadbackChangeNoPixel) {
+  Renderer r(model_, 640, 480, 0);
+  if (r.device().find("llvmpipe") != std::string::npos) {
+    EXPECT_TRUE(r.directReadback());
+  }
+  DataPtr d(mj_makeData(model_));
+  RgbdFrame ref, no_cull, no_direct;
+  int views = 0, culled = 0, edge_blue = 0;
+  for (int k = 0; k < 12; ++k) {
+    for (double tilt : {0.0, 0.2}) {
+      pointCameraWithBottleAtLeftEdge(model_, d.get(), cam_, k * M_PI / 6, tilt);
+      r.renderCamera(d.get(), cam_, 640, 480, ref);
+      culled += r.lastCulled();
+      r.setFrustumCulling(false);
+      r.renderCamera(d.get(), cam_, 640, 480, no_cull);
+      EXPECT_EQ(r.lastCulled(), 0);
+      r.setFrustumCulling(true);
+      r.setDirectReadback(false);
+      r.renderCamera(d.get(), cam_, 640, 480, no_direct);
+      r.setDirectReadback(true);
+      EXPECT_TRUE(ref.rgb == no_cull.rgb && ref.depth_m == no_cull.depth_m) << "culling, view " << k << "/" << tilt;
+      EXPECT_TRUE(ref.rgb == no_direct.rgb && ref.depth_m == no_direct.depth_m)
+          << "readback, view " << k << "/" << tilt;
+      edge_blue += dominant(ref, 2, 239, 2);
+      ++views;
+    }
+  }
+  EXPECT_EQ(edge_blue, views);     // the bottle does straddle the edge, its centre beyond it
+  EXPECT_GT(culled, 10 * views);    // the arena has ~70 geoms; a camera sees a fraction of them
+  std::printf("frustum culling: %.1f geoms dropped a view on average; bottle at the edge in %d of %d views\n",
+              static_cast<double>(culled) / views, edge_blue, views);
+
+  // The external view reads colour the same way both ways too.
+  sag::sim::FreeView view;
+  view.lookat[2] = 0.6;
+  view.distance = 3.0;
+  std::vector<uint8_t> a, b;
+  r.renderView(d.get(), view, 640, 360, a);
+  r.setDirectReadback(false);
+  r.renderView(d.get(), view, 640, 360, b);
+  EXPECT_TRUE(a == b);
 }
 
 // ---------------------------------------------------------------------------------------------------------

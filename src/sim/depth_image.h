@@ -1,5 +1,5 @@
-// Metric depth and top-down rows from what mjr_readPixels returns: sim::Renderer's readback, and the viewer's, which
-// renders the eye-in-hand camera in its own window's GL context (app/viewer.cpp).
+// Metric depth and top-down rows from a readback of the offscreen buffer (bottom-up rows): sim::Renderer's, and the
+// viewer's, which renders the eye-in-hand camera in its own window's GL context (app/viewer.cpp).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -12,17 +12,39 @@ namespace sag::sim {
 
 // Perspective depth buffer d in [0, 1] -> eye-space z: z = near / (1 - d (1 - near/far)), with near = znear *
 // extent and far = zfar * extent (m->vis.map, m->stat.extent); d = 1 (cleared, the background) reads far exactly.
+struct DepthLinearizer {
+  explicit DepthLinearizer(const mjModel* m)
+      : near(static_cast<float>(m->vis.map.znear * m->stat.extent)),
+        far(static_cast<float>(m->vis.map.zfar * m->stat.extent)),
+        k(static_cast<float>(1.0 - (m->vis.map.znear * m->stat.extent) / (m->vis.map.zfar * m->stat.extent))) {}
+  float operator()(float d) const { return d >= 1.0f ? far : near / (1.0f - d * k); }
+  // A 24-bit depth value (the high 24 bits of a GL_UNSIGNED_INT_24_8 word) as the float glReadPixels gives for
+  // GL_DEPTH_COMPONENT / GL_FLOAT: Mesa's unpack, z / (2^24 - 1) in double, then rounded; exact, so that either
+  // readback gives the same metres (Renderer.TheDepthStencilReadbackGivesTheFloatReadbacksMetres).
+  static float unorm24(uint32_t z24s8) { return static_cast<float>((z24s8 >> 8) * (1.0 / 16777215.0)); }
+  float near, far, k;
+};
+
 // raw_bottom_up: mjr_readPixels' rows (bottom-up); depth_top_down: width * height metres, row 0 the top.
 inline void depthFromBuffer(const mjModel* m, const float* raw_bottom_up, int width, int height,
                             float* depth_top_down) {
-  const double near = m->vis.map.znear * m->stat.extent;
-  const double far = m->vis.map.zfar * m->stat.extent;
-  const float nearf = static_cast<float>(near), farf = static_cast<float>(far);
-  const float k = static_cast<float>(1.0 - near / far);
+  const DepthLinearizer lin(m);
   for (int r = 0; r < height; ++r) {
     const float* src = raw_bottom_up + static_cast<size_t>(height - 1 - r) * width;
     float* dst = depth_top_down + static_cast<size_t>(r) * width;
-    for (int c = 0; c < width; ++c) dst[c] = src[c] >= 1.0f ? farf : nearf / (1.0f - src[c] * k);
+    for (int c = 0; c < width; ++c) dst[c] = lin(src[c]);
+  }
+}
+
+// The same from a GL_DEPTH_STENCIL / GL_UNSIGNED_INT_24_8 readback (depth in the high 24 bits): the buffer's
+// own format, which the driver copies without converting each pixel to a float.
+inline void depthFromDepthStencil(const mjModel* m, const uint32_t* raw_bottom_up, int width, int height,
+                                  float* depth_top_down) {
+  const DepthLinearizer lin(m);
+  for (int r = 0; r < height; ++r) {
+    const uint32_t* src = raw_bottom_up + static_cast<size_t>(height - 1 - r) * width;
+    float* dst = depth_top_down + static_cast<size_t>(r) * width;
+    for (int c = 0; c < width; ++c) dst[c] = lin(DepthLinearizer::unorm24(src[c]));
   }
 }
 
@@ -30,6 +52,19 @@ inline void depthFromBuffer(const mjModel* m, const float* raw_bottom_up, int wi
 inline void flipRows(const uint8_t* src, int width, int height, uint8_t* dst) {
   const size_t row = 3 * static_cast<size_t>(width);
   for (int r = 0; r < height; ++r) std::memcpy(dst + row * r, src + row * (height - 1 - r), row);
+}
+
+// RGBA rows bottom-up (a GL_RGBA / GL_UNSIGNED_BYTE readback, the colour buffer's own layout) -> RGB top-down.
+inline void rgbFromRgbaRows(const uint8_t* rgba_bottom_up, int width, int height, uint8_t* rgb_top_down) {
+  for (int r = 0; r < height; ++r) {
+    const uint8_t* src = rgba_bottom_up + 4 * static_cast<size_t>(height - 1 - r) * width;
+    uint8_t* dst = rgb_top_down + 3 * static_cast<size_t>(r) * width;
+    for (int c = 0; c < width; ++c) {
+      dst[3 * c] = src[4 * c];
+      dst[3 * c + 1] = src[4 * c + 1];
+      dst[3 * c + 2] = src[4 * c + 2];
+    }
+  }
 }
 
 }  // namespace sag::sim

@@ -17,6 +17,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -375,9 +376,35 @@ Renderer::Renderer(const mjModel* m, int max_width, int max_height, int multisam
   const unsigned char* name = get_string ? get_string(0x1F01 /* GL_RENDERER */) : nullptr;
   device_ = name ? reinterpret_cast<const char*>(name) : "unknown";
 
-  const size_t n = static_cast<size_t>(max_width) * max_height;
-  rgb_bottom_up_.resize(3 * n);
-  depth_raw_.resize(n);
+  // The direct readback, where the offscreen buffer is single-sampled RGBA8 + depth 24 / stencil 8 (MuJoCo's
+  // offscreen FBO; with MSAA, mjr_readPixels first resolves it into another).
+  const auto proc = [this](const char* name) {
+    return gl_->kind == Gl::Kind::Egl ? reinterpret_cast<void*>(g_egl.GetProcAddress(name)) : g_osm.GetProcAddress(name);
+  };
+  using AttachmentParam = void (*)(unsigned, unsigned, unsigned, int*);
+  auto attachment_param = reinterpret_cast<AttachmentParam>(proc("glGetFramebufferAttachmentParameteriv"));
+  auto read_pixels = reinterpret_cast<decltype(read_pixels_)>(proc("glReadPixels"));
+  if (con_.offSamples == 0 && attachment_param && read_pixels) {
+    int red = 0, alpha = 0, depth = 0, stencil = 0;
+    attachment_param(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_RED_SIZE, &red);
+    attachment_param(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_FRAMEBUFFER_ATTACHMENT_ALPHA_SIZE, &alpha);
+    attachment_param(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depth);
+    attachment_param(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencil);
+    if (red == 8 && alpha == 8 && depth == 24 && stencil == 8) read_pixels_ = read_pixels;
+  }
+  setDirectReadback(true);
+}
+
+void Renderer::setDirectReadback(bool on) {
+  direct_ = on && read_pixels_;
+  const size_t n = static_cast<size_t>(max_w_) * max_h_;
+  if (direct_) {
+    rgba_bottom_up_.resize(4 * n);
+    depth_stencil_.resize(n);
+  } else {
+    rgb_bottom_up_.resize(3 * n);
+    depth_raw_.resize(n);
+  }
 }
 
 Renderer::~Renderer() {
@@ -510,9 +537,64 @@ int ViewScene::update(const mjData* d, const FreeView& v, const ViewMarkers* mar
   return markers ? addMarkers(scn_, *markers) : 0;
 }
 
-void Renderer::copyRgbTopDown(int width, int height, uint8_t* dst) const {
-  flipRows(rgb_bottom_up_.data(), width, height, dst);
+void Renderer::readBack(int width, int height, uint8_t* rgb_top_down, float* depth_top_down) {
+  if (direct_) {
+    // mjr_render leaves the single-sampled offscreen FBO bound for reading (mjr_setBuffer).
+    read_pixels_(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_bottom_up_.data());
+    rgbFromRgbaRows(rgba_bottom_up_.data(), width, height, rgb_top_down);
+    if (!depth_top_down) return;
+    read_pixels_(0, 0, width, height, GL_DEPTH_STENCIL, GL_UNSIGNED_INT_24_8, depth_stencil_.data());
+    depthFromDepthStencil(m_, depth_stencil_.data(), width, height, depth_top_down);
+    return;
+  }
+  const mjrRect vp{0, 0, width, height};
+  mjr_readPixels(rgb_bottom_up_.data(), depth_top_down ? depth_raw_.data() : nullptr, vp, &con_);
+  flipRows(rgb_bottom_up_.data(), width, height, rgb_top_down);
+  if (depth_top_down) depthFromBuffer(m_, depth_raw_.data(), width, height, depth_top_down);
 }
+
+namespace {
+// Drop the geoms of scn whose bounding sphere lies wholly outside the view frustum mjr_render will set for a
+// viewport of this aspect (its glFrustum: the mean of the scene's two cameras, the half-width matching the
+// aspect). Such a geom adds no pixel (no shadows or reflections are drawn), so the image is the same without it.
+// Only geoms of the model are tested (their bounding radius is the model's geom_rbound); planes, decor and the
+// rest stay. Returns how many were dropped.
+int cullOutsideFrustum(const mjModel* m, mjvScene& scn, double aspect) {
+  if (scn.enabletransform) return 0;  // the scene's own model transform: not allowed for here
+  const mjvGLCamera c = mjv_averageCamera(scn.camera, scn.camera + 1);
+  const double half_w = 0.5 * aspect * (c.frustum_top - c.frustum_bottom);
+  const double left = c.frustum_center - half_w, right = c.frustum_center + half_w;
+  const double bottom = c.frustum_bottom, top = c.frustum_top, near = c.frustum_near, far = c.frustum_far;
+  // Side planes through the eye, as inward normals in (x right, y up, z forward) of the eye frame.
+  const auto unit = [](double a, double b, double cc) {
+    const double l = std::sqrt(a * a + b * b + cc * cc);
+    return std::array<double, 3>{a / l, b / l, cc / l};
+  };
+  const std::array<std::array<double, 3>, 4> planes = {unit(near, 0, -left), unit(-near, 0, right),
+                                                        unit(0, near, -bottom), unit(0, -near, top)};
+  const double fwd[3] = {c.forward[0], c.forward[1], c.forward[2]}, up[3] = {c.up[0], c.up[1], c.up[2]};
+  double rgt[3];
+  mju_cross(rgt, fwd, up);
+  constexpr double kMargin = 0.01;  // [m], for the float pose and the facets' corners
+  int kept = 0;
+  for (int i = 0; i < scn.ngeom; ++i) {
+    const mjvGeom& g = scn.geoms[i];
+    bool inside = true;
+    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom && g.type != mjGEOM_PLANE &&
+        g.type != mjGEOM_HFIELD) {
+      const double r = m->geom_rbound[g.objid] + kMargin;
+      const double v[3] = {g.pos[0] - c.pos[0], g.pos[1] - c.pos[1], g.pos[2] - c.pos[2]};
+      const double e[3] = {mju_dot3(v, rgt), mju_dot3(v, up), mju_dot3(v, fwd)};
+      inside = e[2] + r >= near && e[2] - r <= far;
+      for (const auto& p : planes) inside = inside && p[0] * e[0] + p[1] * e[1] + p[2] * e[2] >= -r;
+    }
+    if (inside) scn.geoms[kept++] = g;
+  }
+  const int dropped = scn.ngeom - kept;
+  scn.ngeom = kept;
+  return dropped;
+}
+}  // namespace
 
 CameraScene::CameraScene(const mjModel* m, bool textures) : m_(m), textures_(textures) {
   if (!m) throw std::invalid_argument("CameraScene: null mjModel");
@@ -568,10 +650,9 @@ void Renderer::renderCamera(CameraScene& scene, int width, int height, RgbdFrame
   if (scene.m_ != m_ || scene.cam_id_ < 0)
     throw std::invalid_argument("Renderer::renderCamera: the scene is of another model or was never updated");
   gl_->makeCurrent();
+  last_culled_ = culling_ ? cullOutsideFrustum(m_, scene.scn_, static_cast<double>(width) / height) : 0;
   const mjrRect vp{0, 0, width, height};
   mjr_render(vp, &scene.scn_, &con_);
-  mjr_readPixels(rgb_bottom_up_.data(), depth_raw_.data(), vp, &con_);
-
   const size_t n = static_cast<size_t>(width) * height;
   if (out.width != width || out.height != height || out.rgb.size() != 3 * n || out.depth_m.size() != n) {
     out.width = width;
@@ -579,8 +660,7 @@ void Renderer::renderCamera(CameraScene& scene, int width, int height, RgbdFrame
     out.rgb.resize(3 * n);
     out.depth_m.resize(n);
   }
-  copyRgbTopDown(width, height, out.rgb.data());
-  depthFromBuffer(m_, depth_raw_.data(), width, height, out.depth_m.data());
+  readBack(width, height, out.rgb.data(), out.depth_m.data());
 }
 
 void Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,
@@ -609,9 +689,8 @@ void Renderer::renderView(ViewScene& scene, int width, int height, std::vector<u
   gl_->makeCurrent();
   const mjrRect vp{0, 0, width, height};
   mjr_render(vp, &scene.scn_, &con_);
-  mjr_readPixels(rgb_bottom_up_.data(), nullptr, vp, &con_);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
-  copyRgbTopDown(width, height, rgb_top_down.data());
+  readBack(width, height, rgb_top_down.data(), nullptr);
 }
 
 namespace {

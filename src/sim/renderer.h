@@ -161,8 +161,19 @@ class Renderer {
   // d concurrently. out's buffers are reallocated only when the size changes.
   void renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out);
   // The same from a scene taken earlier (possibly on another thread: render on this renderer's thread).
-  // mjr_render sorts the scene's geoms, hence the non-const scene.
+  // The scene is changed: the geoms wholly outside the camera's view are dropped first (frustum culling: their
+  // vertices cost llvmpipe as much as the rest, and they add no pixel), and mjr_render sorts the rest.
   void renderCamera(CameraScene& scene, int width, int height, RgbdFrame& out);
+  // Frustum culling in renderCamera (default on). Off only to show that it changes no pixel (tests).
+  void setFrustumCulling(bool on) { culling_ = on; }
+  // How many geoms the last renderCamera dropped as outside the view.
+  int lastCulled() const { return last_culled_; }
+  // True when the colour and depth are read back in the buffers' own formats (RGBA8, depth 24 + stencil 8)
+  // and converted here, which on llvmpipe costs half of mjr_readPixels' GL_RGB + GL_FLOAT conversion; false
+  // (mjr_readPixels) for a multisampled buffer or other formats. The two give the same bytes.
+  bool directReadback() const { return direct_; }
+  // Off: mjr_readPixels even where the direct readback works (tests). On: only where it works.
+  void setDirectReadback(bool on);
 
   // Render an external view (with the skybox); rgb_top_down is resized to width*height*3 (no reallocation
   // at a fixed size).
@@ -185,7 +196,8 @@ class Renderer {
   void checkSize(int width, int height, const char* what) const;
   int renderViewImpl(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
                      const ViewMarkers* markers);
-  void copyRgbTopDown(int width, int height, uint8_t* dst) const;
+  // Colour (and depth, when depth_top_down is not null) of the offscreen buffer, rows top-down.
+  void readBack(int width, int height, uint8_t* rgb_top_down, float* depth_top_down);
 
   struct Gl;  // EGL / OSMesa handles, hidden so that GL headers stay out of the rest of the project
   std::unique_ptr<Gl> gl_;
@@ -195,8 +207,15 @@ class Renderer {
   std::unique_ptr<CameraScene> cam_scene_;  // renderCamera(d, ...)'s
   mjrContext con_;
   bool context_made_ = false;
-  std::vector<uint8_t> rgb_bottom_up_;  // readback scratch, max size, allocated once
-  std::vector<float> depth_raw_;        // non-linear depth buffer in [0, 1], bottom-up
+  // Readback scratch, max size, allocated once: the direct path's buffers or mjr_readPixels'.
+  void (*read_pixels_)(int, int, int, int, unsigned, unsigned, void*) = nullptr;  // glReadPixels, direct path
+  bool direct_ = false;
+  std::vector<uint8_t> rgba_bottom_up_;
+  std::vector<uint32_t> depth_stencil_;  // depth in the high 24 bits, bottom-up
+  std::vector<uint8_t> rgb_bottom_up_;
+  std::vector<float> depth_raw_;  // non-linear depth buffer in [0, 1], bottom-up
+  bool culling_ = true;
+  int last_culled_ = 0;
   std::string device_;
 };
 
