@@ -539,15 +539,27 @@ TEST_F(EyeInHand, DroppingTheGeomsOutsideTheViewAndTheDirectReadbackChangeNoPixe
   std::printf("frustum culling: %.1f geoms dropped a view on average; bottle at the edge in %d of %d views\n",
               static_cast<double>(culled) / views, edge_blue, views);
 
-  // The external view reads colour the same way both ways too.
+  // The external view (the video's, with the skybox) the same with either off, from 8 azimuths around the
+  // robot, close enough that some of the arena lies behind or beside it.
   sag::sim::FreeView view;
   view.lookat[2] = 0.6;
-  view.distance = 3.0;
-  std::vector<uint8_t> a, b;
-  r.renderView(d.get(), view, 640, 360, a);
-  r.setDirectReadback(false);
-  r.renderView(d.get(), view, 640, 360, b);
-  EXPECT_TRUE(a == b);
+  view.distance = 2.0;
+  std::vector<uint8_t> a, b, c;
+  int view_culled = 0;
+  for (int k = 0; k < 8; ++k) {
+    view.azimuth_deg = 45.0 * k;
+    r.renderView(d.get(), view, 640, 360, a);
+    view_culled += r.lastCulled();
+    r.setFrustumCulling(false);
+    r.renderView(d.get(), view, 640, 360, b);
+    r.setFrustumCulling(true);
+    r.setDirectReadback(false);
+    r.renderView(d.get(), view, 640, 360, c);
+    r.setDirectReadback(true);
+    EXPECT_TRUE(a == b) << "culling, azimuth " << view.azimuth_deg;
+    EXPECT_TRUE(a == c) << "readback, azimuth " << view.azimuth_deg;
+  }
+  EXPECT_GT(view_culled, 8);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -567,6 +579,53 @@ TEST(VideoWriter, WritesAnMp4ThroughFfmpeg) {
   EXPECT_GT(std::filesystem::file_size(path), 0u);
   std::filesystem::remove(path);
   std::filesystem::remove(vw.logPath());
+}
+
+// The frames are piped as I420 converted here: the colours come back from the file (a swapped U and V plane
+// would turn red into blue), within the round trip's rounding (limited-range 8-bit YUV, 4:2:0 chroma on
+// quadrants 16 px wide, x264 at CRF 23 on flat colour: a few levels), for the fastest and the default preset.
+TEST(VideoWriter, TheColoursComeBackFromTheFile) {
+  const int w = 128, h = 96;
+  const uint8_t colours[4][3] = {{200, 30, 30}, {30, 180, 40}, {40, 50, 210}, {128, 128, 128}};
+  for (const char* preset : {"ultrafast", "superfast"}) {
+    const std::string path = sag::test::scratchPath(std::string("colours_") + preset + ".mp4");
+    sag::sim::VideoWriter vw;
+    std::string err;
+    if (!vw.open(path, w, h, 25.0, &err, preset)) GTEST_SKIP() << err;
+    std::vector<uint8_t> frame(3 * w * h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        for (int c = 0; c < 3; ++c) frame[3 * (v * w + u) + c] = colours[(v >= h / 2) * 2 + (u >= w / 2)][c];
+    for (int i = 0; i < 10; ++i) vw.write(frame);
+    ASSERT_TRUE(vw.close());
+    const std::string raw = path + ".rgb";
+    const std::string cmd = "ffmpeg -hide_banner -loglevel error -i '" + path + "' -f rawvideo -pix_fmt rgb24 -y '" +
+                            raw + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::FILE* f = std::fopen(raw.c_str(), "rb");
+    ASSERT_NE(f, nullptr);
+    std::vector<uint8_t> back(10 * frame.size() + 1);
+    const size_t got = std::fread(back.data(), 1, back.size(), f);
+    std::fclose(f);
+    EXPECT_EQ(got, 10 * frame.size()) << preset << ": 10 frames back";
+    for (int q = 0; q < 4; ++q) {
+      const int u = (q % 2) * w / 2 + w / 4, v = (q / 2) * h / 2 + h / 4;  // each quadrant's centre
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(back[3 * (v * w + u) + c], colours[q][c], 6) << preset << ", quadrant " << q << ", channel " << c;
+    }
+    std::filesystem::remove(path);
+    std::filesystem::remove(raw);
+    std::filesystem::remove(vw.logPath());
+  }
+}
+
+TEST(VideoWriter, AnUnknownPresetIsRefusedWithTheKnownOnes) {
+  sag::sim::VideoWriter vw;
+  std::string err;
+  EXPECT_FALSE(vw.open(sag::test::scratchPath("preset.mp4"), 64, 48, 25.0, &err, "warpspeed"));
+  EXPECT_NE(err.find("'warpspeed'"), std::string::npos) << err;
+  EXPECT_NE(err.find("ultrafast, superfast, veryfast"), std::string::npos) << err;
+  EXPECT_FALSE(vw.isOpen());
 }
 
 TEST(VideoWriter, OddFrameSizeIsRefusedWithAReason) {

@@ -205,7 +205,7 @@ RunResult runInFolder(const Scenario& s, const RunOptions& o, sim::World& world,
     video = std::make_unique<VideoRecorder>(world.model(), outs.video_width, outs.video_height, outs.video_fps,
                                             outs.video_thread);
     video->reserveTimings(static_cast<size_t>(sim.duration_s * outs.video_fps) + 2);
-    if (!video->open((out / "video.mp4").string(), &video_error)) {
+    if (!video->open((out / "video.mp4").string(), &video_error, outs.video_preset)) {
       std::fprintf(stderr, "warning: no video: %s\n", video_error.c_str());
       video.reset();
     }

@@ -4,9 +4,11 @@
 #include <climits>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 
 #include "arm/postures.h"
 #include "model/robot_model.h"
+#include "sim/video_writer.h"
 
 namespace fs = std::filesystem;
 
@@ -435,6 +437,7 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   out.video_enabled = c.getBool("video.enabled");
   out.video_fps = c.getInRange("video.fps", Range::leftOpen(0, 240));
   out.video_thread = c.getBool("video.render_thread");
+  out.video_preset = oneOf(c, "video.preset", {std::begin(sim::VideoWriter::kPresets), std::end(sim::VideoWriter::kPresets)});
   out.video_width = c.getIntInRange("video.width", 1, 1280) / 2 * 2;  // H.264 wants even sizes
   out.video_height = c.getIntInRange("video.height", 1, 720) / 2 * 2;
   out.view_distance_m = c.getInRange("video.distance_m", Range::leftOpen(0, kFar));

@@ -92,6 +92,7 @@ struct OutputSetup {
   double video_fps = 30;
   bool video_thread = true;  // video.render_thread: drawn and encoded off the physics thread (app/video_recorder.h)
   int video_width = 960, video_height = 540;
+  std::string video_preset = "superfast";  // video.preset: x264's (sim/video_writer.h)
   double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
   double log_rate_hz = 100;
 };

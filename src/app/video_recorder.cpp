@@ -35,13 +35,13 @@ VideoRecorder::~VideoRecorder() {
   if (open_) close();
 }
 
-bool VideoRecorder::open(const std::string& path, std::string* error) {
+bool VideoRecorder::open(const std::string& path, std::string* error, const std::string& preset) {
   if (open_) return true;
   if (!thread_on_) {
     own_renderer_ = std::make_unique<sim::Renderer>(m_, width_, height_);
     describe(*own_renderer_);
   }
-  if (!writer_.open(path, width_, height_, fps_, &error_)) {
+  if (!writer_.open(path, width_, height_, fps_, &error_, preset)) {
     if (error) *error = error_;
     own_renderer_.reset();
     return false;

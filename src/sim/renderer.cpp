@@ -687,6 +687,7 @@ void Renderer::renderView(ViewScene& scene, int width, int height, std::vector<u
   if (scene.m_ != m_ || !scene.updated_)
     throw std::invalid_argument("Renderer::renderView: the scene is of another model or was never updated");
   gl_->makeCurrent();
+  last_culled_ = culling_ ? cullOutsideFrustum(m_, scene.scn_, static_cast<double>(width) / height) : 0;
   const mjrRect vp{0, 0, width, height};
   mjr_render(vp, &scene.scn_, &con_);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);

@@ -164,9 +164,10 @@ class Renderer {
   // The scene is changed: the geoms wholly outside the camera's view are dropped first (frustum culling: their
   // vertices cost llvmpipe as much as the rest, and they add no pixel), and mjr_render sorts the rest.
   void renderCamera(CameraScene& scene, int width, int height, RgbdFrame& out);
-  // Frustum culling in renderCamera (default on). Off only to show that it changes no pixel (tests).
+  // Frustum culling in renderCamera and renderView (default on). Off only to show that it changes no pixel
+  // (tests).
   void setFrustumCulling(bool on) { culling_ = on; }
-  // How many geoms the last renderCamera dropped as outside the view.
+  // How many geoms the last renderCamera or renderView dropped as outside the view.
   int lastCulled() const { return last_culled_; }
   // True when the colour and depth are read back in the buffers' own formats (RGBA8, depth 24 + stencil 8)
   // and converted here, which on llvmpipe costs half of mjr_readPixels' GL_RGB + GL_FLOAT conversion; false
@@ -183,6 +184,7 @@ class Renderer {
   int renderView(const mjData* d, const FreeView& v, int width, int height, std::vector<uint8_t>& rgb_top_down,
                  const ViewMarkers& markers);
   // The same from a scene taken earlier (possibly on another thread: render on this renderer's thread).
+  // The scene is changed as in renderCamera: the geoms outside the view are dropped.
   void renderView(ViewScene& scene, int width, int height, std::vector<uint8_t>& rgb_top_down);
 
   // Vertical field of view of the external view [deg]: the model's <visual><global fovy> (MuJoCo's free

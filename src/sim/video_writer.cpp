@@ -12,6 +12,9 @@
 #include <cstring>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "common/spawn.h"
 
 namespace sag::sim {
@@ -20,7 +23,8 @@ VideoWriter::~VideoWriter() {
   if (fd_ >= 0) close();
 }
 
-bool VideoWriter::open(const std::string& path, int width, int height, double fps, std::string* error) {
+bool VideoWriter::open(const std::string& path, int width, int height, double fps, std::string* error,
+                       const std::string& preset) {
   auto fail = [&](const std::string& msg) {
     if (error) *error = "VideoWriter: " + msg;
     return false;
@@ -30,6 +34,13 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
     return fail("size " + std::to_string(width) + "x" + std::to_string(height) +
                 " must be positive and even (yuv420p)");
   if (!(fps > 0.0)) return fail("fps must be positive");
+  bool known = false;
+  std::string presets;
+  for (const char* p : kPresets) {
+    known = known || preset == p;
+    presets += std::string(presets.empty() ? "" : ", ") + p;
+  }
+  if (!known) return fail("x264 preset '" + preset + "' is not one of " + presets);
   if (!onPath("ffmpeg")) return fail("ffmpeg not found on PATH; no video will be written (apt-get install ffmpeg)");
 
   log_path_ = path + ".log";
@@ -37,8 +48,8 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
   std::snprintf(fps_s, sizeof(fps_s), "%.6g", fps);
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "warning", "-f", "rawvideo",
-                                   "-pix_fmt", "rgb24", "-s", size, "-r", fps_s, "-i", "-", "-c:v", "libx264",
-                                   "-pix_fmt", "yuv420p", "-preset", "veryfast", "-y", path};
+                                   "-pix_fmt", "yuv420p", "-s", size, "-r", fps_s, "-i", "-", "-c:v", "libx264",
+                                   "-preset", preset, "-y", path};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -63,6 +74,7 @@ bool VideoWriter::open(const std::string& path, int width, int height, double fp
   height_ = height;
   frames_ = 0;
   failed_ = false;
+  yuv_.resize(3 * static_cast<size_t>(width) * height / 2);
   return true;
 }
 
@@ -73,6 +85,10 @@ void VideoWriter::write(const std::vector<uint8_t>& rgb) {
     failed_ = true;
     return;
   }
+  // I420: the Y plane, then U and V at half resolution (BT.601, limited range, as ffmpeg's own conversion).
+  const cv::Mat src(height_, width_, CV_8UC3, const_cast<uint8_t*>(rgb.data()));
+  cv::Mat dst(height_ * 3 / 2, width_, CV_8UC1, yuv_.data());
+  cv::cvtColor(src, dst, cv::COLOR_RGB2YUV_I420);
   // If ffmpeg died, write() raises SIGPIPE, which would kill the simulation: block it on this thread and
   // swallow a pending one, so a broken pipe is just EPIPE here.
   sigset_t pipe_set, old_set;
@@ -80,8 +96,8 @@ void VideoWriter::write(const std::vector<uint8_t>& rgb) {
   sigaddset(&pipe_set, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_set, &old_set);
   const int fd = fd_;
-  const uint8_t* p = rgb.data();
-  size_t left = n;
+  const uint8_t* p = yuv_.data();
+  size_t left = yuv_.size();
   while (left > 0) {
     const ssize_t w = ::write(fd, p, left);
     if (w < 0) {

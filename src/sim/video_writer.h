@@ -1,4 +1,6 @@
-// H.264 mp4 writer that pipes raw RGB frames into an ffmpeg process (no libav* link dependency).
+// H.264 mp4 writer that pipes raw frames into an ffmpeg process (no libav* link dependency). Frames are given as
+// RGB and piped as yuv420p, converted here with OpenCV (SIMD): half the bytes through the pipe, and ffmpeg's own
+// rgb24 -> yuv420p conversion (swscale) cost as much CPU as a third of the encoding.
 // ffmpeg runs in its own process group: a Ctrl-C on the terminal (SIGINT to the foreground group) reaches sag,
 // which ends the run and then closes the pipe, and not ffmpeg, which would end the file on its own and exit 255;
 // SIGINT and SIGTERM stay blocked in ffmpeg (common/spawn.h says why), so not even one sent to it ends the file.
@@ -20,11 +22,15 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Start `ffmpeg ... -i - -c:v libx264 -pix_fmt yuv420p path` (posix_spawnp, its own process group); ffmpeg's
-  // messages go to path + ".log".
-  // width and height must be even (yuv420p). Returns false with *error set (if given) when ffmpeg is not on
-  // PATH or cannot be started; the caller can go on without video.
-  bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr);
+  // Start `ffmpeg -f rawvideo -pix_fmt yuv420p ... -i - -c:v libx264 -preset preset path` (posix_spawnp, its own
+  // process group); ffmpeg's messages go to path + ".log".
+  // width and height must be even (yuv420p); preset one of kPresets (x264's speed / file size trade-off: each
+  // step faster costs about a third less CPU and makes the file about twice as large at the same quality
+  // setting, CRF 23). Returns false with *error set (if given) for a bad argument, or when ffmpeg is not on PATH
+  // or cannot be started; the caller can go on without video.
+  bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr,
+            const std::string& preset = "superfast");
+  static constexpr const char* kPresets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium"};
 
   // Append one frame: width*height*3 bytes, RGB, rows top-down. Wrong sizes and writes after ffmpeg died are
   // dropped and make close() report failure.
@@ -46,6 +52,7 @@ class VideoWriter {
   long frames_ = 0;
   bool failed_ = false;
   std::string log_path_;
+  std::vector<uint8_t> yuv_;  // one I420 frame, sized at open
 };
 
 }  // namespace sag::sim
