@@ -586,6 +586,43 @@ CameraIntrinsics syntheticK(int w = kW, int h = kH) {
   return K;
 }
 
+// The selection looks each pixel's colour up in a table made from OpenCV's HSV conversion: it selects what
+// cv::cvtColor and the HSV box select, for every one of the 2^24 colours (one 4096 x 4096 image holding each
+// once), for the default box and for a red box whose hue wraps around 0, and for an image width that is not a
+// multiple of any SIMD width (cvtColor's scalar tail).
+TEST(ColorSegmenter, TheColourTableSelectsWhatOpenCvsHsvConversionSelectsForEveryColour) {
+  SegmentationParams red;
+  red.h_min = 170, red.h_max = 10, red.s_min = 60, red.v_min = 25, red.v_max = 250;
+  for (SegmentationParams p : {SegmentationParams{}, red}) {
+    p.open_px = p.close_px = 0;  // the mask is then the selection itself
+    p.min_area_px = 1;
+    for (int w : {4096, 4093}) {
+      const int h = static_cast<int>((size_t{1} << 24) / 4096) + (w == 4093 ? 13 : 0);
+      cv::Mat rgb(h, w, CV_8UC3);
+      for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i) {
+        const uint32_t c = static_cast<uint32_t>(i * 2654435761u) & 0xFFFFFF;  // odd multiplier: a permutation
+        rgb.data[3 * i] = c >> 16, rgb.data[3 * i + 1] = (c >> 8) & 255, rgb.data[3 * i + 2] = c & 255;
+      }
+      cv::Mat hsv;
+      cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+      ColorSegmenter seg(p, w, h);
+      Detection det;
+      seg.detect(rgb.data, nullptr, syntheticK(w, h), 0.0, det);
+      long selected = 0, differ = 0;
+      const bool wrap = p.h_min > p.h_max;
+      for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i) {
+        const int H = hsv.data[3 * i], S = hsv.data[3 * i + 1], V = hsv.data[3 * i + 2];
+        const bool in = (wrap ? (H >= p.h_min || H <= p.h_max) : (H >= p.h_min && H <= p.h_max)) && S >= p.s_min &&
+                        S <= p.s_max && V >= p.v_min && V <= p.v_max;
+        selected += in;
+        differ += in != (seg.mask().data[i] != 0);
+      }
+      EXPECT_EQ(differ, 0) << "box h " << p.h_min << ".." << p.h_max << ", width " << w;
+      EXPECT_GT(selected, 100000);  // each box holds a good share of the colours
+    }
+  }
+}
+
 TEST(ColorSegmenter, ImagesWithoutTheTargetBlueGiveNoDetection) {
   ColorSegmenter seg(SegmentationParams{}, kW, kH);
   Detection det;

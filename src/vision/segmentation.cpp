@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +27,35 @@ void fillLut(uint8_t* lut, int lo, int hi, bool wrap) {
     const bool in = wrap ? (i >= lo || i <= hi) : (i >= lo && i <= hi);
     lut[i] = in ? 255 : 0;
   }
+}
+
+// The bit table of the RGB colours whose HSV (OpenCV's 8-bit conversion) passes the three channel tables, one
+// per HSV box for the process: made once, while a segmenter with that box exists.
+std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const uint8_t* lut_h, const uint8_t* lut_s,
+                                                      const uint8_t* lut_v, const std::array<int, 6>& box) {
+  static std::mutex mu;
+  static std::map<std::array<int, 6>, std::weak_ptr<const std::vector<uint64_t>>> made;
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto t = made[box].lock()) return t;
+  auto t = std::make_shared<std::vector<uint64_t>>(size_t{1} << 18, 0);
+  cv::Mat rgb(256, 256, CV_8UC3), hsv;
+  for (int r = 0; r < 256; ++r) {
+    for (int g = 0; g < 256; ++g) {
+      uint8_t* px = rgb.ptr<uint8_t>(g);
+      for (int b = 0; b < 256; ++b, px += 3) px[0] = r, px[1] = g, px[2] = b;
+    }
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    for (int g = 0; g < 256; ++g) {
+      const uint8_t* q = hsv.ptr<uint8_t>(g);
+      for (int b = 0; b < 256; ++b, q += 3) {
+        if (!(lut_h[q[0]] & lut_s[q[1]] & lut_v[q[2]])) continue;
+        const uint32_t i = static_cast<uint32_t>(r) << 16 | static_cast<uint32_t>(g) << 8 | static_cast<uint32_t>(b);
+        (*t)[i >> 6] |= uint64_t{1} << (i & 63);
+      }
+    }
+  }
+  made[box] = t;
+  return t;
 }
 
 // Binary morphology with a k x k square of ones, anchored like OpenCV's default (offsets -k/2 .. k-1-k/2 in
@@ -119,7 +150,7 @@ ColorSegmenter::ColorSegmenter(const SegmentationParams& params, int width, int 
   fillLut(lut_s_, p_.s_min, p_.s_max, false);
   fillLut(lut_v_, p_.v_min, p_.v_max, false);
 
-  hsv_.create(h_, w_, CV_8UC3);
+  rgb_in_box_ = rgbInBox(lut_h_, lut_s_, lut_v_, {p_.h_min, p_.h_max, p_.s_min, p_.s_max, p_.v_min, p_.v_max});
   mask_.create(h_, w_, CV_8UC1);
   tmp_.create(h_, w_, CV_8UC1);
   labels_.create(h_, w_, CV_32SC1);
@@ -133,19 +164,19 @@ ColorSegmenter::ColorSegmenter(const SegmentationParams& params, int width, int 
 }
 
 int ColorSegmenter::segment(const uint8_t* rgb) {
-  // 1. Colour: HSV box. The Mat header wraps the caller's buffer (no copy, no allocation). The same pass
-  // finds the rows and columns holding any selected pixel.
-  const cv::Mat rgb_mat(h_, w_, CV_8UC3, const_cast<uint8_t*>(rgb));
-  cv::cvtColor(rgb_mat, hsv_, cv::COLOR_RGB2HSV);
+  // 1. Colour: HSV box, looked up per RGB colour (rgb_in_box_). The same pass finds the rows and columns
+  // holding any selected pixel.
   std::fill(col_any_.begin(), col_any_.end(), uint8_t{0});
+  const uint64_t* in_box = rgb_in_box_->data();
   int r0 = h_, r1 = -1;
   for (int v = 0; v < h_; ++v) {
-    const uint8_t* px = hsv_.ptr<uint8_t>(v);
+    const uint8_t* px = rgb + 3 * static_cast<size_t>(v) * w_;
     uint8_t* m = mask_.ptr<uint8_t>(v);
     uint8_t* cols = col_any_.data();
     uint8_t any = 0;
     for (int u = 0; u < w_; ++u, px += 3) {
-      const uint8_t b = lut_h_[px[0]] & lut_s_[px[1]] & lut_v_[px[2]];
+      const uint32_t i = static_cast<uint32_t>(px[0]) << 16 | static_cast<uint32_t>(px[1]) << 8 | px[2];
+      const uint8_t b = static_cast<uint8_t>(-static_cast<int>((in_box[i >> 6] >> (i & 63)) & 1));  // 0 or 255
       m[u] = b;
       cols[u] |= b;
       any |= b;
