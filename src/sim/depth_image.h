@@ -20,32 +20,34 @@ struct DepthLinearizer {
   float operator()(float d) const { return d >= 1.0f ? far : near / (1.0f - d * k); }
   // A 24-bit depth value (the high 24 bits of a GL_UNSIGNED_INT_24_8 word) as the float glReadPixels gives for
   // GL_DEPTH_COMPONENT / GL_FLOAT: Mesa's unpack, z / (2^24 - 1) in double, then rounded; exact, so that either
-  // readback gives the same metres (Renderer.TheDepthStencilReadbackGivesTheFloatReadbacksMetres).
+  // readback gives the same metres (EyeInHand.DroppingTheGeomsOutsideTheViewAndTheDirectReadbackChangeNoPixel).
   static float unorm24(uint32_t z24s8) { return static_cast<float>((z24s8 >> 8) * (1.0 / 16777215.0)); }
   float near, far, k;
 };
 
+// Rows of a depth readback (bottom-up) -> metres (top-down), unit(raw) being the buffer value in [0, 1].
+template <typename Raw, typename ToUnit>
+inline void linearizeRows(const mjModel* m, const Raw* raw_bottom_up, int width, int height, float* depth_top_down,
+                          ToUnit unit) {
+  const DepthLinearizer lin(m);
+  for (int r = 0; r < height; ++r) {
+    const Raw* src = raw_bottom_up + static_cast<size_t>(height - 1 - r) * width;
+    float* dst = depth_top_down + static_cast<size_t>(r) * width;
+    for (int c = 0; c < width; ++c) dst[c] = lin(unit(src[c]));
+  }
+}
+
 // raw_bottom_up: mjr_readPixels' rows (bottom-up); depth_top_down: width * height metres, row 0 the top.
 inline void depthFromBuffer(const mjModel* m, const float* raw_bottom_up, int width, int height,
                             float* depth_top_down) {
-  const DepthLinearizer lin(m);
-  for (int r = 0; r < height; ++r) {
-    const float* src = raw_bottom_up + static_cast<size_t>(height - 1 - r) * width;
-    float* dst = depth_top_down + static_cast<size_t>(r) * width;
-    for (int c = 0; c < width; ++c) dst[c] = lin(src[c]);
-  }
+  linearizeRows(m, raw_bottom_up, width, height, depth_top_down, [](float d) { return d; });
 }
 
 // The same from a GL_DEPTH_STENCIL / GL_UNSIGNED_INT_24_8 readback (depth in the high 24 bits): the buffer's
 // own format, which the driver copies without converting each pixel to a float.
 inline void depthFromDepthStencil(const mjModel* m, const uint32_t* raw_bottom_up, int width, int height,
                                   float* depth_top_down) {
-  const DepthLinearizer lin(m);
-  for (int r = 0; r < height; ++r) {
-    const uint32_t* src = raw_bottom_up + static_cast<size_t>(height - 1 - r) * width;
-    float* dst = depth_top_down + static_cast<size_t>(r) * width;
-    for (int c = 0; c < width; ++c) dst[c] = lin(DepthLinearizer::unorm24(src[c]));
-  }
+  linearizeRows(m, raw_bottom_up, width, height, depth_top_down, DepthLinearizer::unorm24);
 }
 
 // RGB rows bottom-up (mjr_readPixels) -> top-down, or back (the same flip).
