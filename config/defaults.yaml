@@ -255,7 +255,7 @@ video:                            # scene view with the camera inset (needs ffmp
   width: 960                      # [px], 1..1280 (rounded down to even)
   height: 540                     # [px], 1..720
   preset: superfast               # x264: ultrafast, superfast, veryfast, faster, fast, medium (each step slower
-                                  #   costs ~1.5x the encoding CPU and halves the file at the same quality)
+                                  #   costs 1.2-1.5x the encoding CPU, gives a file less than half as large)
   distance_m: 3.2                 # external view: distance to the trunk [m], (0, 100]
   azimuth_deg: 135.0
   elevation_deg: -20.0            # [-90, 90]

@@ -8,7 +8,6 @@
 
 #include "arm/postures.h"
 #include "model/robot_model.h"
-#include "sim/video_writer.h"
 
 namespace fs = std::filesystem;
 

@@ -17,6 +17,7 @@
 #include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
+#include "sim/video_writer.h"
 #include "sim/world.h"
 #include "vision/perception.h"
 
@@ -92,7 +93,7 @@ struct OutputSetup {
   double video_fps = 30;
   bool video_thread = true;  // video.render_thread: drawn and encoded off the physics thread (app/video_recorder.h)
   int video_width = 960, video_height = 540;
-  std::string video_preset = "superfast";  // video.preset: x264's (sim/video_writer.h)
+  std::string video_preset = sim::VideoWriter::kDefaultPreset;  // video.preset: x264's
   double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
   double log_rate_hz = 100;
 };

@@ -57,7 +57,7 @@ class VideoRecorder {
   // Starts ffmpeg writing path (sim::VideoWriter) and the video thread, which makes its renderer. False with
   // *error set when ffmpeg cannot start (the run goes on without video). Without a thread the renderer is
   // made here; a renderer that cannot be made throws std::runtime_error (as the camera's does).
-  bool open(const std::string& path, std::string* error, const std::string& preset = "superfast");
+  bool open(const std::string& path, std::string* error, const std::string& preset = sim::VideoWriter::kDefaultPreset);
   bool isOpen() const { return open_; }
 
   // Queues the frame (waits while every slot is busy). d: the state of the frame (mj_forward done), only read.

@@ -209,9 +209,9 @@ class Renderer {
   std::unique_ptr<CameraScene> cam_scene_;  // renderCamera(d, ...)'s
   mjrContext con_;
   bool context_made_ = false;
-  // Readback scratch, max size, allocated once: the direct path's buffers or mjr_readPixels'.
   void (*read_pixels_)(int, int, int, int, unsigned, unsigned, void*) = nullptr;  // glReadPixels, direct path
   bool direct_ = false;
+  // Readback scratch, max size, allocated once: the direct path's buffers or mjr_readPixels'.
   std::vector<uint8_t> rgba_bottom_up_;
   std::vector<uint32_t> depth_stencil_;  // depth in the high 24 bits, bottom-up
   std::vector<uint8_t> rgb_bottom_up_;

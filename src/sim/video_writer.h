@@ -24,13 +24,14 @@ class VideoWriter {
 
   // Start `ffmpeg -f rawvideo -pix_fmt yuv420p ... -i - -c:v libx264 -preset preset path` (posix_spawnp, its own
   // process group); ffmpeg's messages go to path + ".log".
-  // width and height must be even (yuv420p); preset one of kPresets (x264's speed / file size trade-off: each
-  // step faster costs about a third less CPU and makes the file about twice as large at the same quality
-  // setting, CRF 23). Returns false with *error set (if given) for a bad argument, or when ffmpeg is not on PATH
-  // or cannot be started; the caller can go on without video.
-  bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr,
-            const std::string& preset = "superfast");
+  // width and height must be even (yuv420p); preset one of kPresets, x264's speed / file size trade-off at the
+  // same quality setting (CRF 23): measured on 20 s of 960x540, each step slower costs 1.2-1.5x the encoding CPU
+  // and gives a file less than half as large. Returns false with *error set (if given) for a bad argument, or
+  // when ffmpeg is not on PATH or cannot be started; the caller can go on without video.
   static constexpr const char* kPresets[] = {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium"};
+  static constexpr const char* kDefaultPreset = "superfast";
+  bool open(const std::string& path, int width, int height, double fps, std::string* error = nullptr,
+            const std::string& preset = kDefaultPreset);
 
   // Append one frame: width*height*3 bytes, RGB, rows top-down. Wrong sizes and writes after ffmpeg died are
   // dropped and make close() report failure.

@@ -29,14 +29,18 @@ void fillLut(uint8_t* lut, int lo, int hi, bool wrap) {
   }
 }
 
-// The bit table of the RGB colours whose HSV (OpenCV's 8-bit conversion) passes the three channel tables, one
-// per HSV box for the process: made once, while a segmenter with that box exists.
-std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const uint8_t* lut_h, const uint8_t* lut_s,
-                                                      const uint8_t* lut_v, const std::array<int, 6>& box) {
+// The bit table of the RGB colours whose HSV (OpenCV's 8-bit conversion) lies in p's box, one per box for the
+// process: made once, while a segmenter with that box exists.
+std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const SegmentationParams& p) {
   static std::mutex mu;
   static std::map<std::array<int, 6>, std::weak_ptr<const std::vector<uint64_t>>> made;
+  const std::array<int, 6> box{p.h_min, p.h_max, p.s_min, p.s_max, p.v_min, p.v_max};
   std::lock_guard<std::mutex> lock(mu);
   if (auto t = made[box].lock()) return t;
+  uint8_t lut_h[256], lut_s[256], lut_v[256];  // 255 where the channel value lies in its range
+  fillLut(lut_h, p.h_min, p.h_max, p.h_min > p.h_max);  // OpenCV 8-bit hue never exceeds 179
+  fillLut(lut_s, p.s_min, p.s_max, false);
+  fillLut(lut_v, p.v_min, p.v_max, false);
   auto t = std::make_shared<std::vector<uint64_t>>(size_t{1} << 18, 0);
   cv::Mat rgb(256, 256, CV_8UC3), hsv;
   for (int r = 0; r < 256; ++r) {
@@ -146,11 +150,7 @@ ColorSegmenter::ColorSegmenter(const SegmentationParams& params, int width, int 
   if (!(p_.depth_min_m <= p_.depth_max_m)) {
     throw std::invalid_argument("SegmentationParams: depth_min_m must not exceed depth_max_m");
   }
-  fillLut(lut_h_, p_.h_min, p_.h_max, p_.h_min > p_.h_max);  // OpenCV 8-bit hue never exceeds 179
-  fillLut(lut_s_, p_.s_min, p_.s_max, false);
-  fillLut(lut_v_, p_.v_min, p_.v_max, false);
-
-  rgb_in_box_ = rgbInBox(lut_h_, lut_s_, lut_v_, {p_.h_min, p_.h_max, p_.s_min, p_.s_max, p_.v_min, p_.v_max});
+  rgb_in_box_ = rgbInBox(p_);
   mask_.create(h_, w_, CV_8UC1);
   tmp_.create(h_, w_, CV_8UC1);
   labels_.create(h_, w_, CV_32SC1);

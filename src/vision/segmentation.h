@@ -133,10 +133,9 @@ class ColorSegmenter {
   cv::Mat mask_;    // CV_8UC1, final mask
   cv::Mat tmp_;     // CV_8UC1, morphology: result of the row pass
   cv::Mat labels_;  // CV_32SC1
-  uint8_t lut_h_[256], lut_s_[256], lut_v_[256];  // 255 where the channel value lies in its range
   // One bit per RGB colour (index r << 16 | g << 8 | b): whether OpenCV's HSV of it lies in the box. Made from
   // cv::cvtColor over all 2^24 colours (~50 ms, shared by segmenters of the same box), it selects exactly the
-  // pixels that cvtColor and the three tables above would, at one lookup a pixel instead of the conversion.
+  // pixels that cvtColor and the box would, at one lookup a pixel instead of the conversion.
   std::shared_ptr<const std::vector<uint64_t>> rgb_in_box_;
   // Per-label area and box, sized for the most labels an 8-connected w x h image can have.
   std::vector<int> area_, x0_, x1_, y0_, y1_;
