@@ -246,6 +246,11 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
     same_object_m: 0.2            # blobs of the target's size closer than this are parts of one object (the
                                   #   largest is taken); farther apart, the frame is ambiguous: none taken [m],
                                   #   [0, 100]
+    partial_extent_tol: 0.2       # a blob cut by the image border along one image axis (the target half in view)
+                                  #   is taken at first sight when its box side along the other axis is within
+                                  #   this fraction of the target's silhouette there (the full height of a bottle
+                                  #   cut at the left or right border); -1: such a blob is never taken at first
+                                  #   sight [1], [-1, 10]
 
 video:                            # scene view with the camera inset (needs ffmpeg)
   enabled: true

@@ -50,6 +50,23 @@ TEST(ScenarioVision, FullArmServosCentreLikeTheWristOnlyLaw) {
   }
 }
 
+// Issue 24: the bottle half in view at the start, cut by the image's right border (the stool 0.2 m right of the
+// default) or by its top one (3 m ahead), is taken at first sight and centred as fast as one in full view
+// (within 1.5 s, to below 0.01); before, every frame was "cut" and the run ended with in_view_fraction 0.
+TEST(ScenarioVision, ABottleHalfInViewAtTheStartIsTakenAndCentred) {
+  for (const char* xy : {"2.0,-0.5", "3.0,-0.3"}) {
+    const auto j = run("visual-servo", {std::string("objects.stool_position=[") + xy + "]",
+                                        std::string("objects.bottle_position=[") + xy + ",0.60]"});
+    const auto& m = j["metrics"];
+    EXPECT_EQ(m["target_selection"]["frames_partial"].get<long>(), 0) << xy;
+    EXPECT_DOUBLE_EQ(m["in_view_fraction"].get<double>(), 1.0) << xy;
+    ASSERT_FALSE(m["time_to_center_s"].is_null()) << xy;
+    EXPECT_LE(m["time_to_center_s"].get<double>(), 1.5) << xy;
+    EXPECT_LT(m["feature_err_final"].get<double>(), 0.01) << xy;
+    EXPECT_TRUE(j["success"].get<bool>()) << xy;
+  }
+}
+
 TEST(ScenarioVision, TrottingTheBottleStaysInViewWithErrorBelow0p15) {
   const auto j = run("visual-servo-trot");
   EXPECT_EQ(test::monitorViolations(j), "");

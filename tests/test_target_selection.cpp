@@ -365,23 +365,79 @@ TEST(TargetSelection, AFrameWithSeveralBlobsAllocatesOnlyTheLabelling) {
   EXPECT_LE(scope.count(), 10);
 }
 
-// A blob cut by the image border has no size to go by: at first sight it is not taken (the search goes on until
-// the object is in full view); right after a sighting, near where the target is expected, it is the target
-// leaving the view.
+// A blob cut by the image border on one image axis keeps its extent along the other: at first sight it is taken
+// when that extent is the target's (a bottle half out of view: its whole height), and not otherwise (the edge of
+// something taller or shorter); right after a sighting, near where the target is expected, it is the target
+// leaving the view whatever its size.
 TEST(TargetSelection, ABlobCutByTheBorderIsTakenOnlyToContinueASighting) {
   Perception per(params());
   Frame sliver;
-  sliver.blob(2, 0.5 * (kH - 1), 5, 30, 2.0);  // 5 px at the left edge, 2 m away: any object's edge
+  sliver.blob(2, 0.5 * (kH - 1), 5, 60, 2.0);  // 5 px at the left edge, 2 m away, twice a bottle's height
   EXPECT_EQ(per.onFrame(sliver.image()).selection, TargetSelection::Partial);
   EXPECT_FALSE(per.out().det.valid);
 
   Frame full, cut;
+  full.stamp_s = kPeriod;
   full.bottle(2.0, 1.0);  // near the left edge (u = 9.5 px), in full view
   ASSERT_EQ(per.onFrame(full.image()).selection, TargetSelection::Single);
-  cut.stamp_s = kPeriod;
+  cut.stamp_s = 2 * kPeriod;
   cut.bottle(2.0, 1.05);  // 5 cm further left: cut by the edge
   const PerceptionOut& o = per.onFrame(cut.image());
   ASSERT_TRUE(o.det.at_border);
   EXPECT_EQ(o.selection, TargetSelection::Single);
   EXPECT_TRUE(o.seen);
+}
+
+// Issue 24: a bottle half in view at the start (cut by the left border, or by the top one) is taken at first
+// sight by its uncut extent, and its 3-D position is that of the part in view (the servo brings the rest in).
+TEST(TargetSelection, ABottleHalfOutOfViewIsTakenByItsUncutExtent) {
+  const int h = static_cast<int>(std::lround(kF * kHeight / 2.0));  // 30 px at 2 m
+  Frame left;
+  left.bottle(2.0, 1.08);  // the axis at u = -2.5 px: 7 of its 10 px columns out of view
+  Perception a(params());
+  const PerceptionOut& o = a.onFrame(left.image());
+  ASSERT_TRUE(o.det.at_border);
+  EXPECT_EQ(o.det.bbox_h, h);
+  EXPECT_LT(o.det.bbox_w, 5);
+  EXPECT_EQ(o.selection, TargetSelection::Single);
+  EXPECT_TRUE(o.seen);
+
+  Frame top;  // a bottle 10 px wide at 2 m whose top half lies above the image
+  const double z_front = 2.0 - 0.5 * std::sqrt(3.0) * kR;
+  top.blob(0.5 * (kW - 1), 7.0, 10, 15, z_front);
+  Perception b(params());
+  EXPECT_EQ(b.onFrame(top.image()).selection, TargetSelection::Single);
+  EXPECT_TRUE(b.out().seen);
+
+  PerceptionParams never = params();
+  never.select.partial_extent_tol = -1;  // the rule off: as before issue 24
+  Perception c(never);
+  EXPECT_EQ(c.onFrame(left.image()).selection, TargetSelection::Partial);
+}
+
+// What a bottle half in view must not let in: the arena's crate cut by the border is 1.5-1.65 times a bottle's
+// height at its depth (measured in the arena: its front and top faces), a blob cut on both axes (an image corner)
+// has no extent to go by, and a blob cut by a nearer surface is never taken at first sight.
+TEST(TargetSelection, ACrateCutByTheBorderOrACornerBlobIsNotTakenAtFirstSight) {
+  const double z_front = 2.0 - 0.5 * std::sqrt(3.0) * kR;
+  const int h = static_cast<int>(std::lround(kF * kHeight / 2.0));
+  Frame crate;  // the crate's strip at the left border, 1.5 bottle heights tall, 2 bottle widths wide
+  crate.blob(9.5, 0.5 * (kH - 1), 20, static_cast<int>(std::lround(1.5 * h)), z_front);
+  Perception a(params());
+  EXPECT_EQ(a.onFrame(crate.image()).selection, TargetSelection::Partial);
+  EXPECT_FALSE(a.out().det.valid);
+
+  Frame corner;  // a bottle's size, in the top-left corner: cut on both axes
+  corner.blob(3.0, 7.0, 8, 15, z_front);
+  Perception b(params());
+  EXPECT_EQ(b.onFrame(corner.image()).selection, TargetSelection::Partial);
+
+  Frame hidden;  // a bottle's height at the left border, its right side behind a nearer surface
+  hidden.blob(3.0, 0.5 * (kH - 1), 8, h, z_front);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 8; x < 20; ++x) hidden.depth[y * kW + x] = 1.0f;
+  Perception c(params());
+  const PerceptionOut& o = c.onFrame(hidden.image());
+  ASSERT_TRUE(o.candidates == 1);
+  EXPECT_EQ(o.selection, TargetSelection::Partial);
 }

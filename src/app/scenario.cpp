@@ -203,6 +203,7 @@ void loadVision(const Config& c, Scenario& s) {
   sel.gate_speed_mps = c.getInRange("vision.select.gate_speed_mps", Range::closed(0, 100));
   sel.memory_s = c.getInRange("vision.select.memory_s", Range::closed(0, kDay));
   sel.same_object_m = c.getInRange("vision.select.same_object_m", Range::closed(0, kFar));
+  sel.partial_extent_tol = c.getInRange("vision.select.partial_extent_tol", Range::closed(-1, 10));
   // Missing frames (issue 11): the frame period is the camera's.
   vision::FrameTimingParams& ft = ibvs.frames;
   ft.period_s = 1.0 / s.sim.camera_sensor.rate_hz;

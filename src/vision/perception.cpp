@@ -51,23 +51,46 @@ Eigen::Vector3d Perception::objectWorld(const Detection& d, const CameraImage& f
   return p;
 }
 
-Eigen::Vector2d Perception::silhouette(const Eigen::Vector3d& p_world, const CameraImage& f) const {
-  constexpr int kRim = 16;        // points per rim: the circle's extent to within 1 - cos(pi / 16) = 2% of r
+Eigen::Vector2d Perception::silhouette(const Eigen::Vector3d& p_world, const CameraImage& f,
+                                       const Eigen::AlignedBox2d& clip) const {
+  constexpr int kRim = 16;        // points per ring: the circle's extent to within 1 - cos(pi / 16) = 2% of r
+  constexpr int kRings = 9;       // rings along the axis: the rims (the extremes of the whole silhouette) and,
+                                  // for a clipped one, the part between them within 2.5 cm
   constexpr double kMinZ = 0.05;  // [m]
   const double r = p_.object_radius_m, half_h = 0.5 * p_.object_height_m;
   const Eigen::Matrix3d optical_world = f.cam_rot.transpose();
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int k = 0; k < kRim; ++k) {
-    const double a = 2.0 * M_PI * k / kRim;
-    for (const double z : {-half_h, half_h}) {
+  Eigen::AlignedBox2d box;  // empty
+  for (int ring = 0; ring < kRings; ++ring) {
+    const double z = -half_h + 2.0 * half_h * ring / (kRings - 1);
+    for (int k = 0; k < kRim; ++k) {
+      const double a = 2.0 * M_PI * k / kRim;
       const Eigen::Vector3d pc = optical_world * (p_world + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z) - f.cam_pos);
       if (!(pc.z() > kMinZ)) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
       const Eigen::Vector2d uv = p_.K.project(pc);
-      lo = lo.cwiseMin(uv);
-      hi = hi.cwiseMax(uv);
+      if (clip.contains(uv)) box.extend(uv);
     }
   }
-  return hi - lo;
+  if (box.isEmpty()) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  return box.sizes();
+}
+
+bool Perception::uncutExtentMatches(const Detection& d, const Eigen::Vector3d& p_world, const CameraImage& f) const {
+  if (d.occluded || !(p_.object_height_m > 0) || !(p_.select.partial_extent_tol >= 0)) return false;
+  const bool cut_u = d.bbox_x == 0 || d.bbox_x + d.bbox_w == p_.width;   // left or right border
+  const bool cut_v = d.bbox_y == 0 || d.bbox_y + d.bbox_h == p_.height;  // top or bottom border
+  if (cut_u == cut_v) return false;  // both axes cut (a corner), or neither (an occlusion)
+  // The target's silhouette within the box's columns (cut at the left or right) or rows (at the top or bottom):
+  // the part of it in view, whose extent along the other axis the box must have. (Its position, from the cut
+  // box, lies nearer the image's middle than the target's: the part in view is the same size.)
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d lo(d.bbox_x - 0.5, d.bbox_y - 0.5), hi(d.bbox_x + d.bbox_w - 0.5, d.bbox_y + d.bbox_h - 0.5);
+  const Eigen::AlignedBox2d clip = cut_u ? Eigen::AlignedBox2d(Eigen::Vector2d(lo.x(), -kInf), Eigen::Vector2d(hi.x(), kInf))
+                                         : Eigen::AlignedBox2d(Eigen::Vector2d(-kInf, lo.y()), Eigen::Vector2d(kInf, hi.y()));
+  const Eigen::Vector2d ext = silhouette(p_world, f, clip) + Eigen::Vector2d::Ones();  // + a pixel of quantisation
+  if (!ext.allFinite()) return false;
+  const double tol = 1.0 + p_.select.partial_extent_tol;
+  const double uncut = cut_u ? d.bbox_h / ext.y() : d.bbox_w / ext.x();
+  return uncut >= 1.0 / tol && uncut <= tol;
 }
 
 const PerceptionOut& Perception::onFrame(const CameraImage& f) {
@@ -144,10 +167,11 @@ void Perception::selectTarget(const CameraImage& f) {
           if (!expected) size_ok = size_ok && d.extent_ratio <= sp.size_ratio_max;
         }
       }
-      // A blob cut by the border or hidden in part by something nearer has no size to go by (a sliver of
-      // anything is as narrow as the target): it is taken only as the continuation of a sighting, near where
-      // the target is expected.
-      if (cut && !expected) {
+      // A blob hidden in part by something nearer, or cut by the border on both image axes, has no size to go
+      // by (a sliver of anything is as narrow as the target): it is taken only as the continuation of a
+      // sighting, near where the target is expected. One cut by the border along one axis only keeps its
+      // extent along the other: taken when that matches the target's silhouette (a bottle half in view).
+      if (cut && !expected && !(uncutExtentMatches(d, pos[i], f) && size_ok)) {
         size_ok = false;
         ++partial;
       }

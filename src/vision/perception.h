@@ -12,7 +12,11 @@
 //             upright cylinder does not depend on the view); of the target's size when s_px / w_px lies in
 //             [1 / size_ratio_max, size_ratio_max] (a blob cut by the image border, or `occluded`, hidden in
 //             part by a nearer surface such as the robot's own trunk (segmentation.h): only not larger, and
-//             only near where the target is expected: a sliver of anything is as narrow as the target);
+//             only near where the target is expected: a sliver of anything is as narrow as the target; except
+//             at first sight a blob cut by the border along one image axis only and not occluded, whose side
+//             along the other axis is within partial_extent_tol of the part of the target's silhouette in
+//             view (a bottle half out at the left: its whole height; the crate cut there is 1.5-1.65 times
+//             taller than a bottle at its depth, a bottle 0.91-1.01, issue 24));
 //   extent    (with object_height_m, at first sight: no target expected) neither box side more than
 //             size_ratio_max times the target's silhouette along the same image axis: the box of the upright
 //             cylinder (r, object_height_m) standing at the blob's 3-D position, its rims projected with the
@@ -41,6 +45,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include "vision/camera_model.h"
 #include "vision/detection.h"
@@ -57,6 +62,9 @@ struct TargetSelectParams {
   double gate_speed_mps = 2.0;  // growth of the gate with the time since the last sighting [m/s]
   double memory_s = 3.0;        // the expected position is forgotten this long after the last sighting [s]
   double same_object_m = 0.2;   // blobs closer than this to the chosen one are parts of the same object [m]
+  // A blob cut by the image border along one image axis is taken at first sight when its box side along the other
+  // axis is within this fraction of the target's silhouette (ratio in [1 / (1 + tol), 1 + tol]); negative: never.
+  double partial_extent_tol = 0.2;
 };
 
 // Why the last frame's detection is what it is.
@@ -165,7 +173,16 @@ class Perception {
   Eigen::Vector3d objectWorld(const Detection& d, const CameraImage& f) const;
   // The image box (width, height) [px] of the upright target cylinder with its axis centred at p_world, seen
   // from the frame's camera; NaN when a rim point is not in front of the camera.
-  Eigen::Vector2d silhouette(const Eigen::Vector3d& p_world, const CameraImage& f) const;
+  // clip: only the points projected into that image region count (the part of the target in view).
+  Eigen::Vector2d silhouette(const Eigen::Vector3d& p_world, const CameraImage& f,
+                             const Eigen::AlignedBox2d& clip = kWholePlane) const;
+  static inline const Eigen::AlignedBox2d kWholePlane{
+      Eigen::Vector2d::Constant(-std::numeric_limits<double>::infinity()),
+      Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity())};
+  // A blob cut by the image border along one image axis only (not occluded): whether its box side along the
+  // other axis matches that of the part of the target's silhouette in view, within select.partial_extent_tol
+  // (the target half in view).
+  bool uncutExtentMatches(const Detection& d, const Eigen::Vector3d& p_world, const CameraImage& f) const;
   void updateTiming(double t);
 
   PerceptionParams p_;
