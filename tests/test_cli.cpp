@@ -14,6 +14,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace fs = std::filesystem;
 
@@ -289,6 +291,34 @@ TEST(Cli, RunWithoutAScenarioIsTheSagBottleExperiment) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["scenario"], "sag-bottle");
   EXPECT_EQ(j["behaviour"]["result"], "RUNNING at the end");
+}
+
+// `sag render` takes --set and --seed as `sag run` does (issue 24): a person checks a placement by rendering it.
+// The bottle moved 3 m to the side leaves the camera's image without a pixel of its colour (the segmentation's
+// HSV box: hue 100-130, saturation >= 120, value >= 40); in place, it fills a few hundred.
+TEST(Cli, RenderTakesSetAndSeed) {
+  const fs::path dir = fs::temp_directory_path() / "sag_test_cli";
+  auto bluePixels = [](const fs::path& png) {
+    const cv::Mat bgr = cv::imread(png.string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) return -1;
+    cv::Mat hsv, mask;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, cv::Scalar(100, 120, 40), cv::Scalar(130, 255, 255), mask);
+    return cv::countNonZero(mask);
+  };
+  Result r = sag("render visual-servo --out " + (dir / "render_default").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_GT(bluePixels(dir / "render_default" / "camera_rgb.png"), 300);
+  r = sag("render visual-servo --seed 3 --set \"objects.stool_position=[2.0,-3.0]\" "
+          "--set \"objects.bottle_position=[2.0,-3.0,0.6]\" --out " + (dir / "render_moved").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(bluePixels(dir / "render_moved" / "camera_rgb.png"), 0);
+  r = sag("render visual-servo --set vision.lambda=0 --out " + (dir / "render_bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("vision.lambda"), std::string::npos) << r.output;
+  r = sag("render visual-servo --seed -1 --out " + (dir / "render_bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed: expected an integer"), std::string::npos) << r.output;
 }
 
 TEST(Cli, TreeValidatesAndPrintsTheOutline) {

@@ -1,7 +1,7 @@
 // sag: Search, Approach and Grasp on a simulated torque-controlled quadruped manipulator.
 //   sag info [--json]
 //   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video] [--no-plots]
-//   sag render SCENARIO --out DIR
+//   sag render SCENARIO --out DIR [--seed N] [--set key=value ...]
 //   sag view [SCENARIO] [--seed N] [--set key=value ...] [--state-file PATH] [--fps HZ] [--speed F]
 //   sag tree FILE | sag tree --nodes
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
@@ -133,6 +133,10 @@ int main(int argc, char** argv) {
   std::string render_scenario, render_out;
   render->add_option("SCENARIO", render_scenario, "Scenario name or YAML path")->required();
   render->add_option("--out", render_out, "Output folder")->required();
+  long long render_seed = 0;
+  std::vector<std::string> render_sets;
+  render->add_option("--seed", render_seed, "Random seed");
+  render->add_option("--set", render_sets, "Override a key: --set key=value (repeatable)");
 
   auto* view = app.add_subcommand("view", "Run a scenario in an interactive window (GLFW), paced to real time");
   std::string view_scenario = "sag-bottle";
@@ -276,7 +280,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*render) {
-      const auto s = sag::app::loadScenario(render_scenario, {});
+      if (render->count("--seed")) render_sets.push_back(seedSet(render_seed));
+      const auto s = sag::app::loadScenario(render_scenario, render_sets);
       sag::app::renderScenario(s, render_out);
       std::printf("wrote %s/scene.png, camera_rgb.png, camera_depth.png\n", render_out.c_str());
       return 0;
