@@ -148,10 +148,15 @@ sag:                              # the SAG nodes' tuning (paper, Sec. III); the
   lost_after_s: 1.0               # not seen for this long during Approach/Grasp: lost [s], (0, 86400]
   stop_depth_m: 0.7               # Approach ends at this camera depth (paper: 0.7 m) [m], (0, 10]
   arm_move_s: 2.5                 # duration of a point-to-point arm motion (min-jerk) [s], (0, 86400]
+  place_move_s: 4.0               # Grasp: the arm from the servo's pose to the carry pose (tool down) while the base
+                                  #   places the object; over 2.5 s J7 peaked at 4.32 rad/s, 99% of its limit,
+                                  #   on sag-bottle with the model mismatches [s], (0, 86400]
   turn_rate_radps: 0.5            # base yaw rate bound while turning [rad/s], (0, 10]
   heading_gain: 1.5               # yaw rate per rad of heading error [1/s], (0, 100]
   aligned_deg: 7.0                # Approach: the base faces the object below this heading error [deg], (0, 180]
   approach_speed_mps: 0.3         # Approach: forward speed bound [m/s], (0, 5]
+  back_off_speed_mps: 0.1         # Approach, when its walk begins nearer than stop_depth_m (an object found beside
+                                  #   the robot): backward speed bound [m/s], (0, 5]
   wrist_speed_mps: 0.04           # the Shelbow reference's speed while the wrist servoes [m/s], (0, 5]
   approach_gain: 0.6              # forward speed per metre still to go [1/s], (0, 100]
   walk_stop_m: 1.5                # Grasp: the servoed walk ends with the object this far ahead (HF) [m], (0, 100]

@@ -22,6 +22,10 @@ std::vector<std::string> placeBottle(double dist, double bearing_deg) {
           "objects.bottle_position=[" + std::to_string(x) + "," + std::to_string(y) + ",0.60]"};
 }
 
+struct Placement {
+  double dist, bearing_deg;
+};
+
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
@@ -114,6 +118,70 @@ TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
 }
 
+// Issue 24: a grip lost after the grasp is a missed grasp. A hand (the mocap carrier) takes the bottle out of the
+// gripper and puts it on a second stool: during the lift (34.7-40.2 s), the robot lets go, looks for it again,
+// finds it there and grasps it (the second of sag.attempts); during the hold (40.2-42.2 s) with one attempt, the
+// run ends in FAILURE, and the reason names the node whose failure ended it, not "every attempt used".
+TEST(SagReactive, AGripLostDuringTheLiftOrTheHoldIsHandledLikeAMissedGrasp) {
+  auto takenAt = [](double t) {
+    return std::vector<std::string>{"objects.stool2_position=[1.0,1.732]", "scenario.duration_s=150",
+                                    "objects.moves=[{start_s: " + std::to_string(t) +
+                                        ", duration_s: 2.0, to: [1.0, 1.732, 0.60]}]"};
+  };
+  bool ok = false;
+  auto j = run(takenAt(37.0), &ok);
+  ASSERT_EQ(countEvents(j, "grip_lost"), 1) << "the hand no longer takes the bottle during the lift";
+  const auto& m = j["metrics"];
+  EXPECT_TRUE(ok) << j.dump(2);
+  EXPECT_EQ(m["grasp_attempts"].get<int>(), 2);
+  EXPECT_EQ(countEvents(j, "grasp_missed"), 0);
+  EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+  EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
+
+  j = run(with(takenAt(41.0), {"sag.attempts=1", "scenario.duration_s=60"}), &ok);
+  ASSERT_EQ(countEvents(j, "grip_lost"), 1) << "the hand no longer takes the bottle during the hold";
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(j["behaviour"]["result"], "FAILURE");
+  const std::string why = j["behaviour"]["failure"].get<std::string>();
+  EXPECT_NE(why.find("ObjectInGripper failed"), std::string::npos) << why;
+  EXPECT_NE(why.find("in Hold"), std::string::npos) << why;
+}
+
+// Issue 24: a bottle close beside the robot. The wrist's crossing of the search circle brings the camera within
+// 0.3 m of it, too close to see it whole: the Approach now backs off to the paper's 0.7 m camera depth (and the
+// Grasp averages whole views only). Before, the grasp pose came from a border-cut view 2-4 cm off, the gripper
+// (1 cm of clearance on each side of the bottle) came down on it, and every attempt missed.
+TEST(SagClose, ABottleBesideTheRobotIsGraspedAtTheFirstAttempt) {
+  for (const Placement p : {Placement{1.3, -90}, Placement{1.2, -70}}) {
+    bool ok = false;
+    const auto j = run(placeBottle(p.dist, p.bearing_deg), &ok);
+    const auto& m = j["metrics"];
+    EXPECT_TRUE(ok) << p.dist << " m at " << p.bearing_deg << " deg: " << j["behaviour"].dump();
+    EXPECT_EQ(m["grasp_attempts"].get<int>(), 1) << p.dist << " m at " << p.bearing_deg << " deg";
+    EXPECT_EQ(countEvents(j, "grasp_missed"), 0);
+    EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
+  }
+}
+
+// Issue 24: a bottle knocked over is seen lying on its side, and the run ends with that reason. Carried to a second
+// stool behind and to the right of the robot, the bottle meets the searching arm on the way and falls to the floor;
+// seen there whole, lying, ObjectUpright fails: FAILURE at once (before, the tree ran until the time was up).
+TEST(SagKnockedOver, ABottleLyingOnTheFloorEndsTheRunWithTheReason) {
+  bool ok = false;
+  const auto j = run({"objects.stool2_position=[-1.414,-1.414]",
+                      "objects.moves=[{start_s: 11.0, duration_s: 2.0, to: [-1.414, -1.414, 0.60]}]"},
+                     &ok);
+  const auto& m = j["metrics"];
+  ASSERT_LT(m["final_object_height_m"].get<double>(), 0.1) << "the bottle no longer falls";
+  EXPECT_FALSE(ok);
+  EXPECT_EQ(j["behaviour"]["result"], "FAILURE");
+  const std::string why = j["behaviour"]["failure"].get<std::string>();
+  EXPECT_NE(why.find("ObjectUpright failed"), std::string::npos) << why;
+  EXPECT_NE(why.find("lies on its side"), std::string::npos) << why;
+  EXPECT_EQ(countEvents(j, "object_knocked_over"), 1);
+  EXPECT_LT(j["sim_time_s"].get<double>(), 60.0);
+}
+
 // ---- A distractor ---------------------------------------------------------------------------------------------------
 
 TEST(SagDistractor, ABlueCrateInTheSearchPathIsNotTakenForTheBottle) {
@@ -158,10 +226,6 @@ TEST(SagDistractor, TheCrateSeenOverTheTrunkIsNotTakenForTheBottle) {
 }
 
 // ---- End to end ---------------------------------------------------------------------------------------------------
-
-struct Placement {
-  double dist, bearing_deg;
-};
 
 class SagBottle : public ::testing::TestWithParam<Placement> {};
 

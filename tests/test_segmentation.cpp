@@ -446,6 +446,34 @@ TEST_F(Arena, BottleCutByTheImageEdgeIsFlaggedAtBorder) {
   EXPECT_GT(det.center_px.x(), 8.0 + 5.0);                 // the centre is biased inwards
 }
 
+// The vertical extent of the blob's points (issue 24, a knocked-over bottle): standing, the points of the blue body
+// spread uniformly over its 0.20 m (the top face adds some at the top), so 10th to 90th percentile 0.16-0.18 m;
+// lying, side-on or end-on, they spread over its 0.066 m diameter at most, 0.8 of it (0.053 m) side-on. The
+// perception calls it lying below half the height (0.10 m).
+TEST_F(Arena, ABottleLyingDownSpreadsVerticallyLessThanHalfItsHeight) {
+  const Vector3d up = camRot().transpose() * Vector3d::UnitZ();
+  ColorSegmenter seg(SegmentationParams{}, kW, kH);
+  sag::vision::Candidates c;
+  RgbdFrame f;
+  for (const double Z : {1.0, 1.5, 2.0}) {
+    const Vector3d p = placeBottleAtPixel(319.5, 200.0, Z);
+    render(f);
+    ASSERT_EQ(seg.detectAll(f.rgb.data(), f.depth_m.data(), K_, 0.0, c, up), 1) << Z;
+    EXPECT_GT(c.det[0].vertical_extent_m, 0.15) << "standing, Z " << Z;
+    EXPECT_LT(c.det[0].vertical_extent_m, 0.19) << "standing, Z " << Z;
+    for (const Vector3d axis : {Vector3d::UnitY(), Vector3d::UnitX()}) {  // side-on, end-on
+      world_->setFreeBodyPose("bottle", p, Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis));
+      world_->forward();
+      render(f);
+      ASSERT_EQ(seg.detectAll(f.rgb.data(), f.depth_m.data(), K_, 0.0, c, up), 1) << Z;
+      EXPECT_LT(c.det[0].vertical_extent_m, 0.06) << "lying along " << axis.transpose() << ", Z " << Z;
+      EXPECT_GT(c.det[0].vertical_extent_m, 0.03) << "lying along " << axis.transpose() << ", Z " << Z;
+    }
+  }
+  ASSERT_EQ(seg.detectAll(f.rgb.data(), f.depth_m.data(), K_, 0.0, c), 1);  // without the up direction
+  EXPECT_TRUE(std::isnan(c.det[0].vertical_extent_m));
+}
+
 // The robot turned away from a bottle: no detection, and the mask is empty (nothing else is blue).
 TEST_F(Arena, BottleBehindTheRobotIsNotDetected) {
   world_->setStaticBodyPosition("stool", Vector3d(2.2, 0.0, 0.0));  // the stool in view instead

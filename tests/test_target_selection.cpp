@@ -441,3 +441,34 @@ TEST(TargetSelection, ACrateCutByTheBorderOrACornerBlobIsNotTakenAtFirstSight) {
   ASSERT_TRUE(o.candidates == 1);
   EXPECT_EQ(o.selection, TargetSelection::Partial);
 }
+
+// Issue 24: the target seen whole lying on its side (its points spread vertically less than half its height) at one
+// place, frame after frame, is counted (lying_streak, for the SAG's ObjectUpright); a view of it standing resets the
+// count, and so does one 0.3 m away (a bottle tumbling through the air is not lying anywhere).
+TEST(TargetSelection, ATargetLyingOnItsSideIsCountedFrameAfterFrameAtOnePlace) {
+  const double z_front = 2.0 - 0.5 * std::sqrt(3.0) * kR;
+  const int along = static_cast<int>(std::lround(kF * kHeight / 2.0));   // 30 px
+  const int across = static_cast<int>(std::lround(kF * 2 * kR / 2.0));  // 10 px
+  Perception per(params());
+  int k = 0;
+  auto frame = [&](double u, int w, int h) -> const PerceptionOut& {
+    Frame f;
+    f.stamp_s = k++ * kPeriod;
+    f.blob(u, 0.5 * (kH - 1), w, h, z_front);
+    return per.onFrame(f.image());
+  };
+  const double u0 = 0.5 * (kW - 1);
+  ASSERT_TRUE(frame(u0, across, along).seen);  // standing: taken
+  EXPECT_FALSE(per.out().lying);
+  EXPECT_EQ(per.out().lying_streak, 0);
+  for (int i = 1; i <= 10; ++i) {  // knocked over where it stood: 30 px wide, 10 px tall
+    const PerceptionOut& o = frame(u0, along, across);
+    ASSERT_TRUE(o.seen) << i;
+    EXPECT_TRUE(o.lying) << i;
+    EXPECT_EQ(o.lying_streak, i);
+  }
+  EXPECT_NEAR(per.out().lying_at.y(), 0.0, 0.03);
+  EXPECT_EQ(frame(u0 - kF * 0.3 / 2.0, along, across).lying_streak, 1);  // 0.3 m to the right: a new place
+  EXPECT_EQ(frame(u0 - kF * 0.3 / 2.0, across, along).lying_streak, 0);  // standing again
+  EXPECT_FALSE(per.out().lying);
+}

@@ -6,20 +6,27 @@
 <root BTCPP_format="4" main_tree_to_execute="SAG">
 
   <BehaviorTree ID="SAG">
-    <Sequence name="SAG">
-      <!-- A lost object or a grasp that closes on nothing sends the tree back here: search (locally first),
-           approach and grasp again. -->
+    <!-- An object knocked over (seen lying on its side) ends the run: this grasp takes only upright ones. -->
+    <ReactiveSequence name="SAG">
+      <ObjectUpright name="NotKnockedOver" frames="10"/>
+      <!-- A lost object, a grasp that closes on nothing or a grip lost while lifting or holding sends the tree
+           back here: search (locally first), approach and grasp again. -->
       <RetryUntilSuccessful name="Attempts" num_attempts="{attempts}">
         <Sequence name="SearchApproachGrasp">
           <SubTree ID="FindAndApproach" name="FindAndApproach" _autoremap="true"/>
           <SubTree ID="Grasp" name="Grasp" _autoremap="true"/>
+          <Fallback name="HoldOrRelease">
+            <ReactiveSequence name="Hold">
+              <ObjectInGripper/>
+              <HoldObject duration_s="2.0"/>
+            </ReactiveSequence>
+            <ForceFailure>
+              <ReleaseAndBackOff name="GripLost" event="grip_lost"/>
+            </ForceFailure>
+          </Fallback>
         </Sequence>
       </RetryUntilSuccessful>
-      <ReactiveSequence name="Hold">
-        <ObjectInGripper/>
-        <HoldObject duration_s="2.0"/>
-      </ReactiveSequence>
-    </Sequence>
+    </ReactiveSequence>
   </BehaviorTree>
 
   <BehaviorTree ID="FindAndApproach">
@@ -83,7 +90,15 @@
           <ReleaseAndBackOff/>
         </ForceFailure>
       </Fallback>
-      <LiftObject/>
+      <Fallback name="LiftHolding">
+        <ReactiveSequence name="LiftWhileHeld">
+          <ObjectInGripper/>
+          <LiftObject/>
+        </ReactiveSequence>
+        <ForceFailure>
+          <ReleaseAndBackOff name="SlippedInLift" event="grip_lost"/>
+        </ForceFailure>
+      </Fallback>
     </Sequence>
   </BehaviorTree>
 

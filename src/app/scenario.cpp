@@ -252,10 +252,12 @@ void loadBehaviour(const Config& c, Scenario& s) {
   p.lost_after_s = c.getInRange("sag.lost_after_s", kDuration);
   p.stop_depth_m = c.getInRange("sag.stop_depth_m", Range::leftOpen(0, 10));
   p.arm_move_s = c.getInRange("sag.arm_move_s", kDuration);
+  p.place_move_s = c.getInRange("sag.place_move_s", kDuration);
   p.turn_rate_radps = c.getInRange("sag.turn_rate_radps", Range::leftOpen(0, 10));
   p.heading_gain = c.getInRange("sag.heading_gain", Range::leftOpen(0, 100));
   p.aligned_rad = c.getInRange("sag.aligned_deg", Range::leftOpen(0, 180)) * M_PI / 180.0;
   p.approach_speed_mps = c.getInRange("sag.approach_speed_mps", Range::leftOpen(0, 5));
+  p.back_off_speed_mps = c.getInRange("sag.back_off_speed_mps", Range::leftOpen(0, 5));
   p.wrist_speed_mps = c.getInRange("sag.wrist_speed_mps", Range::leftOpen(0, 5));
   p.attempts = c.getIntInRange("sag.attempts", 1, 100);
   p.approach_gain = c.getInRange("sag.approach_gain", Range::leftOpen(0, 100));

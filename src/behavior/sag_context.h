@@ -22,10 +22,13 @@ struct SagParams {
   int attempts = 8;                 // Search-Approach-Grasp attempts (a loss or a missed grasp uses one)
   double lost_after_s = 1.0;        // not seen for this long: lost (Approach/Grasp react) [s]
   double arm_move_s = 2.5;          // duration of a point-to-point arm motion (min-jerk) [s]
+  double place_move_s = 4.0;        // Grasp: the arm from the servo's pose to the carry pose while the base walks
+                                    // (the wrist turns the tool down: J7 peaked at 99% of its speed limit in 2.5 s)
   double turn_rate_radps = 0.5;     // base yaw rate while turning [rad/s]
   double heading_gain = 1.5;        // yaw rate per rad of heading error [1/s]
   double aligned_rad = 0.12;        // the base is aligned with the object below this heading error [rad]
   double approach_speed_mps = 0.3;  // forward speed in Approach [m/s]
+  double back_off_speed_mps = 0.1;  // Approach walk begun nearer than stop_depth_m: backward speed bound [m/s]
   double wrist_speed_mps = 0.04;    // the Shelbow reference's speed while the wrist servoes [m/s]
   double approach_gain = 0.6;       // forward speed per metre of remaining depth [1/s]
   double stop_depth_m = 0.7;        // Approach ends at this camera depth [m]
@@ -71,6 +74,11 @@ struct SagContext {
 
   // The object's last sighting in the horizontal frame of now (NaN if never seen).
   Eigen::Vector3d objectHf() const { return model->toHorizontal(perception->object_world); }
+  // Both gripper pads press on the object (ObjectInGripper).
+  bool objectGripped() const {
+    const auto& f = state->pad_force_n;
+    return f[0] > p.pad_contact_n && f[1] > p.pad_contact_n;
+  }
   bool objectSeenWithin(double s) const { return perception->everSeen() && t - perception->last_seen_s <= s; }
   // The arm's measured pose now, HF (where a motion starts from).
   ArmPose measuredArmPose() const {

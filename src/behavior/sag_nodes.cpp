@@ -13,6 +13,9 @@ namespace {
 constexpr const char* kSearch = "Search";
 constexpr const char* kApproach = "Approach";
 constexpr const char* kGrasp = "Grasp";
+// An Approach walk that begins this much nearer than stop_depth backs off to it; otherwise it only walks forward,
+// as the paper's [m].
+constexpr double kBackOffMargin = 0.05;
 
 // A SAG step: a StatefulActionNode that names its phase and keeps the time it started.
 class SagAction : public StatefulActionNode {
@@ -103,6 +106,36 @@ class ObjectInSight : public ConditionNode {
   bool was_ok_ = false;
 };
 
+// Fails, for good, once the object has been seen lying on its side (knocked over: perception's lying_streak)
+// for `frames` whole views in a row at one place; the run then ends with where it lies. Not while it is held.
+class ObjectUpright : public ConditionNode {
+ public:
+  ObjectUpright(const std::string& name, const NodeConfig& config, SagContext* ctx)
+      : ConditionNode(name, config), c_(*ctx) {}
+  static PortsList providedPorts() {
+    return {InputPort<double>("frames", 10.0, "whole views lying in a row that make the object knocked over")};
+  }
+
+ protected:
+  Status tick() override {
+    if (down_) return Status::Failure;
+    double frames = 10;
+    getInput("frames", frames);
+    const vision::PerceptionOut& p = *c_.perception;
+    if (p.lying_streak < frames || c_.objectGripped()) return Status::Success;
+    down_ = true;
+    const Eigen::Vector3d& at = p.lying_at;
+    std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), "the object lies on its side at (%.2f, %.2f, %.2f) m",
+                  at.x(), at.y(), at.z());
+    c_.events->push(c_.t, "object_knocked_over", c_.stats.failure);
+    return Status::Failure;
+  }
+
+ private:
+  SagContext& c_;
+  bool down_ = false;
+};
+
 class ObjectInGripper : public ConditionNode {
  public:
   ObjectInGripper(const std::string& name, const NodeConfig& config, SagContext* ctx)
@@ -110,8 +143,7 @@ class ObjectInGripper : public ConditionNode {
 
  protected:
   Status tick() override {
-    const auto& f = c_.state->pad_force_n;
-    const bool ok = f[0] > c_.p.pad_contact_n && f[1] > c_.p.pad_contact_n;
+    const bool ok = c_.objectGripped();
     if (ok && std::isnan(c_.stats.time_to_grasp_s)) c_.stats.time_to_grasp_s = c_.t;
     return ok ? Status::Success : Status::Failure;
   }
@@ -413,6 +445,7 @@ class ApproachObject : public ServoedWalk {
  protected:
   Status start() override {
     stage_ = Stage::Wrist;
+    walking_ = back_ = false;
     beginServo();
     return run();
   }
@@ -449,9 +482,15 @@ class ApproachObject : public ServoedWalk {
       c_.refs.base.vx = 0;
       return Status::Running;
     }
+    // Forward to stop_depth, or back to it when the walk starts nearer (an object beside the robot: the wrist's
+    // crossing brings the camera within a few decimetres of it, too close to see it whole), slowly: the camera
+    // backs away from an object under it, which the servo must follow.
     const double remaining = p.det.depth_m - stop_depth;
-    c_.refs.base.vx = std::clamp(c_.p.approach_gain * remaining, 0.0, c_.p.approach_speed_mps);
-    if (remaining <= 0.02) {
+    if (!walking_) back_ = remaining < -kBackOffMargin;
+    walking_ = true;
+    c_.refs.base.vx = back_ ? std::clamp(c_.p.approach_gain * remaining, -c_.p.back_off_speed_mps, 0.0)
+                            : std::clamp(c_.p.approach_gain * remaining, 0.0, c_.p.approach_speed_mps);
+    if (back_ ? remaining >= -0.02 : remaining <= 0.02) {
       c_.refs.base.vx = 0;
       return Status::Success;
     }
@@ -461,6 +500,7 @@ class ApproachObject : public ServoedWalk {
  private:
   enum class Stage { Wrist, Turn, Walk } stage_ = Stage::Wrist;
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  bool walking_ = false, back_ = false;  // the walk has begun; it backs off (it began nearer than stop_depth)
 };
 
 // Grasp, first part: the wrist held at the object's height (plus wrist_above_object_m, see README deviations)
@@ -490,6 +530,8 @@ class WalkIntoReach : public ServoedWalk {
     wristTowards(target_, step, c_.p.wrist_speed_mps);
     c_.refs.base.yaw_rate = std::clamp(c_.p.heading_gain * headingError(o), -c_.p.turn_rate_radps,
                                        c_.p.turn_rate_radps);
+    // Forward only: after the Approach's 0.7 m of camera depth the object is usually nearer than walk_stop_m
+    // already, and GraspObject places the base itself.
     const double ahead = o.head<2>().norm();
     c_.refs.base.vx = std::clamp(c_.p.approach_gain * (ahead - c_.p.walk_stop_m), 0.0, c_.p.grasp_speed_mps);
     if (ahead <= c_.p.walk_stop_m + 0.01) {
@@ -523,6 +565,7 @@ class GraspObject : public SagAction {
     c_.refs.arm.gripper = arm::GripperCommand::Open;
     sum_.setZero();
     n_ = 0;
+    last_stamp_ = c_.perception->stamp_s;
     stage_ = Stage::Estimate;
     return run();
   }
@@ -531,11 +574,15 @@ class GraspObject : public SagAction {
     const double t = elapsed();
     switch (stage_) {
       case Stage::Estimate: {
+        // Only whole views: the box of a blob cut by the border or by a nearer surface is off its object's
+        // centre, and the grasp has the gripper's +-1 cm of clearance about the bottle.
+        // Each frame once: the tree ticks at its own rate, so a frame is new when its stamp is.
         const vision::PerceptionOut& po = *c_.perception;
-        if (po.new_frame && po.seen) {
+        if (po.stamp_s > last_stamp_ && po.seen && !po.det.at_border && !po.det.occluded) {
           sum_ += po.object_world;
           ++n_;
         }
+        last_stamp_ = po.stamp_s;
         if (t < p.estimate_s) return Status::Running;
         object_world_ = n_ > 0 ? Eigen::Vector3d(sum_ / n_) : po.object_world;
         // While the base walks: the arm up and back, the tool already pointing down.
@@ -546,7 +593,7 @@ class GraspObject : public SagAction {
         [[fallthrough]];
       }
       case Stage::Place: {
-        arm(blendPoses(from_, up_, t - t_stage_, p.arm_move_s));
+        arm(blendPoses(from_, up_, t - t_stage_, p.place_move_s));
         const Eigen::Vector3d o = c_.model->toHorizontal(object_world_);
         const double ex = o.x() - p.grasp_distance_m, ey = o.y();
         const double v = p.grasp_speed_mps;
@@ -554,7 +601,7 @@ class GraspObject : public SagAction {
         c_.refs.base.vy = std::clamp(p.approach_gain * ey, -v, v);
         c_.refs.base.yaw_rate = std::clamp(p.heading_gain * std::atan2(ey, std::max(o.x(), 0.3)),
                                            -p.turn_rate_radps, p.turn_rate_radps);
-        const bool placed = std::fabs(ex) < 0.02 && std::fabs(ey) < 0.02 && t - t_stage_ > p.arm_move_s;
+        const bool placed = std::fabs(ex) < 0.02 && std::fabs(ey) < 0.02 && t - t_stage_ > p.place_move_s;
         if (!placed) {
           if (t - t_stage_ > p.place_timeout_s) {
             std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), "Grasp: the base did not reach the object");
@@ -607,7 +654,7 @@ class GraspObject : public SagAction {
   enum class Stage { Estimate, Place, Settle, Lean, Reach } stage_ = Stage::Estimate;
   Eigen::Vector3d sum_ = Eigen::Vector3d::Zero(), object_world_ = Eigen::Vector3d::Zero();
   int n_ = 0;
-  double t_stage_ = 0;
+  double t_stage_ = 0, last_stamp_ = 0;
   ArmPose from_, up_, pre_, grasp_;
 };
 
@@ -640,18 +687,24 @@ class LiftObject : public SagAction {
   ArmPose from_, lift_, carry_;
 };
 
-// A grasp on nothing: open, back to the pre-grasp, the trunk level, a step back.
+// A grasp on nothing, or a grip lost while lifting or holding: open, back along the tool axis, the trunk level,
+// a step back. The event (port `event`) says which.
 class ReleaseAndBackOff : public SagAction {
  public:
   ReleaseAndBackOff(const std::string& name, const NodeConfig& config, SagContext* ctx)
       : SagAction(name, config, ctx, kGrasp) {}
+  static PortsList providedPorts() {
+    return {InputPort<std::string>("event", "grasp_missed", "the event logged: grasp_missed or grip_lost")};
+  }
 
  protected:
   Status start() override {
     c_.refs.arm.gripper = arm::GripperCommand::Open;
     from_ = c_.measuredArmPose();
     to_ = preGraspPose(c_.p.grasp, from_);
-    c_.events->push(c_.t, "grasp_missed");
+    std::string event = "grasp_missed";  // short: no allocation
+    getInput("event", event);
+    c_.events->push(c_.t, event.c_str());
     return run();
   }
   Status run() override {
@@ -690,6 +743,7 @@ void registerSagNodes(Factory& f, SagContext* ctx) {
   f.registerNodeType<ObjectConfirmed>("ObjectConfirmed", ctx);
   f.registerNodeType<ObjectInSight>("ObjectInSight", ctx);
   f.registerNodeType<ObjectInGripper>("ObjectInGripper", ctx);
+  f.registerNodeType<ObjectUpright>("ObjectUpright", ctx);
   f.registerNodeType<WaitForObject>("WaitForObject", ctx);
   f.registerNodeType<SetTrot>("StartTrot", ctx, true);
   f.registerNodeType<SetTrot>("StopTrot", ctx, false);

@@ -1,5 +1,8 @@
 #include "behavior/tree_behaviour.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include "behavior/sag_nodes.h"
 #include "common/config.h"
 
@@ -64,13 +67,32 @@ TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
   setSagTunings(tree_, p.sag, p.file);
   tree_.setObserver([this](const TreeNode& n, Status from, Status to) {
     ctx_.events->pushTransition(ctx_.t, n.fullPath().c_str(), toString(from), toString(to));
+    if (to == Status::Failure && n.children().empty()) noteLeafFailure(n);
   });
   out_ = ctx_.refs;
 }
 
+void TreeBehaviour::noteLeafFailure(const TreeNode& n) {
+  // A failure climbs from one leaf to the root within a tick: the last leaf to fail is the one that ended the
+  // tree. A node's own account (a timeout, a placement it could not reach) is taken with it, then cleared, so
+  // that it never explains a later failure of another node.
+  last_failed_ = &n;
+  std::snprintf(failed_detail_, sizeof(failed_detail_), "%s", ctx_.stats.failure);
+  ctx_.stats.failure[0] = '\0';
+}
+
 const char* TreeBehaviour::failure() const {
   if (status_ != Status::Failure) return "";
-  return ctx_.stats.failure[0] ? ctx_.stats.failure : "the behaviour tree failed (every attempt used)";
+  if (!last_failed_) return "the behaviour tree failed";
+  const TreeNode* parent = nullptr;
+  for (const auto& node : tree_.nodes()) {
+    const auto& c = node->children();
+    if (std::find(c.begin(), c.end(), last_failed_) != c.end()) parent = node.get();
+  }
+  std::snprintf(failure_, sizeof(failure_), "%s failed (%s%s%s)%s%s", last_failed_->registrationID().c_str(),
+                last_failed_->fullPath().c_str(), parent ? " in " : "", parent ? parent->name().c_str() : "",
+                failed_detail_[0] ? ": " : "", failed_detail_);
+  return failure_;
 }
 
 const References& TreeBehaviour::tick(const RobotModel& model, const RobotState& st, const vision::PerceptionOut& p,

@@ -1,7 +1,9 @@
 // TreeBehaviour: the Behaviour stage driven by a behaviour tree (BT.CPP v4/v3 XML, e.g. config/trees/sag.xml)
 // whose leaves are the SAG nodes (sag_nodes.h). The tree ticks at tick_rate_hz (BT.CPP-style trees tick at
 // 10-100 Hz); between its ticks the references are held, the arm's advanced along their velocities. Every node
-// transition is an event; the phase is the SAG phase of the running leaf.
+// transition is an event; the phase is the SAG phase of the running leaf. When the tree fails, failure() names
+// the leaf whose failure ended it and its parent ("ObjectInGripper failed (Grasp::30/ObjectInGripper::46 in
+// LiftWhileHeld)"), with the leaf's own account when it gave one.
 #pragma once
 
 #include <string>
@@ -41,6 +43,11 @@ class TreeBehaviour : public Behaviour {
   Tree tree_;
   References out_;
   Status status_ = Status::Idle;
+  // Why the tree failed: the last leaf that failed and its own account, if it gave one; failure() words it.
+  const TreeNode* last_failed_ = nullptr;
+  char failed_detail_[Event::kTextSize] = "";
+  mutable char failure_[256] = "";
+  void noteLeafFailure(const TreeNode& n);
   double next_tick_ = 0, t_tick_ = 0;
 };
 

@@ -92,6 +92,10 @@ void World::setJointPositions(const JointVector& q) {
 }
 
 void World::setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& pos) {
+  setFreeBodyPose(body, pos, Eigen::Quaterniond::Identity());
+}
+
+void World::setFreeBodyPose(const std::string& body, const Eigen::Vector3d& pos, const Eigen::Quaterniond& rot) {
   const int b = bodyId(body);
   const int jnt = m_->body_jntadr[b];
   if (jnt < 0 || m_->jnt_type[jnt] != mjJNT_FREE) {
@@ -101,8 +105,11 @@ void World::setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& 
   q[0] = pos.x();
   q[1] = pos.y();
   q[2] = pos.z();
-  q[3] = 1;
-  q[4] = q[5] = q[6] = 0;
+  const Eigen::Quaterniond u = rot.normalized();
+  q[3] = u.w();
+  q[4] = u.x();
+  q[5] = u.y();
+  q[6] = u.z();
   for (int i = 0; i < 6; ++i) d_->qvel[m_->jnt_dofadr[jnt] + i] = 0;
 }
 

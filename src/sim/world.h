@@ -62,6 +62,7 @@ class World {
   void setBasePose(const Eigen::Vector3d& pos, double yaw);
   void setJointPositions(const JointVector& q);
   void setFreeBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // objects with a free joint
+  void setFreeBodyPose(const std::string& body, const Eigen::Vector3d& pos, const Eigen::Quaterniond& rot);
   void setStaticBodyPosition(const std::string& body, const Eigen::Vector3d& pos);  // furniture
   void forward();  // recompute derived quantities after setting the state
 

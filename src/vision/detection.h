@@ -27,6 +27,9 @@ struct Detection {
   // The larger of the box's sides over the target's silhouette along the same image axis, its box projected
   // from the blob's 3-D position (vision/perception.h, target selection); NaN when not computed.
   double extent_ratio = std::numeric_limits<double>::quiet_NaN();
+  // The spread of the blob's 3-D points along the world's up, 10th to 90th percentile (segmentation.h) [m]: an
+  // upright bottle seen whole 0.8 of its height, one lying down at most 0.8 of its diameter; NaN: not computed.
+  double vertical_extent_m = std::numeric_limits<double>::quiet_NaN();
   bool hasDepth() const { return depth_samples > 0 && std::isfinite(depth_m); }
 };
 

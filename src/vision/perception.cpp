@@ -98,7 +98,7 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   const double t_delivery = std::isfinite(now_s_) ? now_s_ : f.stamp_s;
   timing_.onFrame(t_delivery);
   updateTiming(t_delivery);
-  segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, cand_);
+  segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, cand_, f.cam_rot.transpose() * Eigen::Vector3d::UnitZ());
   selectTarget(f);
   o.new_frame = true;
   ++o.frames;
@@ -113,10 +113,34 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
     // Horizontal frame of the capture time: the trunk's heading, z up.
     o.object_hf = rotZ(headingOf(f.base_rot)).transpose() * d;
   }
+  updateLying(f);
   o.servo_det = o.det;
   o.bridged = false;
   if (p_.target_feedforward) feedForward(f);
   return o;
+}
+
+void Perception::updateLying(const CameraImage& f) {
+  PerceptionOut& o = out_;
+  const Detection& d = o.det;
+  o.lying = false;
+  if (!o.seen || d.at_border || d.occluded || !std::isfinite(d.vertical_extent_m) || !(p_.object_height_m > 0)) return;
+  // Seen from above, a standing bottle shows more of its top: no verdict from closer than kLyingMinDepthM or
+  // steeper than kLyingMaxElevationDeg (there its side still holds two thirds of its points: 0.75 of its height
+  // between the percentiles).
+  const Eigen::Vector3d ray = f.cam_rot * d.p_optical;  // to the visible surface, world
+  if (d.depth_m < kLyingMinDepthM || -ray.z() > std::tan(kLyingMaxElevationDeg * M_PI / 180.0) * ray.head<2>().norm()) {
+    return;
+  }
+  o.lying = d.vertical_extent_m < 0.5 * p_.object_height_m;
+  if (!o.lying) {
+    o.lying_streak = 0;
+  } else if (o.lying_streak > 0 && (o.object_world - o.lying_at).norm() <= kLyingStillM) {
+    ++o.lying_streak;
+  } else {
+    o.lying_streak = 1;
+    o.lying_at = o.object_world;
+  }
 }
 
 void Perception::selectTarget(const CameraImage& f) {

@@ -140,6 +140,13 @@ struct PerceptionOut {
   Eigen::Vector3d target_rate = Eigen::Vector3d::Zero();  // the target's own image motion [x_dot, y_dot, 0] [1/s]
   Detection servo_det;            // what the visual servo uses: det, or the prediction when bridged
   bool bridged = false;           // servo_det is a prediction (the object was not in this frame)
+  // Standing or lying (with object_height_m): a whole view of the target (not cut, with depth) whose points spread
+  // vertically less than half its height lies on its side (a bottle knocked over); lying_streak counts such views
+  // in a row at one place (within kLyingStillM of the first: a tumbling bottle in flight is not lying), views
+  // standing reset it; cut views, views from closer than 0.5 m or from steeper than 60 deg above leave it as it is.
+  bool lying = false;
+  int lying_streak = 0;
+  Eigen::Vector3d lying_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // world [m]
   // Target selection of the last frame:
   TargetSelection selection = TargetSelection::None;
   int candidates = 0;             // blobs of the target colour (>= min_area_px, at most Candidates::kCapacity)
@@ -184,6 +191,10 @@ class Perception {
   // (the target half in view).
   bool uncutExtentMatches(const Detection& d, const Eigen::Vector3d& p_world, const CameraImage& f) const;
   void updateTiming(double t);
+  void updateLying(const CameraImage& f);  // (out_.det, object_world) => (lying, lying_streak, lying_at)
+  static constexpr double kLyingStillM = 0.15;           // [m]
+  static constexpr double kLyingMinDepthM = 0.5;         // [m]
+  static constexpr double kLyingMaxElevationDeg = 60.0;  // the view below the horizontal [deg]
 
   PerceptionParams p_;
   std::unique_ptr<ColorSegmenter> segmenter_;

@@ -273,8 +273,34 @@ void ColorSegmenter::describe(int best, const float* depth_m, const CameraIntrin
       out.depth_m = med;
       out.p_optical = K.deproject(out.center_px.x(), out.center_px.y(), med);
       if (p_.occluder_margin_m > 0) out.occluded = occludedSide(best, depth_m, med);
+      if (up_optical_.allFinite()) out.vertical_extent_m = verticalExtent(best, depth_m, K, out);
     }
   }
+}
+
+double ColorSegmenter::verticalExtent(int l, const float* depth_m, const CameraIntrinsics& K, const Detection& d) {
+  // The heights of the blob's points along `up` (the median is done: depth_buf_ is free), the 10th to the 90th
+  // percentile: a fifth of the points may be stray (silhouette pixels seeing the background, depth noise).
+  const float lo = static_cast<float>(p_.depth_min_m), hi = static_cast<float>(p_.depth_max_m);
+  const float ux = static_cast<float>(up_optical_.x() / K.fx), uy = static_cast<float>(up_optical_.y() / K.fy);
+  const float uz = static_cast<float>(up_optical_.z() - up_optical_.x() * K.cx / K.fx - up_optical_.y() * K.cy / K.fy);
+  size_t n = 0;
+  for (int v = d.bbox_y; v < d.bbox_y + d.bbox_h; ++v) {
+    const int* lab = labels_.ptr<int>(v);
+    const float* z = depth_m + static_cast<size_t>(v) * static_cast<size_t>(w_);
+    for (int u = d.bbox_x; u < d.bbox_x + d.bbox_w; ++u) {
+      const float Z = z[u];
+      // up . (Z (u - cx) / fx, Z (v - cy) / fy, Z), the pixel's point in the optical frame
+      if (lab[u] == l && Z >= lo && Z <= hi) depth_buf_[n++] = Z * (ux * u + uy * v + uz);
+    }
+  }
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  float* b = depth_buf_.data();
+  const size_t i10 = n / 10, i90 = n - 1 - n / 10;
+  std::nth_element(b, b + i90, b + n);
+  const float h90 = b[i90];
+  std::nth_element(b, b + i10, b + i90);
+  return static_cast<double>(h90 - b[i10]);
 }
 
 void ColorSegmenter::setSelfMask(const std::vector<uint8_t>& mask) {
@@ -350,7 +376,8 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
 }
 
 int ColorSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
-                              Candidates& out) {
+                              Candidates& out, const Eigen::Vector3d& up_optical) {
+  up_optical_ = up_optical;
   out.count = 0;
   out.overflow = 0;
   for (Detection& d : out.det) {

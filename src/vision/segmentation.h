@@ -20,7 +20,9 @@
 //      filling the image costs no more than a pass over its depths)
 //   -> the occlusion flag (occluder_margin_m): a depth probe just outside each column's and row's end pixels,
 //      beyond the closing's reach; a side whose probes read a surface nearer than the blob (or the robot's
-//      own gripper, setSelfMask()) is cut, as at the image border.
+//      own gripper, setSelfMask()) is cut, as at the image border
+//   -> with the world's up direction (detectAll()), the blob's vertical extent from its depths (standing or
+//      lying, vision/perception.h).
 //
 // Border: the morphology treats outside the image as neutral (as OpenCV's default border does), so the
 // closing joins a blob that comes within close_px/2 pixels of an edge to that edge; at_border is then set.
@@ -50,6 +52,7 @@
 #include <memory>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
 #include "vision/camera_model.h"
@@ -113,8 +116,10 @@ class ColorSegmenter {
   // The same pipeline, keeping every blob of at least min_area_px pixels (up to Candidates::kCapacity, largest
   // first), each with its box, centre, border flag and median depth: out.det[0] is what detect() returns.
   // Returns out.count.
+  // up_optical: the world's up in the camera's optical frame (unit), for each blob's vertical_extent_m; NaN: not
+  // computed.
   int detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
-                Candidates& out);
+                Candidates& out, const Eigen::Vector3d& up_optical = Eigen::Vector3d::Constant(NAN));
 
   // Pixels where the robot sees its own body too near for a depth (vision/self_mask.h): width x height bytes,
   // non-zero there. A probe of the occlusion check on such a pixel is a nearer surface. Empty: none. Set-up
@@ -153,6 +158,10 @@ class ColorSegmenter {
   // and bottom pixel and each row's leftmost and rightmost one, a side is cut when at least
   // kOccludedMinProbes and kOccludedFraction of its probes with a depth read nearer than depth - margin.
   bool occludedSide(int l, const float* depth_m, double depth) const;
+  // The spread of label l's points along up_optical_, 10th to 90th percentile [m] (a cylinder of height h standing:
+  // 0.8 h seen from the side; lying: at most 0.8 of its diameter); NaN with fewer than 2 points with a depth.
+  double verticalExtent(int l, const float* depth_m, const CameraIntrinsics& K, const Detection& d);
+  Eigen::Vector3d up_optical_ = Eigen::Vector3d::Constant(NAN);  // of the current detectAll()
   static constexpr int kOccludedMinProbes = 3;       // a few noisy pixels are not an occluder
   static constexpr double kOccludedFraction = 0.3;   // of the side's probes with a depth
   cv::Rect roi_;
