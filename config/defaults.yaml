@@ -214,7 +214,8 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   start_s: 0.5                    # visual servoing starts here [s], [0, 86400]
   law: paper                      # paper: xi_c = -lambda L^+ e, qd = J_wr^+ xi_c; joint_space: qd = -lambda (L V J_wr)^+ e
   lambda: 3.0                     # IBVS gain [1/s] (paper: 3.0), (0, 100]
-  max_qd: 2.0                     # wrist joint velocity bound [rad/s], (0, 10]
+  max_qd: 4.0                     # wrist joint velocity bound of the IBVS's reference [rad/s] (the Gen3's J5-J7
+                                  #   limit 4.363 rad/s less 8%; 2.0 before issue 24), (0, 10]
   lost_timeout_s: 0.5             # no detection for this long: the object is lost [s], (0, 86400]
   frame_slack: 0.5                # a camera frame is missing when none came for (k + frame_slack) frame periods
                                   #   (1 / camera.rate_hz) after the last one, k = 1, 2, ... [frame periods], [0, 10]

@@ -42,6 +42,35 @@ TEST(Disturbance, BestLawKeepsTheBottleInViewAndRecentres) {
   EXPECT_EQ(countEvents(j, "push_release"), 4);
 }
 
+// Issue 24: a 15 cm forearm push. Pushed up, the wrist point rises 0.24 m and J6 comes within 0.11-0.17 rad of
+// its singularity (J5 and J7 aligned): the camera's pitch then takes J5 and J7 counter-rotating at 1 / sin(J6) =
+// 6-9 times its own rate, and at the IBVS's former wrist bound of 2 rad/s the bottle left the image (75% of the
+// frames in view, never recentred after the z pushes). At 4 rad/s (the Gen3's 4.36 less 8%) the +z push is
+// followed and every let-go recentres within 1.5 s; the Shelbow's swing after the let-go still takes the bottle
+// out for 1.8 s at the paper's 5 N s/m (no joint friction in the model), not at the vision scenarios' 15.
+TEST(Disturbance, AFifteenCentimetrePushIsFollowedAtTheWristsSpeed) {
+  const std::vector<std::string> push15 = {"person_push.distance_m=0.15"};
+  auto j = test::runSummary("disturbance", push15);
+  auto m = j["metrics"];
+  EXPECT_GT(m["max_forearm_displacement_m"].get<double>(), 0.13);
+  EXPECT_GT(m["in_view_fraction"].get<double>(), 0.88);
+  ASSERT_EQ(m["recenter_time_s"].size(), 4u);
+  for (const auto& rt : m["recenter_time_s"]) {
+    ASSERT_FALSE(rt.is_null()) << m["pushes"].dump(2);
+    EXPECT_LT(rt.get<double>(), 1.5);
+  }
+  EXPECT_EQ(test::monitorViolations(j), "");
+
+  bool ok = false;
+  j = test::runSummary("disturbance", {"person_push.distance_m=0.15", "arm.shelbow_kd=[20,15,15]"}, &ok);
+  EXPECT_TRUE(ok) << j["checks"].dump();
+  EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);
+
+  j = test::runSummary("disturbance", {"person_push.distance_m=0.15", "vision.max_qd=2.0"});
+  m = j["metrics"];
+  EXPECT_LT(m["in_view_fraction"].get<double>(), 0.8);  // the former bound: the +z push loses it
+}
+
 // The paper's law alone on the same pushes and seed: the compliant Shelbow's swing (the lever of a forearm
 // push moves the wrist point) takes the bottle out of the image for a part of the frames; the compensation
 // is what keeps it in (README, Results).

@@ -43,7 +43,10 @@ struct IbvsParams {
 
   double lambda = 3.0;  // IBVS gain [1/s] (paper: 3.0)
   enum class Law { Paper, JointSpace } law = Law::Paper;
-  double max_qd = 2.0;  // wrist joint velocity bound [rad/s]; the whole vector is scaled (direction kept)
+  // Wrist joint velocity bound [rad/s]; the whole vector is scaled (direction kept). The Gen3's J5-J7 run at
+  // 4.363 rad/s (facts 2.6): 4.0 keeps 8% for the joint impedance's tracking. At 2.0 (before issue 24) it was
+  // what lost the bottle first on a 15 cm forearm push (disturbance: 75% in view, 91% at 4.0).
+  double max_qd = 4.0;
   // Limits on q_wr^d: J5 and J7 are continuous, J6 is limited (margin from the stops).
   Eigen::Vector3d q_min{-kInf, -kJ6Limit + kLimitMargin, -kInf};  // [rad]
   Eigen::Vector3d q_max{kInf, kJ6Limit - kLimitMargin, kInf};     // [rad]
