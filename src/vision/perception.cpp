@@ -54,14 +54,16 @@ Eigen::Vector3d Perception::objectWorld(const Detection& d, const CameraImage& f
 Eigen::Vector2d Perception::silhouette(const Eigen::Vector3d& p_world, const CameraImage& f,
                                        const Eigen::AlignedBox2d& clip) const {
   constexpr int kRim = 16;        // points per ring: the circle's extent to within 1 - cos(pi / 16) = 2% of r
-  constexpr int kRings = 9;       // rings along the axis: the rims (the extremes of the whole silhouette) and,
-                                  // for a clipped one, the part between them within 2.5 cm
+  // Rings along the axis: the two rims hold the extremes of the whole silhouette (a projection maps the convex
+  // hull of the rims to that of their images); a clipped one also needs the part between them, within 2.5 cm.
+  const bool whole = clip.min() == kWholePlane.min() && clip.max() == kWholePlane.max();
+  const int rings = whole ? 2 : 9;
   constexpr double kMinZ = 0.05;  // [m]
   const double r = p_.object_radius_m, half_h = 0.5 * p_.object_height_m;
   const Eigen::Matrix3d optical_world = f.cam_rot.transpose();
   Eigen::AlignedBox2d box;  // empty
-  for (int ring = 0; ring < kRings; ++ring) {
-    const double z = -half_h + 2.0 * half_h * ring / (kRings - 1);
+  for (int ring = 0; ring < rings; ++ring) {
+    const double z = -half_h + 2.0 * half_h * ring / (rings - 1);
     for (int k = 0; k < kRim; ++k) {
       const double a = 2.0 * M_PI * k / kRim;
       const Eigen::Vector3d pc = optical_world * (p_world + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z) - f.cam_pos);
