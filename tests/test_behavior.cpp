@@ -756,6 +756,8 @@ TEST(BadFiles, NameTheFileTheLineAndTheNode) {
     EXPECT_NE(m.find(expected), std::string::npos) << "message: " << m << "\nexpected: " << expected;
   };
   has(v4("<Nope name=\"x\"/>"), "bad.xml:3: node 'x' (Nope): unknown node ID 'Nope'");
+  has(v4("<!-- run it with --set -->\n<Probe name=\"p\"/>"),
+      "bad.xml:3: malformed XML: '--' inside a comment (XML 1.0 forbids it; strict parsers reject the file)");
   has(v4("<Sequence>\n<Probe name=\"p\" i=\"1\" v=\"1;2;3\"/>\n</Sequence>"),
       "bad.xml:4: node 'p' (Probe): missing required port 'b'");
   has(v4("<Probe name=\"p\" b=\"1\" i=\"1\" v=\"1;2;3\" speed=\"2\"/>"),

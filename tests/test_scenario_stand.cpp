@@ -69,3 +69,16 @@ TEST(ScenarioStand, ARunWhereMuJoCoResetTheStateIsAFailedRun) {
   EXPECT_NE(r.summary["fall_reason"].get<std::string>().find("MuJoCo reset the state"), std::string::npos);
   EXPECT_NEAR(r.summary["sim_time_s"].get<double>(), 0.5, 0.01);  // stopped at the reset, not run on
 }
+
+// The one fall rule of `sag run` and `sag view` (SimSetup::fallReason): a non-finite state is called so, not a
+// tilt (issue 24, found while reading it: NaN failed every comparison and fell through to "tilt"), and a NaN tilt
+// with a finite position is a fall too.
+TEST(ScenarioStand, TheFallRuleNamesEachReason) {
+  sag::app::SimSetup s;  // fall below 0.25 m or beyond 60 deg
+  const Eigen::Vector3d up(0, 0, 0.5), low(0, 0, 0.2), nan(0, 0, std::nan(""));
+  EXPECT_EQ(s.fallReason(up, 10.0), nullptr);
+  EXPECT_STREQ(s.fallReason(low, 10.0), "trunk below fall.min_base_height_m");
+  EXPECT_STREQ(s.fallReason(up, 70.0), "trunk tilt beyond fall.max_tilt_deg");
+  EXPECT_STREQ(s.fallReason(nan, 10.0), "trunk state not finite");
+  EXPECT_STREQ(s.fallReason(up, std::nan("")), "trunk state not finite");
+}

@@ -17,7 +17,7 @@ constexpr double kSteadyS = 1.0;
 
 RunMetrics::RunMetrics(const Scenario& s) : s_(s) {
   phase_s_.reserve(8);
-  yaw_prev_ = yaw_unwrapped_ = s.sim.base_yaw_rad;
+  yaw_.reset(s.sim.base_yaw_rad);
   for (const auto& p : s.sim.pushes) {
     push_end_ = std::max(push_end_, p.start_s + p.duration_s);
     if (p.site == "wrist") wrist_pushes_.push_back({p.force, p.start_s + p.duration_s});
@@ -50,8 +50,7 @@ void RunMetrics::onTick(const TickRecord& r) {
     height_sq_ += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
     ++height_n_;
   }
-  yaw_unwrapped_ += wrapAngle(headingOf(R) - yaw_prev_);
-  yaw_prev_ = headingOf(R);
+  yaw_.step(headingOf(R));
   if (t_speed0_ < 0 && t >= s_.behaviour.script.command_start_s + 1.0) {  // after the command's ramp
     t_speed0_ = t;
     p_speed0_ = st.base_pos;
@@ -148,7 +147,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
   m["drift_m"] = (p_end - s_.sim.base_position).head<2>().norm();
   m["final_base_height_m"] = p_end.z();
   m["max_leg_torque_step_nm"] = max_torque_step_;
-  m["heading_change_deg"] = (yaw_unwrapped_ - s_.sim.base_yaw_rad) * 180.0 / M_PI;
+  m["heading_change_deg"] = (yaw_.unwrapped() - s_.sim.base_yaw_rad) * 180.0 / M_PI;
   double mean_speed = 0;
   if (t_speed0_ >= 0 && t_end > t_speed0_ + 0.5) {
     mean_speed = (rotZ(s_.sim.base_yaw_rad).transpose() * (p_end - p_speed0_)).x() / (t_end - t_speed0_);

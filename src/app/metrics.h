@@ -14,6 +14,7 @@
 
 #include "app/scenario.h"
 #include "app/tick_record.h"
+#include "common/math.h"
 
 namespace sag::app {
 
@@ -42,7 +43,8 @@ class RunMetrics {
   double z_ref_ = 0, max_height_err_ = 0, max_tilt_ = 0, height_sq_ = 0;
   long height_n_ = 0;
   bool z_ref_set_ = false;
-  double t_speed0_ = -1, yaw_prev_ = 0, yaw_unwrapped_ = 0;
+  double t_speed0_ = -1;
+  AngleUnwrapper yaw_;
   Eigen::Vector3d p_speed0_ = Eigen::Vector3d::Zero();
   bool disturbed_ = false;  // pushes or kicks
   double push_end_ = 0, tilt_after_push_ = 0, speed_after_push_ = 0;  // after the last push or kick

@@ -3,6 +3,7 @@
 // the success criteria.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,10 @@ struct SimSetup {
   // Why the trunk counts as fallen (fall.*: too low, tilted too far, or not finite), or nullptr. One rule for
   // `sag run` and `sag view`.
   const char* fallReason(const Eigen::Vector3d& base_pos, double tilt_deg) const {
-    if (!(base_pos.z() < fall_min_height_m || tilt_deg > fall_max_tilt_deg || !base_pos.allFinite())) return nullptr;
-    return base_pos.z() < fall_min_height_m ? "trunk below fall.min_base_height_m" : "trunk tilt beyond fall.max_tilt_deg";
+    if (!base_pos.allFinite() || !std::isfinite(tilt_deg)) return "trunk state not finite";
+    if (base_pos.z() < fall_min_height_m) return "trunk below fall.min_base_height_m";
+    if (tilt_deg > fall_max_tilt_deg) return "trunk tilt beyond fall.max_tilt_deg";
+    return nullptr;
   }
 };
 

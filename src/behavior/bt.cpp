@@ -189,12 +189,27 @@ std::string v3Name(const std::string& id) {
   return id;
 }
 
+// XML 1.0 (2.5) forbids "--" inside a comment; tinyxml2 lets it pass, strict parsers (expat, libxml2, Groot2's
+// Qt) reject the file: so do we. The first offending comment, or nullptr.
+const tinyxml2::XMLComment* commentWithDoubleHyphen(const tinyxml2::XMLNode* n) {
+  for (const tinyxml2::XMLNode* c = n->FirstChild(); c; c = c->NextSibling()) {
+    const tinyxml2::XMLComment* com = c->ToComment();
+    if (com && std::string_view(com->Value()).find("--") != std::string_view::npos) return com;
+    if (const tinyxml2::XMLComment* inner = commentWithDoubleHyphen(c)) return inner;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 Tree TreeBuilder::build(const std::string& xml) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw InputError(source_ + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+  }
+  if (const tinyxml2::XMLComment* c = commentWithDoubleHyphen(&doc)) {
+    throw InputError(source_ + ":" + std::to_string(c->GetLineNum()) +
+                     ": malformed XML: '--' inside a comment (XML 1.0 forbids it; strict parsers reject the file)");
   }
   const El* root = doc.RootElement();
   if (!root || std::string_view(root->Name()) != "root") {

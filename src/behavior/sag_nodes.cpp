@@ -308,15 +308,13 @@ class TurnBase : public SagAction {
     double deg = 180;
     getInput("angle_deg", deg);
     remaining_ = deg * M_PI / 180.0;
-    yaw_prev_ = c_.model->heading();
+    yaw_.reset(c_.model->heading());
     ++c_.stats.search_turns;
     c_.refs.trot = true;
     return run();
   }
   Status run() override {
-    const double yaw = c_.model->heading();
-    remaining_ -= wrapAngle(yaw - yaw_prev_);
-    yaw_prev_ = yaw;
+    remaining_ -= yaw_.step(c_.model->heading());
     arm(searchCirclePose(c_.p.search, 0, 0));
     c_.wrist_phi = 0;
     const double r = c_.p.turn_rate_radps;
@@ -329,7 +327,8 @@ class TurnBase : public SagAction {
   }
 
  private:
-  double remaining_ = 0, yaw_prev_ = 0;
+  double remaining_ = 0;
+  AngleUnwrapper yaw_;
 };
 
 // Local search: the camera to the direction the object was last seen in, then a sweep about it.

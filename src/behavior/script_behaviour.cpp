@@ -47,11 +47,11 @@ const References& ScriptBehaviour::tick(const RobotModel& model, const RobotStat
   // Heading, unwrapped, for the turn task.
   const double yaw = model.heading();
   if (!yaw_init_) {
-    yaw_start_ = yaw_unwrapped_ = yaw_prev_ = yaw;
+    yaw_start_ = yaw;
+    yaw_.reset(yaw);
     yaw_init_ = true;
   }
-  yaw_unwrapped_ += wrapAngle(yaw - yaw_prev_);
-  yaw_prev_ = yaw;
+  yaw_.step(yaw);
 
   ref_.base = locomotion::BaseCommand{};
   ref_.base.height = p_.command.height;
@@ -62,7 +62,7 @@ const References& ScriptBehaviour::tick(const RobotModel& model, const RobotStat
     ref_.base.yaw_rate = p_.command.yaw_rate;
     if (p_.yaw_delta_rad != 0) {
       // Turn task: a P law on the remaining heading change, saturated at the yaw-rate limit.
-      const double remaining = yaw_start_ + p_.yaw_delta_rad - yaw_unwrapped_;
+      const double remaining = yaw_start_ + p_.yaw_delta_rad - yaw_.unwrapped();
       const double max_rate = std::fabs(p_.command.yaw_rate) > 0 ? std::fabs(p_.command.yaw_rate) : p_.max_yaw_rate;
       ref_.base.yaw_rate = std::clamp(1.5 * remaining, -max_rate, max_rate);
     }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "behavior/behaviour.h"
+#include "common/math.h"
 #include "common/events.h"
 
 namespace sag::behavior {
@@ -39,7 +40,8 @@ class ScriptBehaviour : public Behaviour {
   arm::ArmReference home_;
   EventQueue& events_;
   References ref_;
-  double yaw_start_ = 0, yaw_unwrapped_ = 0, yaw_prev_ = 0;
+  double yaw_start_ = 0;
+  AngleUnwrapper yaw_;
   bool yaw_init_ = false, trot_reported_ = false, stop_reported_ = false;
 };
 

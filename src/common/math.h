@@ -34,6 +34,23 @@ inline double tiltOf(const Mat3& R) { return std::acos(std::clamp(R(2, 2), -1.0,
 
 inline double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
+// A heading followed through +-pi (a base turning by more than half a turn): step() gives the change since the
+// last call, wrapped, and adds it to unwrapped().
+class AngleUnwrapper {
+ public:
+  void reset(double a) { prev_ = unwrapped_ = a; }
+  double step(double a) {
+    const double d = wrapAngle(a - prev_);
+    prev_ = a;
+    unwrapped_ += d;
+    return d;
+  }
+  double unwrapped() const { return unwrapped_; }
+
+ private:
+  double prev_ = 0, unwrapped_ = 0;
+};
+
 // Rotation error e with R_des = exp([e]x) R (axis-angle, in the frame both rotations are expressed in).
 inline Vec3 rotationError(const Mat3& R_des, const Mat3& R) {
   const Eigen::AngleAxisd aa(R_des * R.transpose());
