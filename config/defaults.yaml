@@ -110,7 +110,7 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
                                   # impedance: Shelbow eq. 6 + wrist eq. 7 or 8; velocity: stiff baseline arm
                                   #   (with vision: IBVS through all seven joints, stiff joint loops);
                                   # full_arm_ibvs: IBVS through all seven joints, each in joint impedance
-                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (README, Results: campaigns)
+                                  #   (arm.full_arm_kpj/kdj); otherwise as impedance (docs/results.md, campaigns)
   wrist_mode: joint               # joint: eq. 8 joint impedance; cartesian: eq. 7 end-effector impedance
   shelbow_kp: [200.0, 50.0, 50.0] # K_p^sh, HF x y z [N/m] (paper: 50 on y and z)
   shelbow_kd: [20.0, 5.0, 5.0]    # K_d^sh [N s/m] (paper: 5 on y and z)
@@ -121,7 +121,7 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   wrist_kpj: [100.0, 100.0, 100.0]  # K_pj^wr [N m/rad] (paper: 100)
   wrist_kdj: [5.0, 5.0, 5.0]        # K_dj^wr [N m s/rad] (paper: 5)
   full_arm_kpj: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0, 100.0]  # full_arm_ibvs: eq. 8 on J1-J7 [N m/rad]
-  full_arm_kdj: [20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0]           #   [N m s/rad] (J1-J4: 20, README deviations)
+  full_arm_kdj: [20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0]           #   [N m s/rad] (J1-J4: 20, docs/deviations.md)
   wrist_kpc: [300.0, 300.0, 300.0]  # K_pc^wr, end-effector [N/m]
   wrist_kdc: [10.0, 10.0, 10.0]     # K_dc^wr [N s/m]
   wrist_k_roll: 5.0               # camera roll about the tool axis [N m/rad]

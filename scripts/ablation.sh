@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The campaigns behind README "Results: campaigns" (issue 10): the arm ablation on `disturbance` and `throw`
+# The campaigns behind docs/results.md (campaigns) (issue 10): the arm ablation on `disturbance` and `throw`
 # (20 seeds x 3 arms each, the same seeds under each arm) and `sag-bottle` over 50 seeds. Each prints its
 # table (campaign.md) and leaves every trial's run folder under OUT (default runs/). About 3 h of CPU on
-# this 2-core machine: run it where cores are free, or spread it with --shard (README, Campaigns).
+# this 2-core machine: run it where cores are free, or spread it with --shard (docs/campaigns.md).
 #   bash scripts/ablation.sh [OUT] [JOBS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +18,7 @@ ARMS=(--compare arm.mode=impedance,full_arm_ibvs,velocity)
 
 # Sec. V-C, the flight and the catch (8 s: the throw starts at 2.8-3.4 s, drawn per seed); success = the
 # bottle in every frame delivered after vision.metrics_start_s, |e| <= success.max_feature_err, no fall.
-# The paper's law (add --set vision.target_feedforward=true for the feed-forward of README, Moving targets).
+# The paper's law (add --set vision.target_feedforward=true for the feed-forward of docs/scenes.md, Moving targets).
 THROW=(--trials 20 --jobs "$JOBS" --seed 0 --duration 8 --randomize throws.start_s=2.8:3.4
        --set "success.checks=[tilt,in_view]" "${ARMS[@]}")
 "$SAG" campaign throw "${THROW[@]}" --out "$OUT/ablation-throw"

@@ -15,7 +15,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libalglib-dev coinor-libipopt-dev libvisp-dev  # test-only oracles (QP, IBVS)
   ffmpeg gnuplot-nox                 # video and plots of a run
-  parallel                           # campaigns across cores or machines (README, Campaigns)
+  parallel                           # campaigns across cores or machines (docs/campaigns.md)
   slurm-wlm munge                    # the Slurm campaign test: a one-node Slurm (tests/slurm_campaign.sh)
 )
 missing=()

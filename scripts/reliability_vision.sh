@@ -4,7 +4,7 @@
 #   bash scripts/reliability_vision.sh [OUT] [JOBS] [PART...]   (OUT default runs/reliability-vision;
 #                                                   PART: servo, sag, model, sagfaults; default servo sag)
 # Every campaign runs with --resume: the same command again goes on where a stopped one ended (a campaign's
-# finished trials are kept; README, Campaigns).
+# finished trials are kept; docs/campaigns.md).
 # servo: `visual-servo-trot` for 8 s (the trot from 1.6-2.4 s, drawn: a whole 1.3 Hz cycle of gait phase;
 #   depth noise 0.5-2x drawn), 50 seeds per camera fault and level; success = its checks (the bottle seen in
 #   every delivered frame with |e| < 0.15, tilt < 5 deg) and no fall, trip or MuJoCo warning. About 6 min per

@@ -437,7 +437,7 @@ TEST(CampaignCli, CrashingAndFailingTrialsAreRecorded) {
   EXPECT_NE(text.find("| no summary.json (exit 3) | 1 |"), std::string::npos) << text;
 }
 
-// The README's GNU parallel form, run for real where GNU parallel is installed.
+// docs/campaigns.md's GNU parallel form, run for real where GNU parallel is installed.
 TEST(CampaignCli, GnuParallelForm) {
   if (shell("command -v parallel").code != 0) GTEST_SKIP() << "GNU parallel is not installed (apt-get install parallel)";
   const fs::path dir = tempDir("parallel");

@@ -73,7 +73,7 @@ TEST(Disturbance, AFifteenCentimetrePushIsFollowedAtTheWristsSpeed) {
 
 // The paper's law alone on the same pushes and seed: the compliant Shelbow's swing (the lever of a forearm
 // push moves the wrist point) takes the bottle out of the image for a part of the frames; the compensation
-// is what keeps it in (README, Results).
+// is what keeps it in (docs/results.md).
 TEST(Disturbance, PaperLawAloneLosesFramesTheCompensationKeeps) {
   const auto j = test::runSummary("disturbance", {"vision.compensate_ego_motion=false"});
   const auto& m = j["metrics"];

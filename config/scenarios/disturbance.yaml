@@ -3,7 +3,7 @@
 # the base frame in turn: the hand moves 10 cm in 1 s through a 2000 N/m, 50 N s/m spring-damper, holds 1 s
 # and lets go. The paper's gains: K_p^sh = 50 N/m and K_d^sh = 5 N s/m on y and z, K_pj^wr = 100,
 # K_dj^wr = 5 (defaults.yaml). The compliant Shelbow yields; the wrist keeps the bottle in view.
-# The paper's law alone: --set vision.compensate_ego_motion=false (README, Results).
+# The paper's law alone: --set vision.compensate_ego_motion=false (docs/results.md).
 scenario:
   description: "Pushes on the forearm by a person while trotting and visual servoing (paper Sec. V-A)"
   duration_s: 22.0

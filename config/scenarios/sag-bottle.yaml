@@ -16,7 +16,7 @@ objects:
 arm:
   mode: impedance
   # The paper's Approach gains K_p^sh = 50 N/m on y and z; the damping raised from 5 to 15 N s/m as in the
-  # other vision scenarios (no joint friction in the model, README deviations).
+  # other vision scenarios (no joint friction in the model, docs/deviations.md).
   shelbow_kd: [20.0, 15.0, 15.0]
 behaviour:
   kind: tree

@@ -21,7 +21,7 @@ objects:
   bottle_position: [2.8, 1.25, 1.11]   # in person1's hand (People places it there)
 arm:
   mode: impedance
-  shelbow_kd: [20.0, 15.0, 15.0]    # as sag-bottle (README deviations)
+  shelbow_kd: [20.0, 15.0, 15.0]    # as sag-bottle (docs/deviations.md)
 behaviour:
   kind: tree
   tree: config/trees/sag.xml

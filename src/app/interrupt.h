@@ -28,7 +28,7 @@ int stopSignal();
 // "SIGINT", "SIGTERM", else "signal N".
 const char* signalName(int sig);
 
-// Exit codes of `sag` (README, "Exit code 0: ...").
+// Exit codes of `sag` (docs/cli.md).
 enum ExitCode : int {
   kExitSuccess = 0,        // the run completed and met its success criteria; a campaign's table is written
   kExitFailed = 1,         // the run completed (or fell, or the supervisor tripped) and failed its criteria

@@ -7,7 +7,7 @@
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
 //                [--compare KEY=V1,V2,...] [--shard I/K] [--resume] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
-// Exit codes (app/interrupt.h, README): 0 the run completed and met its success criteria; 1 it completed (or fell,
+// Exit codes (app/interrupt.h, docs/cli.md): 0 the run completed and met its success criteria; 1 it completed (or fell,
 // or the supervisor tripped) and failed them; 2 bad input (command line, unknown scenario, malformed YAML, unknown
 // key, a value out of its range, a model that fails to load, ...), nothing ran; 3 an internal error (an exception
 // during the run: summary.json holds "error"); 130 / 143: stopped by SIGINT / SIGTERM, the folder written.

@@ -4,7 +4,7 @@
 // (behavior/teleop.h) until 'G' starts the scenario's behaviour; the mouse moves the camera and pushes bodies
 // (MuJoCo's perturbation: a force through World::setPerturbation, never a pose). The eye-in-hand camera is
 // rendered in the window's own GL context (MuJoCo 2.2 binds GL once per process: no sim::Renderer here) and
-// fed to the robot through sim::CameraSensor exactly as the runner does. Keys: README, "Viewer", or 'H'.
+// fed to the robot through sim::CameraSensor exactly as the runner does. Keys: docs/viewer.md, or 'H'.
 #pragma once
 
 #include <string>

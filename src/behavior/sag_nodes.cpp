@@ -502,7 +502,7 @@ class ApproachObject : public ServoedWalk {
   bool walking_ = false, back_ = false;  // the walk has begun; it backs off (it began nearer than stop_depth)
 };
 
-// Grasp, first part: the wrist held at the object's height (plus wrist_above_object_m, see README deviations)
+// Grasp, first part: the wrist held at the object's height (plus wrist_above_object_m, see docs/deviations.md)
 // with its longitudinal distance reduced, the wrist still servoing, the base walking until the object is
 // walk_stop_m ahead of the trunk.
 class WalkIntoReach : public ServoedWalk {

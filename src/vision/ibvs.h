@@ -11,7 +11,7 @@
 //                    joint rates to feature rates, so e_s decays as exp(-lambda t) wherever it is regular.
 // See docs/ibvs.md for the frames, the transport of the paper's J_wr and the measured decay rates.
 // Full arm (IbvsParams::Joints::Arm, the ablation's baseline, not the paper): the same laws with the seven arm
-// columns J_a of the camera Jacobian in place of J_wr, so q^d, qd^d cover J1-J7 (README, Results: campaigns).
+// columns J_a of the camera Jacobian in place of J_wr, so q^d, qd^d cover J1-J7 (docs/results.md, campaigns).
 //
 // Late or missing frames (issue 11; vision/frame_timing.h): qd^d is the last frame's, held while at most
 // IbvsParams::frames.hold_frames frames are missing, then decayed to zero with frames.decay_tau_s; a frame
