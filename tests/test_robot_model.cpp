@@ -1,7 +1,11 @@
 // RobotModel against finite differences and against MuJoCo's own forward dynamics.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 
 #include "app/scenario.h"
 #include "app/setup.h"
@@ -212,4 +216,25 @@ TEST(RobotModel, DynamicsMatchMuJoCoOnAStandingRobot) {
       expectDynamicsMatch(world, model);
     }
   }
+}
+
+// The foot's radius comes from the model (the foot spheres of models/hyqreal_gen3.xml, 32 mm: facts 1.4), not
+// from a number copied into the controller; a model whose foot is not a sphere is an error naming the file.
+TEST(RobotModel, TheFootRadiusIsTheModelsFootSphere) {
+  RobotModel model(robotModelPath());
+  for (int l = 0; l < kNumLegs; ++l) EXPECT_DOUBLE_EQ(model.footRadius(l), 0.032) << l;
+  std::ifstream in(robotModelPath());
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string sphere = "<geom type=\"sphere\" size=\"0.032\"";
+  ASSERT_NE(xml.find(sphere), std::string::npos);
+  xml.replace(xml.find(sphere), sphere.size(), "<geom type=\"capsule\" size=\"0.032 0.01\"");
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() / "sag_test_foot_not_a_sphere.xml";
+  std::ofstream(bad) << xml;
+  try {
+    RobotModel m(bad.string());
+    ADD_FAILURE() << "a capsule foot was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("foot geom 'LF_foot': expected a sphere"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(bad);
 }

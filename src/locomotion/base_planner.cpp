@@ -23,10 +23,10 @@ double clampFlag(double v, double lo, double hi, bool& flag) {
 
 void BasePlanner::reset(const RobotModel& model, double height) {
   yaw_ = model.heading();
-  // Flat ground under the feet: the lowest foot centre minus the foot radius.
-  double z = model.footPosition(0).z();
-  for (int l = 1; l < kNumLegs; ++l) z = std::min(z, model.footPosition(l).z());
-  ground_z_ = z - 0.032;
+  // Flat ground under the feet: the lowest foot sphere's bottom.
+  double z = model.footPosition(0).z() - model.footRadius(0);
+  for (int l = 1; l < kNumLegs; ++l) z = std::min(z, model.footPosition(l).z() - model.footRadius(l));
+  ground_z_ = z;
   f_ = BaseCommand{};
   f_.height = height;
   ref_.pos = model.basePosition();

@@ -49,6 +49,11 @@ RobotModel::RobotModel(const std::string& robot_xml) : path_(robot_xml) {
   }
   for (int l = 0; l < kNumLegs; ++l) {
     foot_site_[l] = requireId(m_, mjOBJ_SITE, std::string(kFootSites[l]).c_str(), robot_xml);
+    const int g = requireId(m_, mjOBJ_GEOM, std::string(kFootSites[l]).c_str(), robot_xml);  // the geom of that name
+    if (m_->geom_type[g] != mjGEOM_SPHERE) {
+      throw InputError(robot_xml + ": foot geom '" + std::string(kFootSites[l]) + "': expected a sphere");
+    }
+    foot_radius_[l] = m_->geom_size[3 * g];
   }
   wrist_site_ = requireId(m_, mjOBJ_SITE, kWristSite, robot_xml);
   ee_site_ = requireId(m_, mjOBJ_SITE, kTcpSite, robot_xml);

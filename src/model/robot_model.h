@@ -56,6 +56,7 @@ class RobotModel {
   // Feet (stance Jacobians: rows of J_st for one foot, world frame).
   const Eigen::Vector3d& footPosition(int leg) const { return p_foot_[leg]; }
   const Jacobian3& footJacobian(int leg) const { return J_foot_[leg]; }
+  double footRadius(int leg) const { return foot_radius_[leg]; }  // the foot sphere's, from the model [m]
 
   // Arm. Wrist point WR (on the J5 axis at the J6 axis): position and position Jacobian (world).
   const Eigen::Vector3d& wristPosition() const { return p_wrist_; }
@@ -96,6 +97,7 @@ class RobotModel {
   std::array<int, kNumJoints> qpos_adr_{};
   std::array<int, kNumDofs> dof_of_u_{};  // MuJoCo dof index of each u component
   std::array<int, kNumLegs> foot_site_{};
+  std::array<double, kNumLegs> foot_radius_{};
   int wrist_site_ = -1, ee_site_ = -1, cam_id_ = -1, arm_base_body_ = -1, base_body_ = -1;
   int base_qpos_ = 0;
 
