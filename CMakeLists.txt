@@ -51,14 +51,13 @@ endif()
 # Where the models and configs live; compiled in so that `sag` runs from any folder.
 set(SAG_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
-# Controller side: a library a real robot could link without sim/.
-file(GLOB SAG_CORE_SOURCES CONFIGURE_DEPENDS
-  src/common/*.cpp src/control/*.cpp src/model/*.cpp src/locomotion/*.cpp src/arm/*.cpp
-  src/vision/*.cpp src/behavior/*.cpp)
-add_library(sag_core STATIC ${SAG_CORE_SOURCES})
-target_include_directories(sag_core PUBLIC src)
-target_compile_definitions(sag_core PUBLIC SAG_SOURCE_DIR="${SAG_SOURCE_DIR}")
-target_link_libraries(sag_core PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
+# The robot's computer (src/robot/, with src/common/): a library a real robot or another simulator links without
+# sim/ or app/ (tests/CMakeLists.txt checks both its includes and its symbols).
+file(GLOB_RECURSE SAG_ROBOT_SOURCES CONFIGURE_DEPENDS src/common/*.cpp src/robot/*.cpp)
+add_library(sag_robot STATIC ${SAG_ROBOT_SOURCES})
+target_include_directories(sag_robot PUBLIC src)
+target_compile_definitions(sag_robot PUBLIC SAG_SOURCE_DIR="${SAG_SOURCE_DIR}")
+target_link_libraries(sag_robot PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
   nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${OpenCV_LIBS})
 
 # Simulation: the MuJoCo world, sensors, renderer, scripted actors.
@@ -66,7 +65,7 @@ file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
 # EGL and OSMesa are dlopen()ed by the renderer (see renderer.cpp: MuJoCo binds GL functions once per
 # process); these targets bring their headers, and --as-needed drops the unused link entries.
-target_link_libraries(sag_sim PUBLIC sag_core OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA Threads::Threads)
+target_link_libraries(sag_sim PUBLIC sag_robot OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA Threads::Threads)
 
 # The application layer (everything of the CLI but main) and the CLI itself.
 file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

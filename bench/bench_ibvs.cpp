@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "app/scenario.h"
-#include "model/robot_model.h"
-#include "vision/ibvs.h"
+#include "robot/model/robot_model.h"
+#include "robot/vision/ibvs.h"
 
 using namespace sag;
 using namespace sag::vision;

@@ -7,11 +7,10 @@
 #include <vector>
 
 #include "app/scenario.h"
-#include "app/stages.h"
-#include "app/setup.h"
-#include "arm/arm_controller.h"
-#include "locomotion/qp_solver.h"
-#include "model/robot_model.h"
+#include "app/simulation.h"
+#include "robot/arm/arm_controller.h"
+#include "robot/locomotion/qp_solver.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 #ifdef SAG_BENCH_WITH_ALGLIB
@@ -38,18 +37,13 @@ const Recording& recording() {
   static const Recording rec = [] {
     Recording r;
     const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
-    sim::World world(s.sim.scene_path);
-    app::setUpWorld(s, world);
-    RobotModel model(robotModelPath());
-    app::RobotStages c(s, model);
+    app::Simulation sim(s);
     for (int k = 0; k < 4000; ++k) {
-      const RobotState st = world.measure().state;
-      model.update(st);
-      world.setCommand(c.tick(model, st, nullptr, world.timestep()));
-      world.step();
+      sim.step();
+      const RobotState& st = sim.record().state;
       if (st.time_s < 1.0) continue;  // trotting from 0.5 s
       r.states.push_back(st);
-      const auto& t = c.wbc().locomotion()->trunk();
+      const auto& t = sim.robot().wbc().locomotion()->trunk();
       r.qps.push_back({t.lastH(), t.lastC(), t.lastG(), t.lastLb(), t.lastUb()});
     }
     return r;
@@ -74,16 +68,15 @@ double since(Clock::time_point t0) { return std::chrono::duration<double, std::m
 static void BM_ControlTickRecordedTrot(benchmark::State& state) {
   const Recording& rec = recording();
   const auto s = app::loadScenario("arm-track", {"camera.enabled=false"});
-  RobotModel model(robotModelPath());
-  app::RobotStages c(s, model);
+  Robot robot(s.robot);
+  RobotSensors sensors;
   std::vector<double> us;
   us.reserve(1 << 20);
   size_t i = 0;
   for (auto _ : state) {
-    const RobotState& st = rec.states[i++ % rec.states.size()];
+    sensorsOf(rec.states[i++ % rec.states.size()], sensors);
     const auto t0 = Clock::now();
-    model.update(st);
-    benchmark::DoNotOptimize(c.tick(model, st, nullptr, 0.001));
+    benchmark::DoNotOptimize(robot.tick(sensors));
     us.push_back(since(t0));
   }
   report(state, us);
@@ -95,7 +88,7 @@ static void BM_ArmTick(benchmark::State& state) {
   const Recording& rec = recording();
   const auto s = app::loadScenario("arm-track", {});
   RobotModel model(robotModelPath());
-  arm::ArmController arm(s.control.wbc.arm);
+  arm::ArmController arm(s.robot.wbc.arm);
   arm::ArmReference ref = arm::homeReference(model, s.sim.q_init);
   ref.wrist_mode = arm::WristMode::Cartesian;
   ActuatorVector tau = ActuatorVector::Zero();

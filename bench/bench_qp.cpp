@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "locomotion/qp_solver.h"
+#include "robot/locomotion/qp_solver.h"
 #include "support/trunk_qp_problems.h"
 
 #ifdef SAG_BENCH_WITH_ALGLIB

@@ -2,9 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include "app/scenario.h"
-#include "app/setup.h"
-#include "locomotion/posture_controller.h"
-#include "model/robot_model.h"
+#include "app/simulation.h"
+#include "robot/locomotion/posture_controller.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 using namespace sag;
@@ -28,7 +28,7 @@ BENCHMARK(BM_RobotModelUpdate)->Unit(benchmark::kMicrosecond);
 static void BM_PostureControlTick(benchmark::State& state) {
   const auto s = app::loadScenario("stand-posture", {});
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.control.wbc.posture);
+  locomotion::PostureController controller(s.robot.wbc.posture);
   RobotState st;
   st.base_pos = Eigen::Vector3d(0, 0, 0.49);
   st.q = s.sim.q_init;
@@ -44,7 +44,7 @@ static void BM_PhysicsStepStanding(benchmark::State& state) {
   sim::World world(s.sim.scene_path);
   app::setUpWorld(s, world);
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.control.wbc.posture);
+  locomotion::PostureController controller(s.robot.wbc.posture);
   for (int k = 0; k < 500; ++k) {  // settle on the feet first
     const RobotState st = world.measure().state;
     model.update(st);

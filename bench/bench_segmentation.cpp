@@ -18,7 +18,7 @@
 
 #include "sim/renderer.h"
 #include "sim/world.h"
-#include "vision/segmentation.h"
+#include "robot/vision/segmentation.h"
 
 namespace {
 

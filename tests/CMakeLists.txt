@@ -14,10 +14,17 @@ string(REPLACE "-std=c++17" "" CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
 
 # One executable per tests/test_*.cpp; "scenario" tests (long physical runs) get their own label.
 file(GLOB SAG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# The robot's computer's own tests link sag_robot alone: they build only while it needs nothing of sim/ or app/.
+set(SAG_ROBOT_ONLY_TESTS test_robot test_behavior test_gait test_qp test_sag_motion test_target_estimator
+    test_target_selection)
 foreach(src ${SAG_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sag_app GTest::gtest GTest::gtest_main GTest::gmock)
+  if(name IN_LIST SAG_ROBOT_ONLY_TESTS)
+    target_link_libraries(${name} PRIVATE sag_robot GTest::gtest GTest::gtest_main GTest::gmock)
+  else()
+    target_link_libraries(${name} PRIVATE sag_app GTest::gtest GTest::gtest_main GTest::gmock)
+  endif()
   target_compile_definitions(${name} PRIVATE SAG_BINARY="$<TARGET_FILE:sag>" SAG_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} sag)
   if(name MATCHES "^test_scenario")
@@ -37,6 +44,14 @@ if(TARGET test_ibvs AND VISP_FOUND)
   target_link_libraries(test_ibvs PRIVATE ${VISP_LIBRARIES})
   target_compile_definitions(test_ibvs PRIVATE SAG_HAVE_VISP=1)
 endif()
+
+# The boundary of the robot's computer (docs/architecture.md): no file under src/robot/ or src/common/ includes
+# sim/ or app/, and the sag_robot library refers to no symbol of sag::sim or sag::app.
+add_test(NAME RobotLibrary.IncludesNothingOfSimOrApp
+         COMMAND sh -c "! grep -rnE '#include [<\"](sim|app)/' '${PROJECT_SOURCE_DIR}/src/robot' '${PROJECT_SOURCE_DIR}/src/common'")
+add_test(NAME RobotLibrary.LinksNothingOfSimOrApp
+         COMMAND sh -c "nm -C '$<TARGET_FILE:sag_robot>' > /dev/null && ! nm -C '$<TARGET_FILE:sag_robot>' | grep -E ' U sag::(sim|app)::'")
+set_tests_properties(RobotLibrary.IncludesNothingOfSimOrApp RobotLibrary.LinksNothingOfSimOrApp PROPERTIES LABELS unit)
 
 # The Slurm path of `sag campaign` for real (a private one-node Slurm, a 2-task job array, merged, compared
 # with the local run). Exit code 77, shown as skipped with the reason, where Slurm cannot start (not root,

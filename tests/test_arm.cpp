@@ -6,12 +6,12 @@
 
 #include "support/pipeline.h"
 #include "app/scenario.h"
-#include "app/setup.h"
-#include "arm/arm_controller.h"
-#include "arm/postures.h"
+#include "app/simulation.h"
+#include "robot/arm/arm_controller.h"
+#include "robot/arm/postures.h"
 #include "common/pinv.h"
-#include "locomotion/locomotion_controller.h"
-#include "model/robot_model.h"
+#include "robot/locomotion/locomotion_controller.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 using namespace sag;
@@ -38,7 +38,7 @@ struct StandingArm {
 
   explicit StandingArm(const arm::ArmParams& p) {
     app::setUpWorld(s, world);
-    auto lp = s.control.wbc.locomotion;
+    auto lp = s.robot.wbc.locomotion;
     lp.nominal_feet_hf = locomotion::nominalFeet(model, s.sim.q_init);
     loco = std::make_unique<locomotion::LocomotionController>(lp);
     arm = std::make_unique<arm::ArmController>(p);
@@ -51,7 +51,7 @@ struct StandingArm {
       const RobotState st = world.measure().state;
       model.update(st);
       locomotion::BaseCommand cmd;
-      cmd.height = s.behaviour.script.command.height;
+      cmd.height = s.robot.behaviour.script.command.height;
       ActuatorVector tau = loco->update(model, st, cmd, world.timestep());
       arm->update(model, st, ref_at(st.time_s), world.timestep(), tau);
       for (int j = kArmJoint; j < kArmJoint + kNumArmJoints; ++j) {
@@ -69,7 +69,7 @@ struct StandingArm {
 };
 
 arm::ArmParams impedanceParams(const app::Scenario& s) {
-  arm::ArmParams p = s.control.wbc.arm;
+  arm::ArmParams p = s.robot.wbc.arm;
   p.mode = arm::ArmMode::Impedance;
   p.shelbow.kp = Eigen::Vector3d(300, 200, 200);
   p.shelbow.kd = Eigen::Vector3d(30, 25, 25);

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "behavior/bt.h"
-#include "behavior/tree_behaviour.h"
+#include "robot/behavior/bt.h"
+#include "robot/behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "support/alloc_counter.h"
 #include "support/scratch.h"

@@ -28,7 +28,7 @@ TEST(CameraSensor, FramesAt30HzArriveOneFrameLate) {
       min_age = std::min(min_age, t - d->stamp_s);
     }
     if (cam.due(t)) {
-      cam.capture(f, t, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+      cam.capture(f, t);
       ++captured;
     }
   }
@@ -43,7 +43,7 @@ TEST(CameraSensor, DepthNoiseFollowsTheD435iRmsLaw) {
   CameraSensorParams p;  // subpixel 0.08, B = 50 mm, f = 390 px: RMS(2 m) = 4 * 0.08 / 19.5 = 16.4 mm
   CameraSensor cam(p);
   const RgbdFrame f = flatFrame(2.0f, 200, 200);
-  cam.capture(f, 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  cam.capture(f, 0.0);
   const CameraFrame* d = cam.deliver(1.0);
   ASSERT_NE(d, nullptr);
   double sum = 0, sq = 0;
@@ -65,7 +65,7 @@ TEST(CameraSensor, DepthNoiseIsGaussianAndIndependentFromPixelToPixel) {
   CameraSensorParams p;
   CameraSensor cam(p);
   const RgbdFrame f = flatFrame(2.0f, 400, 400);
-  cam.capture(f, 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  cam.capture(f, 0.0);
   const CameraFrame* d = cam.deliver(1.0);
   ASSERT_NE(d, nullptr);
   const double sigma = cam.depthRms(2.0);
@@ -94,7 +94,7 @@ TEST(CameraSensor, OutOfRangeDepthIsInvalidAndDropsFollowTheirProbability) {
   const RgbdFrame close = flatFrame(0.1f), far = flatFrame(15.0f);
   int kept = 0;
   for (int k = 0; k < 2000; ++k) {
-    const bool ok = cam.capture(k % 2 ? close : far, k / 30.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+    const bool ok = cam.capture(k % 2 ? close : far, k / 30.0);
     if (const CameraFrame* d = cam.deliver(k / 30.0 + 1.0)) {
       EXPECT_EQ(d->image.depth_m[0], 0.0f);  // 0.1 m is below min-Z, 15 m beyond the range
     }
@@ -110,7 +110,7 @@ TEST(CameraSensor, TheSameSeedGivesTheSameNoise) {
   p.seed = 7;
   CameraSensor a(p), b(p);
   const RgbdFrame f = flatFrame(1.5f);
-  a.capture(f, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
-  b.capture(f, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  a.capture(f, 0);
+  b.capture(f, 0);
   EXPECT_EQ(a.deliver(1)->image.depth_m, b.deliver(1)->image.depth_m);
 }

@@ -14,7 +14,7 @@
 #include "app/interrupt.h"
 #include "app/scenario.h"
 #include "common/config.h"
-#include "model/robot_model.h"
+#include "robot/model/robot_model.h"
 #include "support/input_error.h"
 
 namespace {

@@ -341,8 +341,8 @@ TEST(Faults, CameraDepthHolesCoverTheirFractionAndLeaveTheNominalNoiseAsItWas) {
     holes.hole_fraction = 0.2;
     holes.hole_radius_px = radius;
     sim::CameraSensor a(nominal), b(holes);
-    a.capture(f, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
-    b.capture(f, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+    a.capture(f, 0);
+    b.capture(f, 0);
     const sim::CameraFrame* fa = a.deliver(1);
     const sim::CameraFrame* fb = b.deliver(1);
     ASSERT_TRUE(fa && fb);
@@ -371,7 +371,7 @@ TEST(Faults, CameraExtraLatencyAndDropsAddToTheNominalOnes) {
       min_age = std::min(min_age, t - d->stamp_s);
       ++delivered;
     }
-    if (cam.due(t)) cam.capture(f, t, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+    if (cam.due(t)) cam.capture(f, t);
   }
   EXPECT_GE(min_age, p.latency_s + 0.1 - 1e-9);
   EXPECT_LE(min_age, p.latency_s + 0.1 + kDt + 1e-9);
@@ -407,7 +407,7 @@ TEST(Faults, TheInjectorsAllocateNothingPerTick) {
   std::vector<RobotState> truth;
   for (long k = 0; k < 1000; ++k) truth.push_back(truthAt(k));
   // Warm-up: the camera's ring buffers get their images with the first frames.
-  for (int k = 0; k < 10; ++k) cam.capture(f, k / 30.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  for (int k = 0; k < 10; ++k) cam.capture(f, k / 30.0);
   double sink = 0;
   long allocations = 0;
   {
@@ -416,7 +416,7 @@ TEST(Faults, TheInjectorsAllocateNothingPerTick) {
       const RobotState& e = sf.estimate(truth[k]);
       sink += e.q[0];
       sink += af.apply(k * kDt, ActuatorVector::Constant(1.0))[0];
-      if (k % 33 == 0) cam.capture(f, 10 + k * kDt, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+      if (k % 33 == 0) cam.capture(f, 10 + k * kDt);
       if (const sim::CameraFrame* d = cam.deliver(10 + k * kDt)) sink += d->image.depth_m[0];
     }
     allocations = scope.count();

@@ -2,16 +2,16 @@
 // visual servo does meanwhile: the last frame's wrist-rate reference held across hold_frames missing frames,
 // then decayed to zero, exp(-(a - t_h) / tau), and zeroed for good once the object is lost; a frame delivered
 // without the object stops the wrist at once. Frames at 30 Hz into the 1 kHz tick, with gaps.
-#include "vision/frame_timing.h"
+#include "robot/vision/frame_timing.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/robot_layout.h"
-#include "model/robot_model.h"
+#include "robot/model/robot_layout.h"
+#include "robot/model/robot_model.h"
 #include "support/camera_fixtures.h"
-#include "vision/ibvs.h"
+#include "robot/vision/ibvs.h"
 
 namespace {
 

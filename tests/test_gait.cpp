@@ -3,11 +3,11 @@
 
 #include <cmath>
 
-#include "locomotion/base_planner.h"
-#include "locomotion/gait.h"
-#include "control/supervisor.h"
-#include "locomotion/swing.h"
-#include "model/robot_model.h"
+#include "robot/locomotion/base_planner.h"
+#include "robot/locomotion/gait.h"
+#include "robot/control/supervisor.h"
+#include "robot/locomotion/swing.h"
+#include "robot/model/robot_model.h"
 
 using namespace sag;
 using namespace sag::locomotion;

@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "app/scenario.h"
-#include "app/setup.h"
-#include "arm/gripper.h"
-#include "locomotion/posture_controller.h"
-#include "model/robot_model.h"
+#include "app/simulation.h"
+#include "robot/arm/gripper.h"
+#include "robot/locomotion/posture_controller.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 using namespace sag;
@@ -24,7 +24,7 @@ double bottleSlipAfter(double gripper_force_n, double seconds, arm::Gripper* gri
   const Eigen::Vector3d tcp = model.eePosition();
   world.setFreeBodyPosition("bottle", with_bottle ? tcp : Eigen::Vector3d(3.0, 3.0, 0.2));
   world.forward();
-  locomotion::PostureParams p = s.control.wbc.posture;
+  locomotion::PostureParams p = s.robot.wbc.posture;
   p.gripper_force_n = gripper_force_n;
   locomotion::PostureController controller(p);
   const int bottle = world.bodyId("bottle");

@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "app/scenario.h"
-#include "model/robot_model.h"
+#include "robot/model/robot_model.h"
 #include "support/alloc_counter.h"
 #include "support/camera_fixtures.h"
-#include "vision/ibvs.h"
-#include "vision/target_estimator.h"
-#include "vision/interaction_matrix.h"
+#include "robot/vision/ibvs.h"
+#include "robot/vision/target_estimator.h"
+#include "robot/vision/interaction_matrix.h"
 
 #ifdef SAG_HAVE_VISP
 #include <visp3/core/vpColVector.h>

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <string>
 
-#include "model/robot_model.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
-#include "vision/camera_model.h"
+#include "robot/vision/camera_model.h"
 
 using namespace sag;
 

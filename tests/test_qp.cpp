@@ -1,6 +1,6 @@
 // QpSolver (dense Goldfarb-Idnani) against closed forms, KKT certificates and two independent
 // solvers (ALGLIB minqp, IPOPT) on random trunk-controller problems (eq. 2 of the paper).
-#include "locomotion/qp_solver.h"
+#include "robot/locomotion/qp_solver.h"
 
 #include <gtest/gtest.h>
 

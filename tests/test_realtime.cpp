@@ -8,8 +8,8 @@
 
 #include "app/scenario.h"
 #include "support/pipeline.h"
-#include "locomotion/posture_controller.h"
-#include "model/robot_model.h"
+#include "robot/locomotion/posture_controller.h"
+#include "robot/model/robot_model.h"
 
 #include "support/alloc_counter.h"
 
@@ -18,7 +18,7 @@ using namespace sag;
 TEST(RealTime, RobotModelUpdateAndStandControllerDoNotAllocate) {
   const auto s = app::loadScenario("stand", {});
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.control.wbc.posture);
+  locomotion::PostureController controller(s.robot.wbc.posture);
   RobotState st;
   st.base_pos = Eigen::Vector3d(0, 0, 0.49);
   st.q = s.sim.q_init;

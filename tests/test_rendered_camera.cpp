@@ -110,7 +110,7 @@ CameraRun runCamera(int threads, const CameraSensorParams& p, double duration_s 
     const double t = k * 1e-3;
     s.at(t);
     if (const CameraFrame* f = cam.deliver(t)) r.frames.push_back(record(*f, t));
-    if (cam.due(t)) cam.capture(s.d, t, zero, eye, zero, eye);
+    if (cam.due(t)) cam.capture(s.d, t);
   }
   r.captured = cam.sensor().captured();
   r.dropped = cam.sensor().dropped();
@@ -170,7 +170,7 @@ TEST(RenderedCamera, TheTwoStepCaptureIsTheOneStepCaptureOfAFrameRenderedInPlace
     if (const CameraFrame* f = sensor.deliver(t)) one_step.push_back(record(*f, t));
     if (sensor.due(t)) {
       renderer.renderCamera(s.d, s.cam, 320, 240, img);
-      sensor.capture(img, t, zero, eye, zero, eye);
+      sensor.capture(img, t);
     }
   }
   const CameraRun threaded = runCamera(1, p);
@@ -191,7 +191,7 @@ TEST(RenderedCamera, TheNoiseOfAFrameDependsOnItsNumberAndTheSeedOnly) {
     p.seed = seed;
     p.latency_s = 0;
     CameraSensor c(p);
-    c.capture(img, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+    c.capture(img, 0);
     return record(*c.deliver(0), 0).depth_hash;
   };
   EXPECT_EQ(develop(3), develop(3));

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "app/scenario.h"
-#include "app/setup.h"
-#include "locomotion/posture_controller.h"
-#include "model/robot_model.h"
+#include "app/simulation.h"
+#include "robot/locomotion/posture_controller.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 using namespace sag;
@@ -204,7 +204,7 @@ TEST(RobotModel, DynamicsMatchMuJoCoOnAStandingRobot) {
   sim::World world(scenario.sim.scene_path);
   app::setUpWorld(scenario, world);
   RobotModel model(robotModelPath());
-  locomotion::PostureController controller(scenario.control.wbc.posture);
+  locomotion::PostureController controller(scenario.robot.wbc.posture);
   for (int k = 0; k < 600; ++k) {
     const RobotState s = world.measure().state;
     model.update(s);

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "behavior/sag_motion.h"
+#include "robot/behavior/sag_motion.h"
 
 using namespace sag::behavior;
 using Eigen::Vector3d;

@@ -61,7 +61,7 @@ TEST(ScenarioFaults, ANaNEstimateOfALegJointAnArmJointOrTheBaseDampsWithinOneTic
     test::Pipeline p("stand", {"camera.enabled=false", std::string("faults.state.dropout_channel=") + channel,
                                "faults.state.dropout_start_s=0.5", "faults.state.dropout_ticks=3"});
     sim::StateFaults faults(p.s.sim.faults.state);
-    const control::SupervisorParams& sp = p.s.control.wbc.supervisor;
+    const control::SupervisorParams& sp = p.s.robot.wbc.supervisor;
     bool checked = false;
     for (int k = 0; k < 600; ++k) {
       const RobotState truth = p.world.measure().state;

@@ -9,12 +9,12 @@
 #include <functional>
 
 #include "app/scenario.h"
-#include "arm/arm_controller.h"
-#include "arm/postures.h"
-#include "behavior/sag_motion.h"
+#include "robot/arm/arm_controller.h"
+#include "robot/arm/postures.h"
+#include "robot/behavior/sag_motion.h"
 #include "common/math.h"
-#include "locomotion/locomotion_controller.h"
-#include "model/robot_model.h"
+#include "robot/locomotion/locomotion_controller.h"
+#include "robot/model/robot_model.h"
 #include "sim/world.h"
 
 using namespace sag;
@@ -34,13 +34,13 @@ JointVector standingJoints() {
 // drives it (impedance, the stiff Shelbow gains arm.shelbow_stiff_kp/kd: the Grasp is open loop, a stiffer
 // Shelbow than the Approach's 50 N/m holds the 3.9 N bottle within ~7 mm; the wrist (eq. 7) at its defaults).
 locomotion::LocomotionParams standingParams(RobotModel& model, const JointVector& q0) {
-  locomotion::LocomotionParams p = app::loadScenario("sag-bottle", {}).control.wbc.locomotion;
+  locomotion::LocomotionParams p = app::loadScenario("sag-bottle", {}).robot.wbc.locomotion;
   p.nominal_feet_hf = locomotion::nominalFeet(model, q0);
   return p;
 }
 
 arm::ArmParams graspArmParams(const JointVector& q0) {
-  arm::ArmParams p = app::loadScenario("sag-bottle", {}).control.wbc.arm;
+  arm::ArmParams p = app::loadScenario("sag-bottle", {}).robot.wbc.arm;
   p.shelbow = p.shelbow_stiff;
   p.shelbow.q_null = q0.segment<kNumShelbowJoints>(kArmJoint);
   return p;

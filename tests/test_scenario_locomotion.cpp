@@ -84,9 +84,9 @@ TEST(ScenarioLocomotion, StartAndStopTransitionsHaveNoTorqueJump) {
     if (was_trotting && !trotting) t_stop = t;
     was_trotting = trotting;
   }
-  ASSERT_GT(t_stop, s.behaviour.script.gait_stop_s);  // the gait did stop, at a four-feet window after the request
+  ASSERT_GT(t_stop, s.robot.behaviour.script.gait_stop_s);  // the gait did stop, at a four-feet window after the request
   for (const auto& [t, step] : steps) {
-    const bool near = std::fabs(t - s.behaviour.script.gait_start_s) < 0.3 || std::fabs(t - t_stop) < 0.3;
+    const bool near = std::fabs(t - s.robot.behaviour.script.gait_start_s) < 0.3 || std::fabs(t - t_stop) < 0.3;
     (near ? step_transition : step_steady) = std::max(near ? step_transition : step_steady, step);
   }
   EXPECT_LE(step_transition, step_steady);
@@ -121,10 +121,10 @@ TEST(ScenarioLocomotion, BaseHeightAndPitchCommandsAreTracked) {
   // The Grasp phase leans the trunk: theta_b^d = atan(z_so / x_so). Command 8 deg nose down and 0.45 m.
   test::Pipeline p("stand", {"camera.enabled=false", "command.pitch_deg=8", "command.height_m=0.45"});
   p.run(4.0);
-  p.model.update(p.world.measure().state);
+  const RobotState st = p.world.measure().state;
   // Rate limits: 0.1 m/s and 0.3 rad/s, so both are reached within 1 s; the PD settles in the rest.
-  EXPECT_NEAR(pitchOf(p.model.baseRotation()) * 180.0 / M_PI, 8.0, 1.0);
-  EXPECT_NEAR(p.model.basePosition().z(), 0.45, 0.01);
+  EXPECT_NEAR(pitchOf(st.base_quat.toRotationMatrix()) * 180.0 / M_PI, 8.0, 1.0);
+  EXPECT_NEAR(st.base_pos.z(), 0.45, 0.01);
   EXPECT_FALSE(p.robot.wbc().supervisor().tripped());
 }
 

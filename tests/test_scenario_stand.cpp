@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
+#include "app/run_summary.h"
 #include "app/runner.h"
 #include "app/scenario.h"
 
@@ -27,6 +29,13 @@ TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   EXPECT_TRUE(r.success);
   // The camera rendered at 30 Hz for 5 s.
   EXPECT_NEAR(r.summary["timing"]["camera_render_ms"]["samples"].get<int>(), 150, 1);
+  // summary.json reads back as a RunSummary (app/run_summary.h, as `sag campaign` reads it) and writes the same.
+  std::ifstream in(o.out_dir + "/summary.json");
+  const nlohmann::json file = nlohmann::json::parse(in);
+  const app::RunSummary back = file.get<app::RunSummary>();
+  EXPECT_TRUE(back.success);
+  EXPECT_EQ(back.supervisor.monitors.size(), 7u);
+  EXPECT_EQ(nlohmann::json(back), file);
 }
 
 TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {

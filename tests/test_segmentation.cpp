@@ -3,8 +3,8 @@
 // Ground truth comes from the geometry only: the bottle's body pose, its cylinder (radius 0.033 m,
 // half-height 0.10 m, scene_arena.xml), the camera pose (mjData cam_xpos/cam_xmat) and the intrinsics. No
 // renderer segmentation is used anywhere.
-#include "vision/segmentation.h"
-#include "vision/self_mask.h"
+#include "robot/vision/segmentation.h"
+#include "robot/vision/self_mask.h"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

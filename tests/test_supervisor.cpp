@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "control/supervisor.h"
-#include "control/whole_body_controller.h"
+#include "robot/control/supervisor.h"
+#include "robot/control/whole_body_controller.h"
 #include "support/pipeline.h"
 
 using namespace sag;
@@ -66,7 +66,7 @@ TEST(SupervisorTrip, ANaNInTheStateDampsEveryJointInTheSameTick) {
     EXPECT_EQ(sup.reason(), SafetyReason::NonFiniteState) << c.what;
     EXPECT_DOUBLE_EQ(sup.tripTime(), good.time_s) << c.what;
     // tau = -D qd on every joint whose velocity is finite, 0 elsewhere and on the gripper.
-    const SupervisorParams sp = p.s.control.wbc.supervisor;
+    const SupervisorParams sp = p.s.robot.wbc.supervisor;
     for (int j = 0; j < kNumLegJoints + kNumArmJoints; ++j) {
       const double D = j < kNumLegJoints ? sp.leg_damping : sp.arm_damping;
       const double expect = std::isfinite(bad.qd[j]) ? -D * bad.qd[j] : 0.0;
@@ -96,14 +96,15 @@ TEST(SupervisorTrip, ANaNCommandDampsInTheSameTick) {
   test::Pipeline p("arm-track", {"camera.enabled=false"});
   p.run(0.5);
   EventQueue events;
-  control::WholeBodyController wbc(p.s.control.wbc, p.model, events);
+  RobotModel m(robotModelPath());
+  control::WholeBodyController wbc(p.s.robot.wbc, m, events);
   const RobotState st = p.world.measure().state;
-  p.model.update(st);
+  m.update(st);
   behavior::References ref;
-  ref.arm = arm::homeReference(p.model, p.s.sim.q_init);
+  ref.arm = arm::homeReference(m, p.s.sim.q_init);
   ref.arm.wrist_mode = arm::WristMode::Cartesian;
   ref.arm.wrist_pos_hf.x() = std::nan("");
-  const ActuatorVector tau = wbc.update(p.model, st, ref, 1e-3);
+  const ActuatorVector tau = wbc.update(m, st, ref, 1e-3);
   EXPECT_TRUE(tau.allFinite());
   EXPECT_EQ(wbc.supervisor().reason(), SafetyReason::NonFiniteCommand);
   EXPECT_EQ(wbc.output().safety, SafetyReason::NonFiniteCommand);

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "support/alloc_counter.h"
-#include "vision/target_estimator.h"
+#include "robot/vision/target_estimator.h"
 
 using namespace sag::vision;
 

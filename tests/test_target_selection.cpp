@@ -2,7 +2,7 @@
 // the frame timing of the perception (missing frames), on synthetic RGB-D frames: flat blue rectangles at known
 // depths seen by a level camera looking along the world x axis. A bottle (radius 0.033 m, 0.20 m tall) at axis
 // depth Z is 2 r f / Z pixels wide; the blue crate of the arena (0.25 m) is about four bottles wide.
-#include "vision/perception.h"
+#include "robot/vision/perception.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>

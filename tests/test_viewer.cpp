@@ -1,5 +1,5 @@
 // The viewer's parts that need no display: the keys' effect on the teleop commands (app/viewer_controls.h), the
-// teleop hook of the stages (behavior/teleop.h, RobotStages::setTeleop) and the world's mouse push
+// teleop hook of the robot (behavior/teleop.h, Robot::setTeleop) and the world's mouse push
 // (World::setPerturbation). The window itself: tests/viewer_xvfb.sh (ctest -L viewer).
 #include <gtest/gtest.h>
 
@@ -83,13 +83,12 @@ TEST(ViewerControls, PauseStepAndSlowMotion) {
 
 TEST(StagesTeleop, TheTeleopCommandReachesTheControllerUntilTheBehaviourTakesOver) {
   test::Pipeline p("trot-in-place");
-  behavior::Teleop t = initialTeleop(p.s.behaviour.script.command);
+  behavior::Teleop t = initialTeleop(p.s.robot.behaviour.script.command);
   t.base.vx = 0.2;
   t.base.yaw_rate = -0.1;
   p.robot.setTeleop(&t);
   p.run(0.05);
-  TickRecord rec;
-  p.robot.record(rec);
+  RobotReport rec = p.robot.report();
   EXPECT_STREQ(rec.phase, "teleop");
   EXPECT_EQ(rec.references.base.vx, 0.2);
   EXPECT_EQ(rec.references.base.yaw_rate, -0.1);
@@ -98,7 +97,7 @@ TEST(StagesTeleop, TheTeleopCommandReachesTheControllerUntilTheBehaviourTakesOve
   EXPECT_GT(p.out().base_cmd.vx, 0.0);  // the planner ramps towards it
   t.active = false;                      // 'G': the scenario's script from now on (zero velocity, its trot times)
   p.run(0.01);
-  p.robot.record(rec);
+  rec = p.robot.report();
   EXPECT_STREQ(rec.phase, "script");
   EXPECT_EQ(rec.references.base.vx, 0.0);
 }

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Search, Approach and Grasp (paper, Sec. III), in the BehaviorTree.CPP v4 format: it opens in Groot2 (load
-     the node palette from `sag tree` with its nodes option). The nodes are in src/behavior/sag_nodes.cpp; {key} ports read the
+     the node palette from `sag tree` with its nodes option). The nodes are in src/robot/behavior/sag_nodes.cpp; {key} ports read the
      sag.* keys of the scenario (stop_depth_m, lost_after_s, confirm_frames, attempts). Every <BehaviorTree>
      below can run on its own: setting behaviour.main_tree=Search runs only the Search. -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">

@@ -1,4 +1,5 @@
 #include "app/campaign.h"
+#include "app/run_summary.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -191,15 +192,17 @@ ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, c
   } else {
     failure = "crashed: unknown wait status " + std::to_string(status);
   }
-  nlohmann::json summary;
+  RunSummary summary;
   bool have_summary = false;
   if (exited) {
     std::ifstream in(dir / "summary.json");
     if (in) {
       try {
-        in >> summary;
-        have_summary = summary.is_object();
+        const nlohmann::json j = nlohmann::json::parse(in);
+        have_summary = j.is_object();
+        if (have_summary) j.get_to(summary);
       } catch (const nlohmann::json::exception&) {
+        have_summary = false;
         failure = "unreadable summary.json (exit " + std::to_string(code) + ")";
       }
     } else {
@@ -209,31 +212,25 @@ ojson trialRecord(const TrialPlan& t, const std::vector<RandomizeSpec>& specs, c
   bool success = false;
   ojson metrics = ojson::object();
   if (have_summary) {
-    success = code == 0 && summary.value("success", false);
-    if (summary.contains("sim_time_s")) r["sim_time_s"] = summary["sim_time_s"];
-    if (summary.contains("metrics")) flattenMetrics(summary["metrics"], "", metrics);
+    success = code == 0 && summary.success;
+    r["sim_time_s"] = summary.sim_time_s;
+    flattenMetrics(summary.metrics, "", metrics);
     if (!success) {
-      const std::string fall = summary.value("fall_reason", "");
-      std::string behaviour;
-      if (summary.contains("behaviour") && summary["behaviour"].is_object()) {
-        behaviour = summary["behaviour"].value("failure", "");
-      }
+      const std::string behaviour = summary.behaviour ? summary.behaviour->failure : "";
       std::string failed_checks;
-      if (summary.contains("checks") && summary["checks"].is_object()) {
-        for (const auto& [k, v] : summary["checks"].items()) {
-          if (v.is_boolean() && !v.get<bool>()) failed_checks += (failed_checks.empty() ? "" : ", ") + k;
-        }
+      for (const auto& [k, v] : summary.checks) {
+        if (!v) failed_checks += (failed_checks.empty() ? "" : ", ") + k;
       }
-      if (summary.value("interrupted", false)) {  // SIGINT/SIGTERM: `sag run` stopped and wrote its folder
+      if (summary.interrupted) {  // SIGINT/SIGTERM: `sag run` stopped and wrote its folder
         r["interrupted"] = true;
-        failure = "interrupted: " + summary.value("signal", std::string("signal")) + " at t = " +
-                  fmt("%.2f", summary.value("sim_time_s", 0.0)) + " s";
-      } else if (summary.contains("error") && summary["error"].is_string()) {  // exit 3: an exception in the run
-        failure = "internal error: " + summary["error"].get<std::string>();
-      } else if (!fall.empty()) failure = fall;
+        failure = "interrupted: " + (summary.signal.empty() ? std::string("signal") : summary.signal) + " at t = " +
+                  fmt("%.2f", summary.sim_time_s) + " s";
+      } else if (summary.error) {  // exit 3: an exception in the run
+        failure = "internal error: " + *summary.error;
+      } else if (!summary.fall_reason.empty()) failure = summary.fall_reason;
       else if (!behaviour.empty()) failure = behaviour;
       else if (!failed_checks.empty()) failure = "checks failed: " + failed_checks;
-      else if (summary.value("mujoco_warnings", 0) > 0) failure = "MuJoCo warnings";
+      else if (summary.mujoco_warnings > 0) failure = "MuJoCo warnings";
       else failure = "failed (exit " + std::to_string(code) + ")";
     }
   }

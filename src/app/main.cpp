@@ -25,7 +25,7 @@
 #include "app/runner.h"
 #include "app/scenario.h"
 #include "app/viewer.h"
-#include "behavior/tree_behaviour.h"
+#include "robot/behavior/tree_behaviour.h"
 #include "common/config.h"
 
 namespace {

@@ -51,7 +51,7 @@ void RunMetrics::onTick(const TickRecord& r) {
     ++height_n_;
   }
   yaw_.step(headingOf(R));
-  if (t_speed0_ < 0 && t >= s_.behaviour.script.command_start_s + 1.0) {  // after the command's ramp
+  if (t_speed0_ < 0 && t >= s_.robot.behaviour.script.command_start_s + 1.0) {  // after the command's ramp
     t_speed0_ = t;
     p_speed0_ = st.base_pos;
   }
@@ -74,7 +74,7 @@ void RunMetrics::onTick(const TickRecord& r) {
   // The lift is measured from where the object was when both pads first closed on it (a stool, a floor or a
   // person's hand); before any grasp, from its initial height.
   object_z_ = r.object_truth_world.z();
-  const double pad = s_.behaviour.tree.sag.pad_contact_n;
+  const double pad = s_.robot.behaviour.tree.sag.pad_contact_n;
   const bool pads = st.pad_force_n[0] > pad && st.pad_force_n[1] > pad;
   // (a pad force that flickers for less than 0.1 s while holding is not a new grasp)
   if (std::isnan(object_z0_) || (pads && t - pads_last_s_ > 0.1)) object_z0_ = object_z_;
@@ -87,7 +87,7 @@ void RunMetrics::onTick(const TickRecord& r) {
   object_dist_ = o_hf.head<2>().norm();
   object_bearing_ = std::atan2(o_hf.y(), o_hf.x());
 
-  if (s_.control.wbc.kind == control::WholeBodyParams::Kind::Posture) return;  // no arm controller
+  if (s_.robot.wbc.kind == control::WholeBodyParams::Kind::Posture) return;  // no arm controller
   arm_saturated_ = r.wbc.arm_saturated;
   const Eigen::Vector3d& wrist_hf = r.wrist_hf;
   const arm::ArmReference& aref = r.wbc.arm_ref;
@@ -181,7 +181,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (k_n[a] == 0) continue;
     const double k = k_sum[a] / k_n[a];
     m[std::string("stiffness_measured_") + names[a]] = k;
-    err = std::max(err, std::fabs(k / s_.control.wbc.arm.shelbow.kp[a] - 1.0));
+    err = std::max(err, std::fabs(k / s_.robot.wbc.arm.shelbow.kp[a] - 1.0));
     any = true;
   }
   if (any) m["stiffness_error_rel"] = err;
@@ -198,7 +198,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     double t_center = NAN;
     for (const auto& [t, e] : feature_) {
       if (e < kCentered) {
-        t_center = t - s_.behaviour.script.visual_servo_start_s;
+        t_center = t - s_.robot.behaviour.script.visual_servo_start_s;
         break;
       }
     }
@@ -243,7 +243,7 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     ts["extent_ratio_max"] = std::isfinite(extent_ratio_max_) ? nlohmann::json(extent_ratio_max_) : nlohmann::json(nullptr);
     m["target_selection"] = ts;
   }
-  if (s_.behaviour.kind == BehaviourSetup::Kind::Tree) {
+  if (s_.robot.behaviour.kind == BehaviourParams::Kind::Tree) {
     nlohmann::json ph = nlohmann::json::object();
     for (const auto& [name, sec] : phase_s_) ph[name] = sec;
     m["phase_durations_s"] = ph;
@@ -260,9 +260,9 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     if (c == "height") ok = max_height_err_ <= s_.success.max_base_height_error_m;
     if (c == "tilt") ok = max_tilt_ <= s_.success.max_tilt_deg;
     if (c == "drift") ok = m["drift_m"].get<double>() <= s_.success.max_drift_m;
-    if (c == "speed") ok = s_.behaviour.script.command.vx != 0 && std::fabs(mean_speed / s_.behaviour.script.command.vx - 1.0) <= s_.success.speed_tolerance_rel;
+    if (c == "speed") ok = s_.robot.behaviour.script.command.vx != 0 && std::fabs(mean_speed / s_.robot.behaviour.script.command.vx - 1.0) <= s_.success.speed_tolerance_rel;
     if (c == "heading") {
-      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.behaviour.script.yaw_delta_rad * 180.0 / M_PI) <=
+      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.robot.behaviour.script.yaw_delta_rad * 180.0 / M_PI) <=
            s_.success.heading_tolerance_deg;
     }
     if (c == "recovered") ok = recovered;

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <iterator>
 
-#include "arm/postures.h"
-#include "model/robot_model.h"
+#include "robot/arm/postures.h"
+#include "robot/model/robot_model.h"
 
 namespace fs = std::filesystem;
 
@@ -63,8 +63,8 @@ double inRange(double v, const Range& range, const std::string& where, const std
 }
 
 void loadLocomotion(const Config& c, Scenario& s) {
-  locomotion::LocomotionParams& p = s.control.wbc.locomotion;
-  behavior::ScriptParams& script = s.behaviour.script;
+  locomotion::LocomotionParams& p = s.robot.wbc.locomotion;
+  behavior::ScriptParams& script = s.robot.behaviour.script;
   p.gait.step_frequency_hz = c.getInRange("locomotion.gait.step_frequency_hz", Range::leftOpen(0, 10));
   p.gait.duty_factor = c.getInRange("locomotion.gait.duty_factor", Range::open(0.5, 1));  // a walking trot
   p.swing.height_m = c.getInRange("locomotion.gait.swing_height_m", Range::leftOpen(0, 0.5));
@@ -87,7 +87,7 @@ void loadLocomotion(const Config& c, Scenario& s) {
   p.legs.stance_kd = c.getInRange("locomotion.legs.stance_kd", kGain);
   p.foothold.capture_gain = c.getInRange("locomotion.foothold.capture_gain", Range::closed(0, 10));
   p.foothold.max_step_m = c.getInRange("locomotion.foothold.max_step_m", Range::leftOpen(0, 2));
-  control::SupervisorParams& sup = s.control.wbc.supervisor;
+  control::SupervisorParams& sup = s.robot.wbc.supervisor;
   sup.max_tilt_rad = c.getInRange("locomotion.supervisor.max_tilt_deg", Range::leftOpen(0, 90)) * M_PI / 180.0;
   sup.min_height_m = c.getInRange("locomotion.supervisor.min_height_m", Range::closed(0, 2));
   auto monitor = [&](control::Monitor m) -> control::MonitorParams& {
@@ -134,16 +134,16 @@ std::string oneOf(const Config& c, const std::string& key, const std::vector<std
 }
 
 void loadArm(const Config& c, Scenario& s) {
-  arm::ArmParams& p = s.control.wbc.arm;
-  behavior::ScriptParams& script = s.behaviour.script;
-  const locomotion::PostureParams& posture = s.control.wbc.posture;
+  arm::ArmParams& p = s.robot.wbc.arm;
+  behavior::ScriptParams& script = s.robot.behaviour.script;
+  const locomotion::PostureParams& posture = s.robot.wbc.posture;
   const std::string mode = oneOf(c, "arm.mode", {"hold", "impedance", "velocity", "full_arm_ibvs"});
   p.mode = mode == "hold"            ? arm::ArmMode::Hold
            : mode == "impedance"     ? arm::ArmMode::Impedance
            : mode == "full_arm_ibvs" ? arm::ArmMode::FullArmIbvs
                                      : arm::ArmMode::Velocity;
   // The ablation's arms servo the camera through all seven joints; the paper's through the wrist.
-  s.control.wbc.ibvs.joints = mode == "impedance" ? vision::IbvsParams::Joints::Wrist : vision::IbvsParams::Joints::Arm;
+  s.robot.wbc.ibvs.joints = mode == "impedance" ? vision::IbvsParams::Joints::Wrist : vision::IbvsParams::Joints::Arm;
   script.wrist_mode = oneOf(c, "arm.wrist_mode", {"joint", "cartesian"}) == "joint" ? arm::WristMode::Joint
                                                                                : arm::WristMode::Cartesian;
   p.shelbow.kp = vec3(c, "arm.shelbow_kp", kGain);
@@ -177,14 +177,14 @@ void loadArm(const Config& c, Scenario& s) {
                                                                          : behavior::ArmTask::Hold;
   script.circle_radius_m = c.getInRange("arm.circle_radius_m", Range::leftOpen(0, 1));
   script.circle_period_s = c.getInRange("arm.circle_period_s", kDuration);
-  s.behaviour.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf", Range::closed(-1, 1));
+  s.robot.behaviour.wrist_offset_hf = vec3(c, "arm.wrist_offset_hf", Range::closed(-1, 1));
 }
 
 void loadVision(const Config& c, Scenario& s) {
-  vision::IbvsParams& ibvs = s.control.wbc.ibvs;
-  vision::SegmentationParams& seg = s.control.segmentation;
-  s.behaviour.script.visual_servo = c.getBool("vision.enabled");
-  s.behaviour.script.visual_servo_start_s = c.getInRange("vision.start_s", kTime);
+  vision::IbvsParams& ibvs = s.robot.wbc.ibvs;
+  vision::SegmentationParams& seg = s.robot.perception.segmentation;
+  s.robot.behaviour.script.visual_servo = c.getBool("vision.enabled");
+  s.robot.behaviour.script.visual_servo_start_s = c.getInRange("vision.start_s", kTime);
   s.success.vision_metrics_start_s = c.getInRange("vision.metrics_start_s", kTime);
   ibvs.law = oneOf(c, "vision.law", {"paper", "joint_space"}) == "paper" ? vision::IbvsParams::Law::Paper
                                                                           : vision::IbvsParams::Law::JointSpace;
@@ -192,12 +192,12 @@ void loadVision(const Config& c, Scenario& s) {
   ibvs.max_qd = c.getInRange("vision.max_qd", Range::leftOpen(0, 10));
   ibvs.lost_timeout_s = c.getInRange("vision.lost_timeout_s", kDuration);
   ibvs.compensate_ego_motion = c.getBool("vision.compensate_ego_motion");
-  s.control.object_radius_m = c.getInRange("vision.object_radius_m", Range::closed(0, 1));
-  s.control.object_height_m = c.getInRange("vision.object_height_m", Range::closed(0, 10));
-  s.control.target_feedforward = c.getBool("vision.target_feedforward");
-  s.control.target_bridge_s = c.getInRange("vision.target_bridge_s", Range::closed(0, 10));
-  s.control.target_meas_noise_m = c.getInRange("vision.target_meas_noise_m", Range::leftOpen(0, 10));
-  vision::TargetSelectParams& sel = s.control.select;
+  s.robot.perception.object_radius_m = c.getInRange("vision.object_radius_m", Range::closed(0, 1));
+  s.robot.perception.object_height_m = c.getInRange("vision.object_height_m", Range::closed(0, 10));
+  s.robot.perception.target_feedforward = c.getBool("vision.target_feedforward");
+  s.robot.perception.bridge_s = c.getInRange("vision.target_bridge_s", Range::closed(0, 10));
+  s.robot.perception.estimator.meas_noise_m = c.getInRange("vision.target_meas_noise_m", Range::leftOpen(0, 10));
+  vision::TargetSelectParams& sel = s.robot.perception.select;
   sel.size_ratio_max = c.getInRange("vision.select.size_ratio_max", Range::closed(1, 100));
   sel.gate_m = c.getInRange("vision.select.gate_m", Range::leftOpen(0, kFar));
   sel.gate_speed_mps = c.getInRange("vision.select.gate_speed_mps", Range::closed(0, 100));
@@ -225,7 +225,7 @@ void loadVision(const Config& c, Scenario& s) {
   seg.s_max = static_cast<int>(hi[1]);
   seg.v_max = static_cast<int>(hi[2]);
   seg.occluder_margin_m = c.getInRange("vision.occluder_margin_m", Range::closed(0, 10));
-  const bool vision = s.behaviour.script.visual_servo;
+  const bool vision = s.robot.behaviour.script.visual_servo;
   if (vision && !c.getBool("camera.enabled")) {
     throw InputError(c.origin("vision.enabled") + ": key 'vision.enabled': needs camera.enabled: true");
   }
@@ -236,13 +236,13 @@ void loadVision(const Config& c, Scenario& s) {
 }
 
 void loadBehaviour(const Config& c, Scenario& s) {
-  BehaviourSetup& b = s.behaviour;
-  b.kind = oneOf(c, "behaviour.kind", {"script", "tree"}) == "tree" ? BehaviourSetup::Kind::Tree
-                                                                    : BehaviourSetup::Kind::Script;
+  BehaviourParams& b = s.robot.behaviour;
+  b.kind = oneOf(c, "behaviour.kind", {"script", "tree"}) == "tree" ? BehaviourParams::Kind::Tree
+                                                                    : BehaviourParams::Kind::Script;
   behavior::TreeParams& t = b.tree;
   t.file = c.getString("behaviour.tree");
   if (fs::path(t.file).is_relative()) t.file = sagRoot() + "/" + t.file;
-  if (b.kind == BehaviourSetup::Kind::Tree && !isFile(t.file)) {
+  if (b.kind == BehaviourParams::Kind::Tree && !isFile(t.file)) {
     throw InputError(c.origin("behaviour.tree") + ": key 'behaviour.tree': no such file " + t.file);
   }
   t.main_tree = c.getString("behaviour.main_tree");
@@ -291,7 +291,7 @@ void loadBehaviour(const Config& c, Scenario& s) {
   gp.grasp_height_m = c.getInRange("sag.grasp.grasp_height_m", Range::closed(-1, 1));
   gp.pregrasp_back_m = c.getInRange("sag.grasp.pregrasp_back_m", Range::closed(0, 1));
   gp.lift_m = c.getInRange("sag.grasp.lift_m", Range::leftOpen(0, 2));
-  if (b.kind == BehaviourSetup::Kind::Tree && c.getString("arm.mode") == "hold") {
+  if (b.kind == BehaviourParams::Kind::Tree && c.getString("arm.mode") == "hold") {
     throw InputError(c.origin("behaviour.kind") + ": key 'behaviour.kind': the SAG tree needs arm.mode: " +
                      "impedance, full_arm_ibvs or velocity, not hold");
   }
@@ -377,7 +377,7 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
 
   s.description = c.getString("scenario.description");
   SimSetup& sim = s.sim;
-  control::WholeBodyParams& wbc = s.control.wbc;
+  control::WholeBodyParams& wbc = s.robot.wbc;
   sim.scene_path = c.getString("scenario.scene");
   if (fs::path(sim.scene_path).is_relative()) sim.scene_path = sagRoot() + "/" + sim.scene_path;
   if (!isFile(sim.scene_path)) {
@@ -433,6 +433,13 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   sim.camera_sensor.drop_probability = c.getInRange("camera.drop_probability", Range::closed(0, 1));
   sim.camera_sensor.seed = sim.seed;
   loadFaults(c, sim);
+  // The robot's computer knows its camera as its driver describes it.
+  s.robot.model_file = robotModelPath();
+  s.robot.q_home = sim.q_init;
+  s.robot.camera.width = sim.camera_width;
+  s.robot.camera.height = sim.camera_height;
+  s.robot.camera.min_depth_m = sim.camera_sensor.min_depth_m;
+  s.robot.camera.max_latency_s = sim.camera_sensor.totalLatency();
   loadVision(c, s);
   loadBehaviour(c, s);
   OutputSetup& out = s.outputs;

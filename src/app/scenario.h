@@ -10,17 +10,14 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "behavior/script_behaviour.h"
-#include "behavior/tree_behaviour.h"
 #include "common/config.h"
-#include "control/whole_body_controller.h"
+#include "robot/robot_params.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
 #include "sim/video_writer.h"
 #include "sim/world.h"
-#include "vision/perception.h"
 
 namespace sag::app {
 
@@ -71,26 +68,6 @@ struct SimSetup {
   }
 };
 
-// The robot's controllers: perception and the whole-body controller (intrinsics are filled by the runner
-// from the controller's model).
-struct ControlSetup {
-  control::WholeBodyParams wbc;
-  vision::SegmentationParams segmentation;
-  double object_radius_m = 0;  // the target's radius, for its 3-D position (vision.object_radius_m)
-  double object_height_m = 0;  // its height, for the target selection's extent check (vision.object_height_m)
-  bool target_feedforward = false;  // vision.target_feedforward (beyond the paper)
-  double target_bridge_s = 0.2, target_meas_noise_m = 0.01;
-  vision::TargetSelectParams select;  // vision.select.*: the target among the blobs of its colour
-};
-
-// What decides the references: a time-triggered script or a behaviour tree.
-struct BehaviourSetup {
-  enum class Kind { Script, Tree } kind = Kind::Script;
-  behavior::ScriptParams script;
-  Eigen::Vector3d wrist_offset_hf = Eigen::Vector3d::Zero();  // added to the home wrist/end-effector
-  behavior::TreeParams tree;  // Kind::Tree: the XML file, its tick rate and the SAG tuning
-};
-
 struct OutputSetup {
   bool video_enabled = true;
   double video_fps = 30;
@@ -119,8 +96,7 @@ struct Scenario {
   std::string description;
 
   SimSetup sim;
-  ControlSetup control;
-  BehaviourSetup behaviour;
+  RobotParams robot;  // the robot's computer (robot/robot_params.h)
   OutputSetup outputs;
   Criteria success;
 };

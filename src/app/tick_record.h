@@ -6,10 +6,10 @@
 
 #include <Eigen/Dense>
 
-#include "behavior/references.h"
-#include "control/whole_body_controller.h"
-#include "model/robot_model.h"
-#include "vision/perception.h"
+#include "robot/behavior/references.h"
+#include "robot/control/whole_body_controller.h"
+#include "robot/model/robot_model.h"
+#include "robot/vision/perception.h"
 
 namespace sag::app {
 

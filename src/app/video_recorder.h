@@ -26,7 +26,7 @@
 #include "app/video_overlay.h"
 #include "sim/renderer.h"
 #include "sim/video_writer.h"
-#include "vision/segmentation.h"
+#include "robot/vision/segmentation.h"
 
 namespace sag::app {
 

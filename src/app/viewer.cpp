@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,18 +21,16 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "app/closed_loop.h"
 #include "app/interrupt.h"
-#include "app/setup.h"
-#include "app/stages.h"
+#include "app/simulation.h"
 #include "app/viewer_controls.h"
-#include "behavior/sag_motion.h"
-#include "model/robot_model.h"
+#include "robot/behavior/sag_motion.h"
+#include "robot/model/robot_model.h"
 #include "sim/camera_sensor.h"
 #include "sim/depth_image.h"
 #include "sim/faults.h"
 #include "sim/world.h"
-#include "vision/segmentation.h"
+#include "robot/vision/segmentation.h"
 
 namespace sag::app {
 
@@ -114,33 +113,39 @@ constexpr const char* kMouseWhat = "rotate the view\nmove the view\nzoom\nselect
 
 // ---- one build of the scenario: what Backspace rebuilds --------------------------------------------------
 
+// The viewer's camera: rendered in the window's GL context (Viewer::renderCamera) at the sensor's rate.
+struct ViewerFrames : sim::FrameSource {
+  explicit ViewerFrames(const sim::CameraSensorParams& p) : sensor(p) {}
+  bool due(double t) const override { return sensor.due(t); }
+  void capture(const mjData*, double t) override {
+    render(image);
+    sensor.capture(image, t);
+  }
+  const sim::CameraFrame* deliver(double t) override { return sensor.deliver(t); }
+  sim::CameraSensor sensor;
+  std::function<void(sim::RgbdFrame&)> render;
+  sim::RgbdFrame image;  // the last rendered camera image (top-down)
+};
+
 struct Session {
-  sim::World world;
-  RobotModel model;
-  RobotStages robot;
-  sim::CameraSensor camera;
-  ClosedLoop loop;
-  TickRecord rec;
-  sim::RgbdFrame cam_frame;  // the last rendered camera image (top-down)
-  int cam_id = -1;
+  Simulation sim;
+  ViewerFrames frames;
   bool stopped = false;      // a fall or a MuJoCo reset: the physics waits for a reset
   std::string stop_reason;
   std::string last_event;
   double max_tick_step_m = 0;  // the largest base displacement in one tick so far (a teleport would show)
   Eigen::Vector3d last_base = Eigen::Vector3d::Constant(NAN);
 
-  Session(const Scenario& s, const behavior::Teleop* teleop)
-      : world(s.sim.scene_path),
-        model(robotModelPath()),
-        robot(s, model),
-        camera(s.sim.camera_sensor),
-        loop(s.sim.faults, world, model, robot) {
-    setUpWorld(s, world);
-    robot.setTeleop(teleop);
-    cam_id = mj_name2id(world.model(), mjOBJ_CAMERA, kCameraName);
-    rec.state = world.measure().state;
-    last_base = rec.state.base_pos;
+  Session(const Scenario& s, const behavior::Teleop* teleop, std::function<void(sim::RgbdFrame&)> render)
+      : sim(s), frames(s.sim.camera_sensor) {
+    sim.robot().setTeleop(teleop);
+    frames.render = std::move(render);
+    if (s.sim.camera_enabled) sim.setFrameSource(&frames);
+    last_base = sim.world().measure().state.base_pos;
   }
+  sim::World& world() { return sim.world(); }
+  const sim::World& world() const { return sim.world(); }
+  const TickRecord& rec() const { return sim.record(); }
 };
 
 // ---- drawing helpers: decorations appended to the scene's geoms (as MuJoCo's own decor) -------------------
@@ -195,8 +200,8 @@ class Viewer {
   void makeGl();   // scenes and the MuJoCo GL context, for the session's model
   void freeGl();
   void rebuild();  // Backspace: a new session, as at start
-  bool tick();     // one control tick, as runner.cpp's runInFolder; false when the physics stopped
-  void renderCamera();
+  bool tick();     // one Simulation step, as `sag run`; false when the physics stopped
+  void renderCamera(sim::RgbdFrame& out);
   void render();
   void addDecorations();
   void drawInset(const mjrRect& vp);
@@ -219,6 +224,7 @@ class Viewer {
   bool glfw_ = false;
   mjvScene scn_{};
   std::unique_ptr<sim::CameraScene> cam_scene_;  // what the robot's camera sees (as sag run draws it)
+  int cam_id_ = -1;
   mjrContext con_{};
   mjvOption opt_{};
   mjvCamera cam_{};
@@ -308,7 +314,7 @@ void Viewer::openWindow() {
 }
 
 void Viewer::makeGl() {
-  const mjModel* m = ss_->world.model();
+  const mjModel* m = ss_->world().model();
   const SimSetup& sim = s_.sim;
   if (sim.camera_enabled && (sim.camera_width > m->vis.global.offwidth || sim.camera_height > m->vis.global.offheight)) {
     throw InputError(s_.sim.scene_path + ": the camera's " + std::to_string(sim.camera_width) + "x" +
@@ -320,6 +326,7 @@ void Viewer::makeGl() {
   // The camera's scene as sim::Renderer draws it for sag run (no skybox, shadows, reflections or sites; the
   // floor's texture per camera.textures).
   cam_scene_ = std::make_unique<sim::CameraScene>(m, sim.camera_textures);
+  cam_id_ = mj_name2id(m, mjOBJ_CAMERA, kCameraName);
   mjr_makeContext(m, &con_, mjFONTSCALE_100);
   gl_made_ = true;
   // Shadows and reflections cost extra passes on a CPU rasteriser.
@@ -341,34 +348,26 @@ void Viewer::freeGl() {
 void Viewer::rebuild() {
   freeGl();
   ss_.reset();
-  c_.teleop = initialTeleop(s_.behaviour.script.command);
-  ss_ = std::make_unique<Session>(s_, &c_.teleop);
+  c_.teleop = initialTeleop(s_.robot.behaviour.script.command);
+  ss_ = std::make_unique<Session>(s_, &c_.teleop, [this](sim::RgbdFrame& out) { renderCamera(out); });
   makeGl();
   mjv_defaultPerturb(&pert_);
-  rtf_sim0_ = ss_->world.time();
+  rtf_sim0_ = ss_->world().time();
   rtf_wall0_ = Clock::now();
 }
 
-// One tick, as runner.cpp's runInFolder: the closed loop (app/closed_loop.h) on the frame delivered now =>
-// camera capture at its rate => the viewer's push => step.
+// One tick: the viewer's push on the selected body, then the Simulation's step (app/simulation.h), as `sag run`.
 bool Viewer::tick() {
   Session& ss = *ss_;
   if (ss.stopped) return false;
-  sim::World& world = ss.world;
-  const SimSetup& sim = s_.sim;
-  const double dt = world.timestep();
-  const sim::Measurements& meas = ss.loop.measure();
-  const RobotState& st = meas.state;
-  const double t = st.time_s;
-  ss.loop.control(sim.camera_enabled ? ss.camera.deliver(t) : nullptr);
-
-  TickRecord& rec = ss.rec;
-  rec.t_s = t;
-  rec.dt_s = dt;
-  rec.state = st;
-  rec.foot_force = meas.foot_force;
-  ss.robot.record(rec);
-  EventQueue& events = ss.robot.events();
+  sim::World& world = ss.world();
+  world.setPerturbation(pert_);
+  const double f = world.perturbationForce().norm();
+  push_max_n_ = std::max(push_max_n_, f);
+  push_impulse_ns_ += f * world.timestep();
+  const StepStatus status = ss.sim.step();
+  const TickRecord& rec = ss.rec();
+  EventQueue& events = ss.sim.robot().events();
   if (events.size() > 0) {  // the last one, for the overlay (the runner writes them to events.jsonl)
     const Event& e = events[events.size() - 1];
     char buf[160];
@@ -377,28 +376,15 @@ bool Viewer::tick() {
     ss.last_event = buf;
   }
   events.clear();
-
-  if (ss.last_base.allFinite()) ss.max_tick_step_m = std::max(ss.max_tick_step_m, (st.base_pos - ss.last_base).norm());
-  ss.last_base = st.base_pos;
-  const Eigen::Matrix3d R = st.base_quat.toRotationMatrix();
-  const double tilt_deg = std::acos(std::clamp(R(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
-  if (const char* why = sim.fallReason(st.base_pos, tilt_deg)) {
+  const Eigen::Vector3d& p = rec.state.base_pos;
+  if (ss.last_base.allFinite()) ss.max_tick_step_m = std::max(ss.max_tick_step_m, (p - ss.last_base).norm());
+  ss.last_base = p;
+  if (status == StepStatus::Fell) {
     ss.stopped = true;
-    ss.stop_reason = std::string("FELL: ") + why;
+    ss.stop_reason = std::string("FELL: ") + ss.sim.fallReason();
     return false;
   }
-
-  if (sim.camera_enabled && ss.camera.due(t)) {
-    renderCamera();
-    ss.camera.capture(ss.cam_frame, t, ss.model.cameraPosition(), ss.model.cameraRotation(), ss.model.basePosition(),
-                      ss.model.baseRotation());
-  }
-  world.setPerturbation(pert_);
-  const double f = world.perturbationForce().norm();
-  push_max_n_ = std::max(push_max_n_, f);
-  push_impulse_ns_ += f * dt;
-  world.step();
-  if (world.stateWasReset()) {
+  if (status == StepStatus::MujocoReset) {
     ss.stopped = true;
     ss.stop_reason = "MuJoCo reset the state (" + world.warnings().text + ")";
     return false;
@@ -408,17 +394,16 @@ bool Viewer::tick() {
 
 // The eye-in-hand camera in the window's context: the offscreen buffer, the model camera, RGB + depth read
 // back, then the window buffer again.
-void Viewer::renderCamera() {
+void Viewer::renderCamera(sim::RgbdFrame& out) {
   Session& ss = *ss_;
-  const mjModel* m = ss.world.model();
+  const mjModel* m = ss.world().model();
   const int w = s_.sim.camera_width, h = s_.sim.camera_height;
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  cam_scene_->update(ss.world.data(), ss.cam_id);
+  cam_scene_->update(ss.world().data(), cam_id_);
   const mjrRect vp{0, 0, w, h};
   mjr_render(vp, &cam_scene_->mjv(), &con_);
   mjr_readPixels(cam_rgb_bottom_up_.data(), cam_depth_raw_.data(), vp, &con_);
   mjr_setBuffer(mjFB_WINDOW, &con_);
-  sim::RgbdFrame& out = ss.cam_frame;
   const size_t n = static_cast<size_t>(w) * h;
   if (out.width != w || out.height != h) {
     out.width = w;
@@ -432,14 +417,14 @@ void Viewer::renderCamera() {
 
 void Viewer::addDecorations() {
   const Session& ss = *ss_;
-  const RobotModel& model = ss.model;
-  const TickRecord& rec = ss.rec;
+  const RobotModel& model = ss.sim.robot().model();  // the robot's own estimate of where it is
+  const TickRecord& rec = ss.rec();
   auto world_of = [&](const Eigen::Vector3d& p_hf) -> Eigen::Vector3d {
     return model.basePosition() + model.horizontalRotation() * p_hf;
   };
   if (c_.ground_forces) {  // the trunk QP's forces ON the robot, at the feet: 1 m per 2 kN
     static const float kGrf[4] = {0.1f, 0.8f, 0.2f, 1};
-    if (const locomotion::LocomotionController* loco = ss.robot.wbc().locomotion()) {
+    if (const locomotion::LocomotionController* loco = ss.sim.robot().wbc().locomotion()) {
       const locomotion::GroundForces& gf = loco->telemetry().forces;
       for (int l = 0; l < kNumLegs; ++l) {
         const Eigen::Vector3d p = model.footPosition(l);
@@ -449,7 +434,7 @@ void Viewer::addDecorations() {
   }
   if (c_.search_circle) {  // the wrist's Search circle (sag.search.*), its front arc, and the limits A and B
     static const float kArc[4] = {0.2f, 0.6f, 1.0f, 0.9f}, kLim[4] = {1.0f, 0.4f, 0.1f, 1};
-    const behavior::SearchParams& sp = s_.behaviour.tree.sag.search;
+    const behavior::SearchParams& sp = s_.robot.behaviour.tree.sag.search;
     const int n = 48;
     const double a = -sp.limit_b_rad, b = sp.limit_a_rad;
     Eigen::Vector3d prev = world_of(behavior::searchWristPoint(sp, a));
@@ -468,20 +453,20 @@ void Viewer::addDecorations() {
       addSphere(scn_, world_of(rec.wbc.arm_ref.ee_pos_hf), 0.02, kTcp);
     }
   }
-  const Eigen::Vector3d f = ss.world.perturbationForce();
+  const Eigen::Vector3d f = ss.world().perturbationForce();
   if (pert_.active && pert_.select > 0 && f.norm() > 1e-3) {  // the push, at the body's COM: 1 m per 1 kN
     static const float kPush[4] = {1.0f, 0.15f, 0.1f, 1};
-    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(ss.world.data()->xipos + 3 * pert_.select);
+    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(ss.world().data()->xipos + 3 * pert_.select);
     addArrow(scn_, p - 1e-3 * f, p, kPush, 0.02);
   }
 }
 
 void Viewer::drawInset(const mjrRect& vp) {
-  const sim::RgbdFrame& cam = ss_->cam_frame;
+  const sim::RgbdFrame& cam = ss_->frames.image;
   if (cam.rgb.empty()) return;
   // As the runner's video inset: the camera image with the detection the robot made.
   inset_top_down_ = cam.rgb;
-  const vision::PerceptionOut& p = ss_->rec.perception;
+  const vision::PerceptionOut& p = ss_->rec().perception;
   if (p.everSeen() && p.det.valid) vision::drawDetection(inset_top_down_.data(), cam.width, cam.height, p.det);
   const int ih = std::min(cam.height, vp.height / 3), iw = ih * cam.width / cam.height;
   if (iw <= 0 || ih <= 0) return;
@@ -497,18 +482,18 @@ void Viewer::drawInset(const mjrRect& vp) {
 
 void Viewer::drawOverlay(const mjrRect& vp) {
   const Session& ss = *ss_;
-  const TickRecord& rec = ss.rec;
-  const control::Supervisor& sup = ss.robot.wbc().supervisor();
+  const TickRecord& rec = ss.rec();
+  const control::Supervisor& sup = ss.sim.robot().wbc().supervisor();
   const bool teleop = c_.teleop.active;
   const locomotion::BaseCommand& cmd = rec.references.base;
   char keys[512], vals[1024];
   std::snprintf(keys, sizeof(keys),
                 "Time\nReal-time factor\nSlow motion\nPhase\nBase command\nTrot\nSupervisor\nBase\nPush\n%s%s",
                 ss.last_event.empty() ? "" : "Last event\n", ss.stopped ? "STOPPED\n" : "");
-  const Eigen::Vector3d f = ss.world.perturbationForce();
+  const Eigen::Vector3d f = ss.world().perturbationForce();
   char push[96] = "none (select: double-click, then Ctrl + right drag)";
-  if (f.norm() > 0) std::snprintf(push, sizeof(push), "%.0f N on %s", f.norm(), mj_id2name(ss.world.model(), mjOBJ_BODY, pert_.select));
-  else if (pert_.select > 0) std::snprintf(push, sizeof(push), "%s selected (Ctrl + right drag)", mj_id2name(ss.world.model(), mjOBJ_BODY, pert_.select));
+  if (f.norm() > 0) std::snprintf(push, sizeof(push), "%.0f N on %s", f.norm(), mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select));
+  else if (pert_.select > 0) std::snprintf(push, sizeof(push), "%s selected (Ctrl + right drag)", mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select));
   std::snprintf(vals, sizeof(vals),
                 "%.2f s%s\n%.2fx%s\nx%.3g\n%s%s\nvx %+.2f  vy %+.2f m/s  yaw %+.2f rad/s  h %.2f m  pitch %+.2f rad\n"
                 "%s\n%s%s\nx %.2f  y %.2f  z %.2f m\n%s\n%s%s%s",
@@ -537,7 +522,7 @@ void Viewer::render() {
   mjr_setBuffer(mjFB_WINDOW, &con_);
   opt_.flags[mjVIS_CONTACTFORCE] = c_.contact_forces;
   opt_.flags[mjVIS_PERTFORCE] = 1;
-  mjv_updateScene(ss.world.model(), const_cast<mjData*>(ss.world.data()), &opt_, &pert_, &cam_, mjCAT_ALL, &scn_);
+  mjv_updateScene(ss.world().model(), const_cast<mjData*>(ss.world().data()), &opt_, &pert_, &cam_, mjCAT_ALL, &scn_);
   addDecorations();
   mjr_render(vp, &scn_, &con_);
   if (c_.inset && s_.sim.camera_enabled) drawInset(vp);
@@ -548,10 +533,10 @@ void Viewer::render() {
 
 void Viewer::writeState(double wall_s) {
   const Session& ss = *ss_;
-  const TickRecord& rec = ss.rec;
-  const control::Supervisor& sup = ss.robot.wbc().supervisor();
+  const TickRecord& rec = ss.rec();
+  const control::Supervisor& sup = ss.sim.robot().wbc().supervisor();
   const locomotion::BaseCommand& cmd = rec.references.base;
-  const Eigen::Vector3d f = ss.world.perturbationForce();
+  const Eigen::Vector3d f = ss.world().perturbationForce();
   const Eigen::Vector3d& p = rec.state.base_pos;
   nlohmann::ordered_json j;
   j["t_s"] = rec.t_s;
@@ -566,7 +551,7 @@ void Viewer::writeState(double wall_s) {
   j["base_cmd"] = {{"vx", cmd.vx}, {"vy", cmd.vy}, {"yaw_rate", cmd.yaw_rate}, {"height", cmd.height}, {"pitch", cmd.pitch}};
   j["supervisor"] = sup.tripped() ? "damping" : "ok";
   j["supervisor_reason"] = std::string(control::toString(sup.reason()));
-  j["selected_body"] = pert_.select > 0 ? mj_id2name(ss.world.model(), mjOBJ_BODY, pert_.select) : "";
+  j["selected_body"] = pert_.select > 0 ? mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select) : "";
   j["push_active"] = pert_.active != 0;
   j["push_force_n"] = {f.x(), f.y(), f.z()};
   j["push_max_n"] = push_max_n_;  // since the last report
@@ -575,7 +560,7 @@ void Viewer::writeState(double wall_s) {
   j["stopped"] = ss.stopped ? ss.stop_reason : "";
   j["resets"] = resets_;
   j["frames_drawn"] = frames_drawn_;
-  j["camera_frames"] = ss.camera.captured();
+  j["camera_frames"] = ss.frames.sensor.captured();
   j["detection"] = rec.perception.det.valid;
   push_max_n_ = 0;
   // Whole or not at all: a reader never sees half of it.
@@ -595,7 +580,7 @@ void Viewer::onKey(GLFWwindow* w, int key, int, int act, int) {
   if (act == GLFW_RELEASE) return;
   const ViewerAction a = keyAction(key, v.c_.paused);
   if (act == GLFW_REPEAT && a != ViewerAction::Step) return;  // a held key is one press (a step repeats)
-  applyAction(a, v.c_, v.s_.control.wbc.locomotion.limits);
+  applyAction(a, v.c_, v.s_.robot.wbc.locomotion.limits);
 }
 
 void Viewer::select(bool left, bool ctrl) {
@@ -604,8 +589,8 @@ void Viewer::select(bool left, bool ctrl) {
   if (w <= 0 || h <= 0) return;
   mjtNum selpnt[3];
   int geom = -1, skin = -1;
-  const mjModel* m = ss_->world.model();
-  const mjData* d = ss_->world.data();
+  const mjModel* m = ss_->world().model();
+  const mjData* d = ss_->world().data();
   const int body = mjv_select(m, d, &opt_, static_cast<mjtNum>(w) / h, lastx_ / w, (h - lasty_) / h, &scn_, selpnt,
                               &geom, &skin);
   if (left) {  // select a body (the world, or nothing: none)
@@ -647,7 +632,7 @@ void Viewer::onButton(GLFWwindow* w, int button, int act, int mods) {
     if (v.right_) pert = mjPERT_TRANSLATE;
     else if (v.left_) pert = mjPERT_ROTATE;
   }
-  if (pert && !v.pert_.active) mjv_initPerturb(v.ss_->world.model(), v.ss_->world.data(), &v.scn_, &v.pert_);
+  if (pert && !v.pert_.active) mjv_initPerturb(v.ss_->world().model(), v.ss_->world().data(), &v.scn_, &v.pert_);
   v.pert_.active = pert;
   if (act == GLFW_PRESS && (button == GLFW_MOUSE_BUTTON_LEFT || button == GLFW_MOUSE_BUTTON_RIGHT)) {
     const double now = glfwGetTime();
@@ -679,15 +664,15 @@ void Viewer::onMove(GLFWwindow* w, double x, double y) {
                      : v.left_ ? (shift ? mjMOUSE_ROTATE_H : mjMOUSE_ROTATE_V)
                                : mjMOUSE_ZOOM;
   if (v.pert_.active) {
-    mjv_movePerturb(v.ss_->world.model(), v.ss_->world.data(), action, dx / height, dy / height, &v.scn_, &v.pert_);
+    mjv_movePerturb(v.ss_->world().model(), v.ss_->world().data(), action, dx / height, dy / height, &v.scn_, &v.pert_);
   } else {
-    mjv_moveCamera(v.ss_->world.model(), action, dx / height, dy / height, &v.scn_, &v.cam_);
+    mjv_moveCamera(v.ss_->world().model(), action, dx / height, dy / height, &v.scn_, &v.cam_);
   }
 }
 
 void Viewer::onScroll(GLFWwindow* w, double, double dy) {
   Viewer& v = *of(w);
-  mjv_moveCamera(v.ss_->world.model(), mjMOUSE_ZOOM, 0, -0.05 * dy, &v.scn_, &v.cam_);
+  mjv_moveCamera(v.ss_->world().model(), mjMOUSE_ZOOM, 0, -0.05 * dy, &v.scn_, &v.cam_);
 }
 
 // ---- the loop ---------------------------------------------------------------------------------------------
@@ -701,7 +686,7 @@ int Viewer::run() {
   // The scenario's view, following the robot (Ctrl + right double-click follows another body, right
   // double-click looks at a point).
   cam_.type = mjCAMERA_TRACKING;
-  cam_.trackbodyid = ss_->world.bodyId(kBaseBody);
+  cam_.trackbodyid = ss_->world().bodyId(kBaseBody);
   cam_.distance = s_.outputs.view_distance_m;
   cam_.azimuth = s_.outputs.view_azimuth_deg;
   cam_.elevation = s_.outputs.view_elevation_deg;
@@ -709,7 +694,7 @@ int Viewer::run() {
   const double frame_period = 1.0 / std::clamp(o_.fps, 1.0, 240.0);
   const auto start = Clock::now();
   auto last_loop = start, last_state = start - std::chrono::seconds(1);
-  double sim_target = ss_->world.time();
+  double sim_target = ss_->world().time();
   while (!glfwWindowShouldClose(win_) && !c_.quit && stopSignal() == 0) {
     const auto loop_start = Clock::now();
     glfwPollEvents();
@@ -718,7 +703,7 @@ int Viewer::run() {
       c_.reset = false;
       ++resets_;
       rebuild();
-      sim_target = ss_->world.time();
+      sim_target = ss_->world().time();
     }
     // Real time, or slow motion: the simulation may use the frame's time; what it cannot do in it is dropped
     // (never caught up later), so the achieved factor drops below the wanted one.
@@ -726,19 +711,19 @@ int Viewer::run() {
     last_loop = loop_start;
     if (!c_.paused) {
       sim_target += wall_dt * c_.speed;
-      while (ss_->world.time() < sim_target && secondsSince(loop_start) < frame_period) {
+      while (ss_->world().time() < sim_target && secondsSince(loop_start) < frame_period) {
         if (!tick()) break;
       }
       if (ss_->stopped) c_.paused = true;
-      sim_target = std::min(sim_target, ss_->world.time() + frame_period * c_.speed);
+      sim_target = std::min(sim_target, ss_->world().time() + frame_period * c_.speed);
     } else {
       for (; c_.steps > 0; --c_.steps) tick();
-      sim_target = ss_->world.time();
+      sim_target = ss_->world().time();
     }
     const double rtf_wall = std::chrono::duration<double>(loop_start - rtf_wall0_).count();
     if (rtf_wall >= 1.0) {
-      rtf_ = (ss_->world.time() - rtf_sim0_) / rtf_wall;
-      rtf_sim0_ = ss_->world.time();
+      rtf_ = (ss_->world().time() - rtf_sim0_) / rtf_wall;
+      rtf_sim0_ = ss_->world().time();
       rtf_wall0_ = loop_start;
     }
     render();

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "behavior/teleop.h"
-#include "locomotion/base_planner.h"
+#include "robot/behavior/teleop.h"
+#include "robot/locomotion/base_planner.h"
 
 namespace sag::app {
 

@@ -61,10 +61,8 @@ CameraSensor::CameraSensor(const CameraSensorParams& p)
   ring_.resize(in_flight);
 }
 
-bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos,
-                           const Eigen::Matrix3d& cam_rot, const Eigen::Vector3d& base_pos,
-                           const Eigen::Matrix3d& base_rot) {
-  const int slot = begin(t, cam_pos, cam_rot, base_pos, base_rot);
+bool CameraSensor::capture(const RgbdFrame& rendered, double t) {
+  const int slot = begin(t);
   if (slot < 0) return false;
   RgbdFrame& f = ring_[slot].image;
   f.width = rendered.width;
@@ -75,8 +73,7 @@ bool CameraSensor::capture(const RgbdFrame& rendered, double t, const Eigen::Vec
   return true;
 }
 
-int CameraSensor::begin(double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
-                        const Eigen::Vector3d& base_pos, const Eigen::Matrix3d& base_rot) {
+int CameraSensor::begin(double t) {
   next_capture_ += 1.0 / p_.rate_hz;
   const long number = captured_++;
   if (p_.drop_probability > 0 && uni_(rng_) < p_.drop_probability) {
@@ -97,10 +94,6 @@ int CameraSensor::begin(double t, const Eigen::Vector3d& cam_pos, const Eigen::M
   ++count_;
   f.stamp_s = t;
   f.number = number;
-  f.cam_pos = cam_pos;
-  f.cam_rot = cam_rot;
-  f.base_pos = base_pos;
-  f.base_rot = base_rot;
   return slot;
 }
 

@@ -45,15 +45,10 @@ struct CameraSensorParams {
   double totalLatency() const { return latency_s + fault_latency_s; }
 };
 
-// A delivered frame with the estimated camera and base poses at its capture time (as a robot's tf would give
-// them).
+// A delivered frame and its capture time (the robot places it with its own pose at that time, robot/robot.h).
 struct CameraFrame {
   double stamp_s = 0;
   RgbdFrame image;
-  Eigen::Vector3d cam_pos = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d cam_rot = Eigen::Matrix3d::Identity();  // world <- optical
-  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d base_rot = Eigen::Matrix3d::Identity();  // world <- trunk
   long number = 0;  // 0, 1, ...: the frame's place among the captured frames (dropped ones included)
 };
 
@@ -63,18 +58,14 @@ class CameraSensor {
   // True when a frame is due at time t (the caller then renders and calls capture()).
   bool due(double t) const { return t + 1e-9 >= next_capture_; }
   // Takes the rendered frame: applies the depth noise, or drops it. Returns false if dropped.
-  bool capture(const RgbdFrame& rendered, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
-               const Eigen::Vector3d& base_pos = Eigen::Vector3d::Zero(),
-               const Eigen::Matrix3d& base_rot = Eigen::Matrix3d::Identity());
+  bool capture(const RgbdFrame& rendered, double t);
   // capture() in two steps, for a frame rendered off the physics thread (sim/rendered_camera.h):
   //  begin() (the caller's thread, in capture order): counts the frame and draws its drop; returns -1 if dropped,
   //    else the ring slot that holds it (overwriting the oldest undelivered frame when the ring is full: see
   //    slotToOverwrite());
   //  the renderer fills image(slot), then develop(slot) adds the depth noise and holes (any thread; touches only
   //    that slot); the slot must be developed before deliver() hands it out.
-  int begin(double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
-            const Eigen::Vector3d& base_pos = Eigen::Vector3d::Zero(),
-            const Eigen::Matrix3d& base_rot = Eigen::Matrix3d::Identity());
+  int begin(double t);
   RgbdFrame& image(int slot) { return ring_[slot].image; }
   void develop(int slot);
   // The slot the next begin() overwrites if it keeps the frame (the ring is full), or -1.

@@ -20,8 +20,8 @@
 
 #include <Eigen/Dense>
 
-#include "model/robot_layout.h"
-#include "model/robot_state.h"
+#include "robot/model/robot_layout.h"
+#include "robot/model/robot_state.h"
 
 namespace sag::sim {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "common/config.h"
-#include "model/robot_layout.h"
+#include "robot/model/robot_layout.h"
 #include "sim/object_mover.h"
 
 namespace sag::sim {

@@ -119,15 +119,13 @@ void RenderedCamera::finish(int slot) {
   j.state = JobState::Free;  // the physics thread owns Done and Free jobs: no lock needed for this store
 }
 
-void RenderedCamera::capture(const mjData* d, double t, const Eigen::Vector3d& cam_pos,
-                             const Eigen::Matrix3d& cam_rot, const Eigen::Vector3d& base_pos,
-                             const Eigen::Matrix3d& base_rot) {
+void RenderedCamera::capture(const mjData* d, double t) {
   const int old = sensor_.slotToOverwrite();
   if (old >= 0) {  // a frame never delivered: its render must end before its slot is reused
     waitDone(old);
     finish(old);
   }
-  const int slot = sensor_.begin(t, cam_pos, cam_rot, base_pos, base_rot);
+  const int slot = sensor_.begin(t);
   if (slot < 0) return;  // dropped: nothing to render
   Job& j = jobs_[slot];
   j.scene->update(d, cam_id_);

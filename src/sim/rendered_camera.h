@@ -22,11 +22,12 @@
 #include <vector>
 
 #include "sim/camera_sensor.h"
+#include "sim/frame_source.h"
 #include "sim/renderer.h"
 
 namespace sag::sim {
 
-class RenderedCamera {
+class RenderedCamera : public FrameSource {
  public:
   // m must outlive this. cam_id: the model camera; width x height: the image; threads: render threads (0:
   // render on the caller's thread); textures: see CameraScene. Throws std::runtime_error if a renderer cannot
@@ -37,14 +38,13 @@ class RenderedCamera {
   RenderedCamera(const RenderedCamera&) = delete;
   RenderedCamera& operator=(const RenderedCamera&) = delete;
 
-  bool due(double t) const { return sensor_.due(t); }
-  // At due(t): the scene of d now (mj_forward done), with the estimated poses at capture, goes to a render
-  // thread (or is rendered now with 0 threads); a dropped frame is only counted.
-  void capture(const mjData* d, double t, const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot,
-               const Eigen::Vector3d& base_pos, const Eigen::Matrix3d& base_rot);
+  bool due(double t) const override { return sensor_.due(t); }
+  // At due(t): the scene of d now (mj_forward done) goes to a render thread (or is rendered now with 0
+  // threads); a dropped frame is only counted.
+  void capture(const mjData* d, double t) override;
   // The frame due at t, rendered and developed (waits for its render thread), or nullptr. Valid until the
   // next capture().
-  const CameraFrame* deliver(double t);
+  const CameraFrame* deliver(double t) override;
 
   const CameraSensor& sensor() const { return sensor_; }
   int threads() const { return n_threads_; }

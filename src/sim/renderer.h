@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "vision/camera_model.h"
+#include "robot/vision/camera_model.h"
 
 namespace sag::sim {
 

@@ -13,8 +13,8 @@
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
 
-#include "model/robot_layout.h"
-#include "model/robot_state.h"
+#include "robot/model/robot_layout.h"
+#include "robot/model/robot_state.h"
 #include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "behavior/tree_behaviour.h"
+#include "robot/behavior/tree_behaviour.h"
 #include "common/config.h"
 #include "fuzz_common.h"
 

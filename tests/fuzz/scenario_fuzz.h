@@ -8,7 +8,7 @@
 
 #include "app/scenario.h"
 #include "fuzz_common.h"
-#include "model/robot_model.h"
+#include "robot/model/robot_model.h"
 
 namespace sag::fuzz {
 

@@ -7,8 +7,8 @@
 #include <Eigen/Dense>
 
 #include "sim/renderer.h"
-#include "vision/camera_model.h"
-#include "vision/detection.h"
+#include "robot/vision/camera_model.h"
+#include "robot/vision/detection.h"
 
 namespace sag::test {
 

@@ -1,6 +1,6 @@
-// The real pipeline for tests and benchmarks, without the runner's files: the MuJoCo world, the controller's
-// RobotModel and the robot's three stages (perception, behaviour, whole-body controller) ticking at 1 kHz,
-// without the camera; and a run of a scenario through the runner.
+// The real pipeline for tests and benchmarks, without the runner's files: the Simulation (app/simulation.h) of a
+// scenario, without the camera: the MuJoCo world and the robot's computer (robot/robot.h) ticking at 1 kHz; and a
+// run of a scenario through the runner.
 #pragma once
 
 #include <filesystem>
@@ -13,38 +13,40 @@
 
 #include "app/runner.h"
 #include "app/scenario.h"
-#include "app/stages.h"
-#include "app/setup.h"
-#include "model/robot_model.h"
+#include "app/simulation.h"
+#include "robot/robot.h"
 #include "sim/world.h"
 
 namespace sag::test {
 
 struct Pipeline {
   app::Scenario s;
-  sim::World world;
-  RobotModel model;
-  app::RobotStages robot;
+  app::Simulation sim;
+  sim::World& world;
+  Robot& robot;
+  const RobotModel& model;  // the robot's own (updated with the state it was given at its last tick)
 
   explicit Pipeline(const std::string& scenario, const std::vector<std::string>& sets = {})
-      : s(app::loadScenario(scenario, sets)), world(s.sim.scene_path), model(robotModelPath()), robot(s, model) {
-    app::setUpWorld(s, world);
-  }
-  // The robot's part of a tick (what runs on the robot): estimated state in, torques out.
+      : s(app::loadScenario(scenario, sets)), sim(s), world(sim.world()), robot(sim.robot()), model(robot.model()) {}
+  // The robot's part of a tick (what runs on the robot) on a given state: the state as the sensors' readings in,
+  // torques out.
   const ActuatorVector& control(const RobotState& st) {
-    model.update(st);
-    return robot.tick(model, st, nullptr, world.timestep());
+    sensorsOf(st, sensors_);
+    return robot.tick(sensors_).tau;
   }
   const control::WholeBodyOutput& out() const { return robot.wbc().output(); }
-  // One full tick; returns the torques the world applied (after clamping).
+  // One Simulation step; returns the torques the world applied (after clamping). After a fall the world steps
+  // on (the runner would stop there; tests watch what follows).
   const ActuatorVector& tick() {
-    world.setCommand(control(world.measure().state));
-    world.step();
+    if (sim.step() == app::StepStatus::Fell) world.step();
     return world.appliedCommand();
   }
   void run(double seconds) {
     for (int k = 0; k < static_cast<int>(seconds / world.timestep()); ++k) tick();
   }
+
+ private:
+  RobotSensors sensors_;
 };
 
 // Runs a scenario through the runner (no video, no progress) into a temporary folder; returns summary.json.

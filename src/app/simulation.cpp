@@ -1,0 +1,136 @@
+#include "app/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace sag::app {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double usBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+}  // namespace
+
+void setUpWorld(const Scenario& s, sim::World& world) {
+  const SimSetup& sim = s.sim;
+  const FaultSetup& faults = sim.faults;
+  if (faults.model.active()) world.perturbModel(faults.model);  // first: the kicks' force needs the world's mass
+  if (faults.floor_friction > 0) world.setFloorFriction(faults.floor_friction);
+  for (const auto& k : faults.kicks) world.addKick(k);
+  world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
+  world.setStaticBodyPosition("stool2", Eigen::Vector3d(sim.stool2_xy.x(), sim.stool2_xy.y(), 0.0));
+  world.setFreeBodyPosition("bottle", sim.bottle_position);
+  // The distractor exists in models/scene_arena.xml; another scene needs it only when it is enabled.
+  if (sim.distractor_enabled || mj_name2id(world.model(), mjOBJ_BODY, "distractor") >= 0) {
+    world.setStaticBodyPosition("distractor", sim.distractor_position);
+  }
+  world.setBasePose(sim.base_position, sim.base_yaw_rad);
+  world.setJointPositions(sim.q_init);
+  for (const auto& p : sim.pushes) world.addPush(p);
+  for (const auto& m : sim.object_moves) world.addObjectMove(m);
+  if (!sim.people.empty() || !sim.throws.empty()) world.addPeople(sim.people, sim.throws);
+  world.forward();
+}
+
+void recordPeople(const sim::People& people, double t, PeopleRecord& pr, Eigen::Vector3d& attach_point) {
+  pr.count = std::min(people.numPeople(), PeopleRecord::kMax);
+  const bool was_on = pr.push_on;
+  pr.push_on = false;
+  pr.push_force.setZero();
+  for (int i = 0; i < pr.count; ++i) {
+    const sim::PersonStatus& ps = people.status(i);
+    pr.hand[i] = ps.hand;
+    if (ps.spring_on) {
+      pr.push_on = true;
+      pr.push_force = ps.spring_force;
+      pr.push_point = ps.spring_point;
+    }
+  }
+  for (int i = 0; i < pr.count; ++i) pr.body[i] = people.bodyAt(i, t);
+  if (pr.push_on && !was_on) attach_point = pr.push_point;
+  pr.push_disp_m = pr.push_on ? (pr.push_point - attach_point).norm() : 0.0;
+  pr.object_in_flight = false;
+  for (int k = 0; k < people.numThrows(); ++k) {
+    pr.object_in_flight |= people.throwRecord(k).outcome == sim::ThrowRecord::Outcome::kInFlight;
+  }
+  pr.object_held = people.holder() >= 0;
+}
+
+Simulation::Simulation(const Scenario& s)
+    : s_(s), world_(s.sim.scene_path), state_faults_(s.sim.faults.state), actuator_faults_(s.sim.faults.actuator) {
+  setUpWorld(s, world_);
+  RobotParams rp = s.robot;
+  rp.period_s = world_.timestep();  // the robot ticks once per physics step
+  robot_ = std::make_unique<Robot>(rp);
+  if (state_faults_.active()) truth_model_ = std::make_unique<RobotModel>(robot_->model().path());
+  bottle_ = world_.bodyId("bottle");
+}
+
+// What the robot's sensors read at this tick (the transitional base state: the truth, or the faults' estimate).
+void Simulation::sense(const sim::Measurements& meas, const sim::CameraFrame* f) {
+  sensorsOf(*est_, sensors_);
+  sensors_.imu.specific_force_mps2 = meas.imu_acc;
+  sensors_.imu.angular_rate_radps = meas.imu_gyro;
+  sensors_.tau_measured = world_.appliedCommand();  // what the motors applied at the last step
+  GripperStatus& g = sensors_.gripper;
+  g.opening_m = 2 * est_->q[kGripperJoint];  // two fingers
+  g.motion = std::abs(est_->qd[kGripperJoint]) > 0.01 ? GripperStatus::Motion::Moving : GripperStatus::Motion::Stopped;
+  g.effort_n = sensors_.tau_measured[kNumActuators - 1];
+  sensors_.frame = nullptr;
+  if (f) {
+    frame_in_ = {f->stamp_s, f->image.width, f->image.height, f->image.rgb.data(), f->image.depth_m.data()};
+    sensors_.frame = &frame_in_;
+  }
+}
+
+void Simulation::recordTick(const sim::Measurements& meas) {
+  const RobotState& st = meas.state;
+  rec_.t_s = st.time_s;
+  rec_.dt_s = world_.timestep();
+  rec_.state = st;
+  rec_.foot_force = meas.foot_force;
+  rec_.applied = world_.appliedCommand();
+  if (truth_model_) truth_model_->update(st);
+  deriveFromModel(truth_model_ ? *truth_model_ : robot_->model(), rec_);
+  for (int i = 0; i < 3; ++i) rec_.object_truth_world[i] = world_.data()->xpos[3 * bottle_ + i];
+  if (const sim::People* people = world_.people()) recordPeople(*people, st.time_s, rec_.people, push_attach_);
+  robot_->report(report_);
+  rec_.perception = report_.perception;
+  rec_.references = report_.references;
+  rec_.phase = report_.phase;
+  rec_.wbc = report_.wbc;
+}
+
+StepStatus Simulation::step() {
+  meas_ = world_.measure();
+  const RobotState& st = meas_.state;
+  const double t = st.time_s;
+  est_ = state_faults_.active() ? &state_faults_.estimate(st) : &st;
+  const sim::CameraFrame* f = frames_ ? frames_->deliver(t) : nullptr;
+  frame_delivered_ = f != nullptr;
+  if (f && keep_frames_) {
+    last_frame_.width = f->image.width;
+    last_frame_.height = f->image.height;
+    last_frame_.rgb.assign(f->image.rgb.begin(), f->image.rgb.end());
+  }
+  sense(meas_, f);
+  const auto c0 = Clock::now();
+  const ActuatorVector& tau = robot_->tick(sensors_).tau;
+  control_us_ = usBetween(c0, Clock::now());
+  saturated_ += world_.setCommand(actuator_faults_.active() ? actuator_faults_.apply(t, tau) : tau);
+  recordTick(meas_);
+
+  fall_reason_ = s_.sim.fallReason(st.base_pos, rec_.tilt_deg);
+  if (fall_reason_) return StepStatus::Fell;
+  // The camera renders only at its own rate (the frame reaches the robot after the latency).
+  if (frames_ && frames_->due(t)) frames_->capture(world_.data(), t);
+  const auto p0 = Clock::now();
+  world_.step();
+  physics_us_ = usBetween(p0, Clock::now());
+  if (world_.stateWasReset()) return StepStatus::MujocoReset;
+  if (report_.finished) return StepStatus::BehaviourDone;
+  return StepStatus::Running;
+}
+
+}  // namespace sag::app

@@ -1,0 +1,100 @@
+// The robot's computer's contract with its hardware (or a simulator), as plain values:
+//   RobotSensors (what a real HyQReal + Gen3 gives at 1 kHz) => Robot::tick => RobotCommand (what its drives take).
+// Frames: IMU readings in the IMU's (trunk) frame; joints in kJointNames order; camera images in the optical
+// frame (z forward, x right, y down). SI units throughout.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Dense>
+
+#include "robot/model/robot_state.h"
+
+namespace sag {
+
+// The trunk IMU (models/hyqreal_gen3.xml sensors imu_acc and imu_gyro, at site imu).
+struct ImuReading {
+  Eigen::Vector3d specific_force_mps2 = Eigen::Vector3d::Zero();  // accelerometer, IMU frame [m/s^2]
+  Eigen::Vector3d angular_rate_radps = Eigen::Vector3d::Zero();   // gyro, IMU frame [rad/s]
+};
+
+// The 2F-85-like gripper's status register.
+struct GripperStatus {
+  enum class Motion { Moving, Stopped } motion = Motion::Stopped;
+  double opening_m = 0;  // finger position: the opening between the pads [m]
+  double effort_n = 0;   // the motor's effort (tendon force, positive opens) [N]
+};
+
+// One RGB-D frame as the camera driver delivers it. The buffers belong to the caller and must stay valid during
+// the tick; the robot places the frame with its own pose at stamp_s.
+struct CameraFrameIn {
+  double stamp_s = 0;            // capture time [s] (the camera's clock, on the robot's time line)
+  int width = 0, height = 0;     // [px]
+  const uint8_t* rgb = nullptr;  // width x height x 3, rows top-down
+  const float* depth_m = nullptr;  // z-depth [m], 0 = invalid
+};
+
+// TRANSITIONAL (issue 26 removes it): what the robot's computer still takes from the simulator until it has its
+// own state estimator and contact and grasp detection: the base pose and twist, the foot contacts and loads, the
+// pads' contact forces (with the state faults applied when they are on). Nothing else of the simulator crosses.
+struct TruthUntilEstimator {
+  Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();              // trunk origin, world [m]
+  Eigen::Quaterniond base_quat = Eigen::Quaterniond::Identity();   // world <- trunk
+  Eigen::Vector3d base_linvel_world = Eigen::Vector3d::Zero();     // [m/s]
+  Eigen::Vector3d base_angvel_body = Eigen::Vector3d::Zero();      // trunk frame [rad/s]
+  std::array<bool, kNumLegs> foot_contact{};
+  std::array<double, kNumLegs> foot_force_n{};                     // [N]
+  std::array<double, kNumGripperJoints> pad_force_n{};             // normal force on each pad [N]
+};
+
+struct RobotSensors {
+  double time_s = 0;  // the tick's time stamp [s]
+  ImuReading imu;
+  JointVector q = JointVector::Zero();    // encoders [rad, m]
+  JointVector qd = JointVector::Zero();   // [rad/s, m/s]
+  ActuatorVector tau_measured = ActuatorVector::Zero();  // joint torques [N m] and the gripper's effort [N]
+  GripperStatus gripper;
+  const CameraFrameIn* frame = nullptr;   // a frame delivered at this tick, or nullptr
+  TruthUntilEstimator truth_base_until_estimator;
+};
+
+struct RobotCommand {
+  // One entry per actuator (kActuatorNames): leg and arm joint torques [N m]; the gripper's tendon force [N]
+  // (its speed-and-force loop, arm/gripper.h, runs on the robot's computer until issue 26 gives the gripper a
+  // position/speed/force request).
+  ActuatorVector tau = ActuatorVector::Zero();
+};
+
+// The RobotState the controllers run on, from the sensors.
+inline void stateOf(const RobotSensors& s, RobotState& st) {
+  const TruthUntilEstimator& b = s.truth_base_until_estimator;
+  st.time_s = s.time_s;
+  st.base_pos = b.base_pos;
+  st.base_quat = b.base_quat;
+  st.base_linvel_world = b.base_linvel_world;
+  st.base_angvel_body = b.base_angvel_body;
+  st.q = s.q;
+  st.qd = s.qd;
+  st.foot_contact = b.foot_contact;
+  st.foot_force_n = b.foot_force_n;
+  st.pad_force_n = b.pad_force_n;
+}
+
+// The reverse, for callers that hold a RobotState (the simulation, tests): the base and contacts into the
+// transitional field, the joints into the encoders.
+inline void sensorsOf(const RobotState& st, RobotSensors& s) {
+  TruthUntilEstimator& b = s.truth_base_until_estimator;
+  s.time_s = st.time_s;
+  b.base_pos = st.base_pos;
+  b.base_quat = st.base_quat;
+  b.base_linvel_world = st.base_linvel_world;
+  b.base_angvel_body = st.base_angvel_body;
+  s.q = st.q;
+  s.qd = st.qd;
+  b.foot_contact = st.foot_contact;
+  b.foot_force_n = st.foot_force_n;
+  b.pad_force_n = st.pad_force_n;
+}
+
+}  // namespace sag

@@ -1,0 +1,194 @@
+#include "robot/model/robot_model.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "common/config.h"
+#include "common/math.h"
+
+namespace sag {
+
+std::string sagRoot() {
+  if (const char* env = std::getenv("SAG_ROOT")) return env;
+  return SAG_SOURCE_DIR;
+}
+std::string robotModelPath() { return sagRoot() + "/models/hyqreal_gen3.xml"; }
+
+namespace {
+int requireId(const mjModel* m, mjtObj type, const char* name, const std::string& file) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0) throw InputError(file + ": the robot model has no " + std::string(mju_type2Str(type)) + " '" +
+                               name + "'");
+  return id;
+}
+}  // namespace
+
+RobotModel::RobotModel(const std::string& robot_xml) : path_(robot_xml) {
+  char error[1000] = "";
+  m_ = mj_loadXML(robot_xml.c_str(), nullptr, error, sizeof(error));
+  if (!m_) throw InputError(robot_xml + ": the robot model failed to load: " + error);
+  if (m_->nv != kNumDofs) {
+    const int nv = m_->nv;
+    mj_deleteModel(m_);
+    throw InputError(robot_xml + ": expected " + std::to_string(kNumDofs) + " DoFs, the model has " +
+                     std::to_string(nv));
+  }
+  // The controller needs no contacts nor constraints: kinematics and rigid-body dynamics only.
+  m_->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
+  d_ = mj_makeData(m_);
+
+  const int base_joint = requireId(m_, mjOBJ_JOINT, kBaseJoint, robot_xml);
+  base_qpos_ = m_->jnt_qposadr[base_joint];
+  for (int i = 0; i < 6; ++i) dof_of_u_[i] = m_->jnt_dofadr[base_joint] + i;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const std::string name(kJointNames[j]);
+    const int id = requireId(m_, mjOBJ_JOINT, name.c_str(), robot_xml);
+    qpos_adr_[j] = m_->jnt_qposadr[id];
+    dof_of_u_[6 + j] = m_->jnt_dofadr[id];
+  }
+  for (int l = 0; l < kNumLegs; ++l) {
+    foot_site_[l] = requireId(m_, mjOBJ_SITE, std::string(kFootSites[l]).c_str(), robot_xml);
+    const int g = requireId(m_, mjOBJ_GEOM, std::string(kFootSites[l]).c_str(), robot_xml);  // the geom of that name
+    if (m_->geom_type[g] != mjGEOM_SPHERE) {
+      throw InputError(robot_xml + ": foot geom '" + std::string(kFootSites[l]) + "': expected a sphere");
+    }
+    foot_radius_[l] = m_->geom_size[3 * g];
+  }
+  wrist_site_ = requireId(m_, mjOBJ_SITE, kWristSite, robot_xml);
+  ee_site_ = requireId(m_, mjOBJ_SITE, kTcpSite, robot_xml);
+  cam_id_ = requireId(m_, mjOBJ_CAMERA, kCameraName, robot_xml);
+  arm_base_body_ = requireId(m_, mjOBJ_BODY, kArmBaseBody, robot_xml);
+  base_body_ = requireId(m_, mjOBJ_BODY, kBaseBody, robot_xml);
+  mass_ = m_->body_subtreemass[base_body_];
+  for (int a = 0; a < kNumActuators; ++a) {
+    const int id = requireId(m_, mjOBJ_ACTUATOR, std::string(kActuatorNames[a]).c_str(), robot_xml);
+    limits_[a] = std::min(std::fabs(m_->actuator_ctrlrange[2 * id]), std::fabs(m_->actuator_ctrlrange[2 * id + 1]));
+  }
+  M_.setZero();
+  h_.setZero();
+  u_.setZero();
+}
+
+RobotModel::~RobotModel() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+void RobotModel::update(const RobotState& s) {
+  // State in, MuJoCo convention.
+  mjtNum* qpos = d_->qpos + base_qpos_;
+  qpos[0] = s.base_pos.x();
+  qpos[1] = s.base_pos.y();
+  qpos[2] = s.base_pos.z();
+  const Eigen::Quaterniond qb = s.base_quat.normalized();
+  qpos[3] = qb.w();
+  qpos[4] = qb.x();
+  qpos[5] = qb.y();
+  qpos[6] = qb.z();
+  for (int j = 0; j < kNumJoints; ++j) d_->qpos[qpos_adr_[j]] = s.q[j];
+  for (int i = 0; i < 3; ++i) {
+    d_->qvel[dof_of_u_[i]] = s.base_linvel_world[i];
+    d_->qvel[dof_of_u_[3 + i]] = s.base_angvel_body[i];
+  }
+  for (int j = 0; j < kNumJoints; ++j) d_->qvel[dof_of_u_[6 + j]] = s.qd[j];
+
+  // Only what the controllers need: kinematics, composite inertia, bias forces.
+  mj_kinematics(m_, d_);
+  mj_comPos(m_, d_);
+  mj_camlight(m_, d_);
+  mj_crb(m_, d_);
+  mj_comVel(m_, d_);
+  mj_rne(m_, d_, 0, d_->qfrc_bias);
+
+  R_b_ = qb.toRotationMatrix();
+  p_b_ = s.base_pos;
+  w_b_ = R_b_ * s.base_angvel_body;
+  yaw_ = headingOf(R_b_);
+  R_hf_ = rotZ(yaw_);
+  u_.segment<3>(0) = s.base_linvel_world;
+  u_.segment<3>(3) = w_b_;
+  u_.tail<kNumJoints>() = s.qd;
+
+  // M and h in the u convention: M = T^T M_mj T, h = T^T h_mj, T = diag(I, R_b^T, I) after reordering.
+  mj_fullM(m_, Mmj_.data(), d_->qM);
+  for (int i = 0; i < kNumDofs; ++i) {
+    h_[i] = d_->qfrc_bias[dof_of_u_[i]];
+    for (int k = 0; k < kNumDofs; ++k) M_(i, k) = Mmj_(dof_of_u_[i], dof_of_u_[k]);
+  }
+  const Eigen::Matrix3d Rt = R_b_.transpose();
+  M_.middleRows<3>(3) = (R_b_ * M_.middleRows<3>(3)).eval();
+  M_.middleCols<3>(3) = (M_.middleCols<3>(3) * Rt).eval();
+  h_.segment<3>(3) = (R_b_ * h_.segment<3>(3)).eval();
+
+  for (int l = 0; l < kNumLegs; ++l) siteJacobian(foot_site_[l], p_foot_[l], &J_foot_[l], nullptr, nullptr);
+  siteJacobian(wrist_site_, p_wrist_, &J_wrist_, nullptr, nullptr);
+  siteJacobian(ee_site_, p_ee_, nullptr, &J_ee_, &R_ee_);
+
+  // Camera: MuJoCo looks along -z with y up; optical frame = MuJoCo camera frame * diag(1, -1, -1).
+  const mjtNum* cx = d_->cam_xpos + 3 * cam_id_;
+  const mjtNum* cR = d_->cam_xmat + 9 * cam_id_;
+  p_cam_ = Eigen::Vector3d(cx[0], cx[1], cx[2]);
+  Eigen::Matrix3d R_mjcam;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R_mjcam(r, c) = cR[3 * r + c];
+  R_cam_ = R_mjcam * Eigen::Vector3d(1, -1, -1).asDiagonal();
+  mj_jac(m_, d_, jacp_.data(), jacr_.data(), cx, m_->cam_bodyid[cam_id_]);
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < kNumDofs; ++i) {
+      J_cam_(r, i) = jacp_(r, dof_of_u_[i]);
+      J_cam_(3 + r, i) = jacr_(r, dof_of_u_[i]);
+    }
+  J_cam_.middleCols<3>(3) = (J_cam_.middleCols<3>(3) * Rt).eval();
+
+  const mjtNum* ab = d_->xpos + 3 * arm_base_body_;
+  p_arm_base_ = Eigen::Vector3d(ab[0], ab[1], ab[2]);
+  const mjtNum* com = d_->subtree_com + 3 * base_body_;
+  p_com_ = Eigen::Vector3d(com[0], com[1], com[2]);
+}
+
+void RobotModel::siteJacobian(int site, Eigen::Vector3d& p, Jacobian3* Jp, Jacobian6* J6,
+                              Eigen::Matrix3d* R) const {
+  const mjtNum* x = d_->site_xpos + 3 * site;
+  p = Eigen::Vector3d(x[0], x[1], x[2]);
+  if (R) {
+    const mjtNum* xm = d_->site_xmat + 9 * site;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) (*R)(r, c) = xm[3 * r + c];
+  }
+  mj_jacSite(m_, d_, jacp_.data(), J6 ? jacr_.data() : nullptr, site);
+  const Eigen::Matrix3d Rt = R_b_.transpose();
+  if (Jp) {
+    for (int r = 0; r < 3; ++r)
+      for (int i = 0; i < kNumDofs; ++i) (*Jp)(r, i) = jacp_(r, dof_of_u_[i]);
+    Jp->middleCols<3>(3) = (Jp->middleCols<3>(3) * Rt).eval();
+  }
+  if (J6) {
+    for (int r = 0; r < 3; ++r)
+      for (int i = 0; i < kNumDofs; ++i) {
+        (*J6)(r, i) = jacp_(r, dof_of_u_[i]);
+        (*J6)(3 + r, i) = jacr_(r, dof_of_u_[i]);
+      }
+    J6->middleCols<3>(3) = (J6->middleCols<3>(3) * Rt).eval();
+  }
+}
+
+Eigen::Vector3d RobotModel::toHorizontal(const Eigen::Vector3d& p_world) const {
+  return R_hf_.transpose() * (p_world - p_b_);
+}
+
+void RobotModel::horizontalJacobian(const Eigen::Vector3d& p_world, const Jacobian3& J_world,
+                                    Jacobian3& J_hf) const {
+  // x_hf = R_hf^T (p - p_b): d/dt = R_hf^T (p_dot - v_b) - yaw_rate * e_z x x_hf, and the heading rate of
+  // the projected base x axis is yaw_rate = a^T w_b with a = [-x2 x0/s, -x2 x1/s, 1], s = x0^2 + x1^2.
+  const Eigen::Vector3d xb = R_b_.col(0);
+  const double s = std::max(xb.x() * xb.x() + xb.y() * xb.y(), 1e-9);
+  const Eigen::RowVector3d a(-xb.z() * xb.x() / s, -xb.z() * xb.y() / s, 1.0);
+  const Eigen::Vector3d x_hf = toHorizontal(p_world);
+  const Eigen::Vector3d ez_cross_x(-x_hf.y(), x_hf.x(), 0.0);
+  J_hf.noalias() = R_hf_.transpose() * J_world;
+  J_hf.middleCols<3>(0) -= R_hf_.transpose();
+  J_hf.middleCols<3>(3).noalias() -= ez_cross_x * a;
+}
+
+}  // namespace sag
