@@ -15,7 +15,7 @@ string(REPLACE "-std=c++17" "" CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
 # One executable per tests/test_*.cpp; "scenario" tests (long physical runs) get their own label.
 file(GLOB SAG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # The robot's computer's own tests link sag_robot alone: they build only while it needs nothing of sim/ or app/.
-set(SAG_ROBOT_ONLY_TESTS test_robot test_behavior test_gait test_qp test_sag_motion test_target_estimator
+set(SAG_ROBOT_ONLY_TESTS test_robot test_behavior test_behavior_v4 test_gait test_qp test_sag_motion test_target_estimator
     test_target_selection)
 foreach(src ${SAG_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -52,6 +52,16 @@ add_test(NAME RobotLibrary.IncludesNothingOfSimOrApp
 add_test(NAME RobotLibrary.LinksNothingOfSimOrApp
          COMMAND sh -c "nm -C '$<TARGET_FILE:sag_robot>' > /dev/null && ! nm -C '$<TARGET_FILE:sag_robot>' | grep -E ' U sag::(sim|app)::'")
 set_tests_properties(RobotLibrary.IncludesNothingOfSimOrApp RobotLibrary.LinksNothingOfSimOrApp PROPERTIES LABELS unit)
+
+# The shipped trees are well-formed XML for a strict parser (Python's expat), as Groot2's Qt reader needs.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB SAG_TREE_FILES ${PROJECT_SOURCE_DIR}/config/trees/*.xml)
+  add_test(NAME TreeXml.WellFormedForAStrictParser
+           COMMAND ${Python3_EXECUTABLE} -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]"
+                   ${SAG_TREE_FILES})
+  set_tests_properties(TreeXml.WellFormedForAStrictParser PROPERTIES LABELS unit)
+endif()
 
 # The Slurm path of `sag campaign` for real (a private one-node Slurm, a 2-task job array, merged, compared
 # with the local run). Exit code 77, shown as skipped with the reason, where Slurm cannot start (not root,

@@ -325,7 +325,7 @@ TEST(Cli, TreeValidatesAndPrintsTheOutline) {
   const Result r = sag(std::string("tree ") + SAG_SOURCE_ROOT + "/config/trees/sag.xml");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("SubTree[Search]"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("ApproachObject \"ApproachObject\" stop_depth_m={stop_depth_m}"), std::string::npos);
+  EXPECT_NE(r.output.find("WalkToObject \"WalkToObject\" crossing={crossing} stop_depth_m={stop_depth_m}"), std::string::npos);
   EXPECT_NE(r.output.find("valid"), std::string::npos);
 }
 
@@ -333,7 +333,7 @@ TEST(Cli, TreeNodesPrintsTheGroot2Palette) {
   const Result r = sag("tree --nodes");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("<TreeNodesModel>"), std::string::npos);
-  EXPECT_NE(r.output.find("<Action ID=\"ApproachObject\">"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("<Action ID=\"WalkToObject\">"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("<input_port name=\"stop_depth_m\" type=\"double\""), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("<Condition ID=\"ObjectInSight\">"), std::string::npos);
 }
@@ -343,14 +343,14 @@ TEST(Cli, ABadTreeFileIsExitCode2BeforeTheRunFolderExists) {
                                 "<root BTCPP_format=\"4\" main_tree_to_execute=\"T\">\n"
                                 "  <BehaviorTree ID=\"T\">\n"
                                 "    <Sequence>\n"
-                                "      <ApproachObject stop_depth_m=\"near\"/>\n"
+                                "      <WalkToObject stop_depth_m=\"near\"/>\n"
                                 "    </Sequence>\n"
                                 "  </BehaviorTree>\n"
                                 "</root>\n");
   Result r = sag("tree " + bad.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(bad.string() + ":4"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("ApproachObject"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("WalkToObject"), std::string::npos) << r.output;
   const fs::path out = fs::temp_directory_path() / "sag_test_cli" / "bad_tree_run";
   fs::remove_all(out);
   r = sag("run sag-bottle --no-video --set behaviour.tree=" + bad.string() + " --out " + out.string());

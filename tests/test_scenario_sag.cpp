@@ -33,6 +33,21 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 
 using test::countEvents;
 
+// When each node of `names` first returned SUCCESS (events.jsonl's "bt" transitions; -1: never).
+std::vector<double> firstSuccess(const nlohmann::json& summary, const std::vector<std::string>& names) {
+  std::vector<double> t(names.size(), -1.0);
+  std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["event"] != "bt" || e["to"] != "SUCCESS") continue;
+    const std::string node = e["node"];
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (t[i] < 0 && node.find("/" + names[i] + "::") != std::string::npos) t[i] = e["t_s"];
+    }
+  }
+  return t;
+}
+
 nlohmann::json run(const std::vector<std::string>& sets, bool* ok) {
   return test::runSummary("sag-bottle", sets, ok);
 }
@@ -243,6 +258,16 @@ TEST_P(SagBottle, SearchesApproachesGraspsAndLiftsTheBottle) {
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
   EXPECT_FALSE(m["time_to_detect_s"].is_null());
   EXPECT_FALSE(m["time_to_grasp_s"].is_null());
+  // The phases' steps are the XML's nodes (config/trees/sag.xml), each done in turn.
+  const std::vector<std::string> steps = {"WristToCrossing", "TurnToObject",  "WalkToObject",  "WalkIntoReach",
+                                          "EstimateObject",  "PlaceBase",     "StopTrot",      "Settle",
+                                          "LeanTrunk",       "ReachPreGrasp", "DescendToGrasp", "CloseGripper",
+                                          "LiftObject"};
+  const std::vector<double> t = firstSuccess(j, steps);
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_GE(t[i], 0.0) << steps[i] << " never succeeded";
+    if (i > 0) EXPECT_GE(t[i], t[i - 1]) << steps[i] << " before " << steps[i - 1];
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Placements, SagBottle,

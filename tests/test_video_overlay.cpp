@@ -334,7 +334,7 @@ TEST_F(ArenaView, FramedViewKeepsRobotObjectAndPeopleInsideTheImage) {
     for (const Vec3& p : {object, people[0], people[1]}) mk.addSphere(p.data(), 0.15, yellow);
     sag::app::addForceArrow(mk, robot + Vec3(0.3, 0, 0.3), Vec3(0, -40, -10));
     renderer_->renderView(data_, v, kW, kH, marked, mk);
-    const char* lines[] = {"t = 12.3 s | Approach | ApproachObject", "push 41 N"};
+    const char* lines[] = {"t = 12.3 s | Approach | WalkToObject", "push 41 N"};
     sag::app::drawCaption(marked, kW, kH, lines, 2);
     const fs::path out = fs::temp_directory_path() / "sag_test_framed_view.png";
     sag::sim::writePng(out.string(), marked, kW, kH);
@@ -397,7 +397,7 @@ TEST(Caption, DarkBoxWithWhiteTextTopLeftAndNothingElseChanged) {
   const int w = 1280, h = 720;
   std::vector<uint8_t> rgb(3 * w * h, 200), before;
   before = rgb;
-  const char* lines[] = {"t = 12.3 s | Approach | ApproachObject", "push 40 N"};
+  const char* lines[] = {"t = 12.3 s | Approach | WalkToObject", "push 40 N"};
   sag::app::drawCaption(rgb, w, h, lines, 2);
   int white = 0, dark = 0, changed_right = 0, changed_bottom = 0;
   for (int y = 0; y < h; ++y)

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Search, Approach and Grasp (paper, Sec. III), in the BehaviorTree.CPP v4 format: it opens in Groot2 (load
-     the node palette from `sag tree` with its nodes option). The nodes are in src/robot/behavior/sag_nodes.cpp; {key} ports read the
+     the node palette from `sag tree` with its nodes option). The nodes are in src/robot/behavior/sag_*_nodes.cpp; {key} ports read the
      sag.* keys of the scenario (stop_depth_m, lost_after_s, confirm_frames, attempts). Every <BehaviorTree>
      below can run on its own: setting behaviour.main_tree=Search runs only the Search. -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
@@ -63,19 +63,24 @@
     </Fallback>
   </BehaviorTree>
 
-  <!-- Sec. III-B: align with the object while the wrist servoes, then walk to stop_depth_m. -->
+  <!-- Sec. III-B: align with the object while the wrist servoes (the wrist to the crossing of the search circle
+       with the line to the object, then the base turning to face it), then walk to stop_depth_m. -->
   <BehaviorTree ID="Approach">
     <Sequence name="ApproachSeen">
       <WaitForObject timeout_s="3"/>
       <ReactiveSequence name="ApproachWhileInSight">
         <ObjectInSight lost_after_s="{lost_after_s}"/>
-        <ApproachObject stop_depth_m="{stop_depth_m}" timeout_s="60"/>
+        <Sequence name="AlignAndWalk">
+          <WristToCrossing timeout_s="60"/>
+          <TurnToObject crossing="{crossing}" timeout_s="60"/>
+          <WalkToObject crossing="{crossing}" stop_depth_m="{stop_depth_m}" timeout_s="60"/>
+        </Sequence>
       </ReactiveSequence>
     </Sequence>
   </BehaviorTree>
-
-  <!-- Sec. III-C: the servoed walk, then the open-loop grasp from the 3-D position; a grasp on nothing
-       re-opens, backs off and fails (the SAG tree then tries again). -->
+  <!-- Sec. III-C: the servoed walk, then the open-loop grasp from the 3-D position: estimate it, place the base,
+       stop the trot, settle, lean (eq. 11), reach, descend, close. A grasp on nothing re-opens, backs off and
+       fails (the SAG tree then tries again). -->
   <BehaviorTree ID="Grasp">
     <Sequence name="GraspSequence">
       <WaitForObject timeout_s="3"/>
@@ -83,7 +88,16 @@
         <ObjectInSight lost_after_s="{lost_after_s}"/>
         <WalkIntoReach timeout_s="40"/>
       </ReactiveSequence>
-      <GraspObject/>
+      <Sequence name="GraspObject">
+        <EstimateObject object="{object}"/>
+        <PlaceBase object="{object}"/>
+        <StopTrot/>
+        <Settle/>
+        <LeanTrunk object="{object}" object_hf="{object_hf}"/>
+        <ReachPreGrasp object_hf="{object_hf}"/>
+        <DescendToGrasp object_hf="{object_hf}"/>
+        <CloseGripper/>
+      </Sequence>
       <Fallback name="CheckGrasp">
         <ObjectInGripper/>
         <ForceFailure>
@@ -101,5 +115,4 @@
       </Fallback>
     </Sequence>
   </BehaviorTree>
-
 </root>

@@ -3,6 +3,7 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -17,6 +18,7 @@ const char* toString(Status s) {
     case Status::Running: return "RUNNING";
     case Status::Success: return "SUCCESS";
     case Status::Failure: return "FAILURE";
+    case Status::Skipped: return "SKIPPED";
   }
   return "?";
 }
@@ -37,6 +39,7 @@ const char* toString(NodeKind k) {
 Factory::Factory() {
   registering_builtins_ = true;
   detail::registerBuiltinNodes(*this);
+  detail::registerV4Nodes(*this);
   registering_builtins_ = false;
 }
 
@@ -111,9 +114,19 @@ class TreeBuilder {
 
  private:
   using El = tinyxml2::XMLElement;
-  [[noreturn]] void fail(const El* e, const std::string& what) const {
-    throw InputError(source_ + ":" + std::to_string(e->GetLineNum()) + ": " + what);
+  // The file of an element (the main file or one it includes).
+  const std::string& sourceOf(const tinyxml2::XMLNode* n) const {
+    const auto it = sources_.find(n->GetDocument());
+    return it != sources_.end() ? it->second : source_;
   }
+  [[noreturn]] void fail(const El* e, const std::string& what) const {
+    throw InputError(sourceOf(e) + ":" + std::to_string(e->GetLineNum()) + ": " + what);
+  }
+  // Parses `xml` (the text of `source`) into a document kept for the build; returns its <root>.
+  const El* parse(const std::string& xml, const std::string& source);
+  // The <BehaviorTree>s and the <TreeNodesModel> of a <root>, and those of the files it <include>s.
+  void collect(const El* root, const std::string& source, int depth);
+  void include(const El* e, const std::string& source, int depth);
   void readModels(const El* models);
   TreeNode* buildTree(Tree& t, const std::string& id, Blackboard& bb, const std::string& prefix);
   TreeNode* buildNode(Tree& t, const El* e, Blackboard& bb, const std::string& prefix);
@@ -125,6 +138,10 @@ class TreeBuilder {
 
   const Factory& f_;
   const std::string& source_;
+  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> docs_;  // the main file's and the included ones
+  std::map<const tinyxml2::XMLDocument*, std::string> sources_;
+  std::set<std::string> included_;  // canonical paths, against include cycles
+  const El* models_ = nullptr;
   const std::string& main_override_;  // the tree to run instead of main_tree_to_execute ("": the file's)
   bool v3_ = false;
   std::map<std::string, const El*, std::less<>> trees_;
@@ -202,25 +219,24 @@ const tinyxml2::XMLComment* commentWithDoubleHyphen(const tinyxml2::XMLNode* n) 
 
 }  // namespace
 
-Tree TreeBuilder::build(const std::string& xml) {
-  tinyxml2::XMLDocument doc;
+const tinyxml2::XMLElement* TreeBuilder::parse(const std::string& xml, const std::string& source) {
+  auto& doc = *docs_.emplace_back(std::make_unique<tinyxml2::XMLDocument>());
+  sources_[&doc] = source;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    throw InputError(source_ + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+    throw InputError(source + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
   }
   if (const tinyxml2::XMLComment* c = commentWithDoubleHyphen(&doc)) {
-    throw InputError(source_ + ":" + std::to_string(c->GetLineNum()) +
+    throw InputError(source + ":" + std::to_string(c->GetLineNum()) +
                      ": malformed XML: '--' inside a comment (XML 1.0 forbids it; strict parsers reject the file)");
   }
   const El* root = doc.RootElement();
   if (!root || std::string_view(root->Name()) != "root") {
-    throw InputError(source_ + ":" + std::to_string(root ? root->GetLineNum() : 1) + ": expected a <root> element");
+    throw InputError(source + ":" + std::to_string(root ? root->GetLineNum() : 1) + ": expected a <root> element");
   }
-  const char* format = root->Attribute("BTCPP_format");
-  v3_ = !format || std::string_view(format) == "3";
-  if (!v3_ && std::string_view(format) != "4")
-    fail(root, "BTCPP_format=\"" + std::string(format) + "\": expected 3 or 4");
+  return root;
+}
 
-  const El* models = nullptr;
+void TreeBuilder::collect(const El* root, const std::string& source, int depth) {
   for (const El* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
     const std::string_view tag = c->Name();
     if (tag == "BehaviorTree") {
@@ -228,12 +244,54 @@ Tree TreeBuilder::build(const std::string& xml) {
       const std::string key = id ? id : "BehaviorTree_" + std::to_string(trees_.size());  // as BT.CPP
       if (!trees_.emplace(key, c).second) fail(c, "a second <BehaviorTree ID=\"" + key + "\">");
     } else if (tag == "TreeNodesModel") {
-      if (models) fail(c, "only one <TreeNodesModel> is allowed");
-      models = c;
+      if (models_) fail(c, "only one <TreeNodesModel> is allowed");
+      models_ = c;
+    } else if (tag == "include") {
+      include(c, source, depth);
     } else {
-      fail(c, "unexpected <" + std::string(tag) + "> in <root> (<BehaviorTree> or <TreeNodesModel>; no <include>)");
+      fail(c, "unexpected <" + std::string(tag) + "> in <root> (<BehaviorTree>, <TreeNodesModel> or <include>)");
     }
   }
+}
+
+// BT.CPP v4 <include path="..."/>: another file's trees, its path relative to the including file's folder.
+void TreeBuilder::include(const El* e, const std::string& source, int depth) {
+  namespace fs = std::filesystem;
+  const char* path = e->Attribute("path");
+  if (e->Attribute("ros_pkg")) fail(e, "<include ros_pkg=...>: ROS packages are not supported, give a path");
+  if (!path || !path[0]) fail(e, "<include> needs a path attribute");
+  if (depth >= 16) fail(e, "<include> nested more than 16 deep");
+  const fs::path file = fs::path(path).is_absolute() ? fs::path(path) : fs::path(source).parent_path() / path;
+  std::error_code ec;
+  const fs::path canon = fs::canonical(file, ec);
+  if (ec) fail(e, "<include path=\"" + std::string(path) + "\">: no such file " + file.string());
+  if (!included_.insert(canon.string()).second) fail(e, "<include path=\"" + std::string(path) + "\">: included twice (or a cycle)");
+  std::ifstream in(canon);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) fail(e, "<include path=\"" + std::string(path) + "\">: cannot read " + canon.string());
+  const El* root = parse(text.str(), file.string());
+  const char* format = root->Attribute("BTCPP_format");
+  if ((format ? std::string_view(format) == "3" : true) != v3_) {
+    fail(root, "BTCPP_format differs from the including file's (" + std::string(v3_ ? "3" : "4") + ")");
+  }
+  collect(root, file.string(), depth + 1);
+}
+
+Tree TreeBuilder::build(const std::string& xml) {
+  const El* root = parse(xml, source_);
+  included_.insert(source_);
+  {
+    std::error_code ec;
+    const auto canon = std::filesystem::canonical(source_, ec);
+    if (!ec) included_.insert(canon.string());
+  }
+  const char* format = root->Attribute("BTCPP_format");
+  v3_ = !format || std::string_view(format) == "3";
+  if (!v3_ && std::string_view(format) != "4")
+    fail(root, "BTCPP_format=\"" + std::string(format) + "\": expected 3 or 4");
+  collect(root, source_, 0);
+  const El* models = models_;
   if (trees_.empty()) fail(root, "no <BehaviorTree> in <root>");
   if (models) readModels(models);
 
@@ -402,6 +460,10 @@ PortBinding TreeBuilder::bind(const El* e, const std::string& who, const std::st
                               const std::string& text, Blackboard& bb) const {
   PortBinding b{port, info.direction, info.type, text, nullptr, {}};
   std::string key;
+  if (info.type == PortType::Untyped) {  // any type (BT.CPP's AnyTypeAllowed): the entry keeps its own
+    if (blackboardKey(text, port, key)) b.entry = bb.getOrCreate(key).get();
+    return b;  // a literal is kept as text
+  }
   if (blackboardKey(text, port, key)) {
     Entry& entry = *bb.getOrCreate(key);
     if (entry.type == PortType::Untyped && entry.literal) {  // a SubTree literal: typed by its first reader

@@ -23,6 +23,11 @@
 //   Timeout(msec): FAILURE and halts the child once it has been RUNNING for msec of the TREE's time (0: never),
 //   KeepRunningUntilFailure: SUCCESS -> RUNNING, FAILURE -> FAILURE,
 //   SubTree: the root of another <BehaviorTree>, with its own blackboard. RUNNING passes through all of them.
+// More of BT.CPP v4 (bt_nodes_v4.cpp): IfThenElse, WhileDoElse, Switch2..Switch6, Sleep(msec), Delay(delay_msec),
+//   RunOnce(then_skip), SetBlackboard(value, output_key). SKIPPED (RunOnce after its run): a Sequence or Fallback
+//   goes on to the next child and is SKIPPED itself when every child was; a reactive control resets a skipped
+//   child; decorators pass it through. <include path="..."/> in <root> loads another file's trees (the path
+//   relative to the including file).
 // Leaves: AlwaysSuccess, AlwaysFailure; registered SyncActionNode/ConditionNode (never RUNNING) and
 // StatefulActionNode (onStart, then onRunning while RUNNING, onHalted when interrupted while RUNNING).
 // Halting a node halts its RUNNING children and resets every child to IDLE; a decorator resets its child when
@@ -42,7 +47,8 @@
 
 namespace sag::behavior {
 
-enum class Status { Idle, Running, Success, Failure };
+// Skipped (BT.CPP v4's SKIPPED): the node asks to be treated as if it were not there (RunOnce after its run).
+enum class Status { Idle, Running, Success, Failure, Skipped };
 const char* toString(Status s);
 
 enum class NodeKind { Action, Condition, Control, Decorator, SubTree };
@@ -93,6 +99,10 @@ std::pair<std::string, PortInfo> OutputPort(std::string_view name, std::string_v
 template <class T>
 std::pair<std::string, PortInfo> BidirectionalPort(std::string_view name, std::string_view description = {}) {
   return makePort<T>(PortDirection::InOut, name, description);
+}
+// A port of any type (BT.CPP's AnyTypeAllowed): a {key} binds the entry without typing it, a literal stays text.
+inline std::pair<std::string, PortInfo> AnyPort(PortDirection d, std::string_view name, std::string_view description) {
+  return {std::string(name), PortInfo{d, PortType::Untyped, std::string(description), false, {}}};
 }
 
 // A port of one node as loaded: a literal parsed to the port's type, or the blackboard entry it reads/writes.
@@ -337,6 +347,8 @@ class Tree {
 
 namespace detail {  // bt_nodes.cpp
 void registerBuiltinNodes(Factory& f);
+void registerV4Nodes(Factory& f);  // bt_nodes_v4.cpp: IfThenElse, WhileDoElse, Switch2..6, Sleep, Delay, RunOnce,
+                                   // SetBlackboard
 std::unique_ptr<DecoratorNode> makeSubTreeNode(const std::string& name, const NodeConfig& config);
 }  // namespace detail
 

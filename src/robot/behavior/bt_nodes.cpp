@@ -105,11 +105,17 @@ class Sequence : public ControlNode {
 
  protected:
   Status tick() override {
+    if (status() != Status::Running) all_skipped_ = true;
     setStatus(Status::Running);
     while (idx_ < children_.size()) {
       const Status prev = children_[idx_]->status();
       const Status s = children_[idx_]->executeTick();
       if (s == Status::Running) return s;
+      if (s == Status::Skipped) {  // as if it were not there
+        ++idx_;
+        continue;
+      }
+      all_skipped_ = false;
       if (s == Status::Failure) {
         if (memory_) {
           haltChildren(idx_);  // keep the place: the failed child is ticked again next time
@@ -127,7 +133,7 @@ class Sequence : public ControlNode {
     }
     resetChildren();
     idx_ = 0;
-    return Status::Success;
+    return all_skipped_ ? Status::Skipped : Status::Success;
   }
   void halt() override {
     if (!memory_) idx_ = 0;  // SequenceWithMemory keeps its place even when halted (BT.CPP)
@@ -138,6 +144,7 @@ class Sequence : public ControlNode {
   void wakeUp() { config().context->wake_up = true; }
   bool memory_;
   size_t idx_ = 0;
+  bool all_skipped_ = true;  // every child so far was skipped: then so is the sequence
 };
 
 // fallback_node.cpp
@@ -147,10 +154,12 @@ class Fallback : public ControlNode {
 
  protected:
   Status tick() override {
+    if (status() != Status::Running) all_skipped_ = true;
     setStatus(Status::Running);
     while (idx_ < children_.size()) {
       const Status s = children_[idx_]->executeTick();
       if (s == Status::Running) return s;
+      all_skipped_ &= s == Status::Skipped;
       if (s == Status::Success) {
         resetChildren();
         idx_ = 0;
@@ -160,7 +169,7 @@ class Fallback : public ControlNode {
     }
     resetChildren();
     idx_ = 0;
-    return Status::Failure;
+    return all_skipped_ ? Status::Skipped : Status::Failure;
   }
   void halt() override {
     idx_ = 0;
@@ -169,6 +178,7 @@ class Fallback : public ControlNode {
 
  private:
   size_t idx_ = 0;
+  bool all_skipped_ = true;
 };
 
 // reactive_sequence.cpp (decide = Failure) and reactive_fallback.cpp (decide = Success): every tick starts
@@ -180,6 +190,7 @@ class Reactive : public ControlNode {
  protected:
   Status tick() override {
     setStatus(Status::Running);
+    size_t skipped = 0;
     for (size_t i = 0; i < children_.size(); ++i) {
       const Status s = children_[i]->executeTick();
       if (s == Status::Running) {
@@ -188,12 +199,18 @@ class Reactive : public ControlNode {
         }
         return s;
       }
+      if (s == Status::Skipped) {  // reset, so that it is asked again next time
+        haltChild(i);
+        ++skipped;
+        continue;
+      }
       if (s == decide_) {
         resetChildren();
         return s;
       }
     }
     resetChildren();
+    if (skipped == children_.size()) return Status::Skipped;
     return decide_ == Status::Failure ? Status::Success : Status::Failure;
   }
 
@@ -217,12 +234,15 @@ class Parallel : public ControlNode {
  protected:
   Status tick() override {
     const size_t n = children_.size();
-    const size_t need_success = threshold(require<int>(*this, "success_count"));
+    const int success_count = require<int>(*this, "success_count");
+    all_ = success_count < 0;
+    const size_t need_success = threshold(success_count);
     const size_t need_failure = threshold(require<int>(*this, "failure_count"));
     if (n < need_success || n < need_failure) {
       throw std::logic_error("node '" + fullPath() + "': fewer children than success_count/failure_count");
     }
     setStatus(Status::Running);
+    size_t skipped = 0;
     for (size_t i = 0; i < n; ++i) {
       if (!done_[i]) {
         const Status s = children_[i]->executeTick();
@@ -230,9 +250,11 @@ class Parallel : public ControlNode {
           done_[i] = true;
           ++(s == Status::Success ? successes_ : failures_);
         }
+        skipped += s == Status::Skipped;
       }
-      // Decided as soon as possible: the remaining children are not ticked, the running ones are halted.
-      if (successes_ >= need_success) {
+      // Decided as soon as possible: the remaining children are not ticked, the running ones are halted. With
+      // success_count -1 (all), a skipped child counts as done.
+      if (successes_ >= need_success || (all_ && successes_ + skipped >= need_success)) {
         clear();
         resetChildren();
         return Status::Success;
@@ -243,7 +265,7 @@ class Parallel : public ControlNode {
         return Status::Failure;
       }
     }
-    return Status::Running;
+    return skipped == n ? Status::Skipped : Status::Running;
   }
   void halt() override {
     clear();
@@ -261,6 +283,7 @@ class Parallel : public ControlNode {
   }
   std::vector<bool> done_;
   size_t successes_ = 0, failures_ = 0;
+  bool all_ = false;
 };
 
 // inverter_node.cpp, force_success_node.h, force_failure_node.h, keep_running_until_failure_node.h: map the
@@ -299,6 +322,7 @@ class Loop : public DecoratorNode {
       const Status s = child_->executeTick();
       if (s == Status::Running) return s;
       resetChild();
+      if (s == Status::Skipped) return s;  // reset, so that it is asked again next time
       if (s != repeat_on_) {  // Retry: a success ends it; Repeat: a failure ends it
         count_ = 0;
         return s;

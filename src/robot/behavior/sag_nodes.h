@@ -5,8 +5,11 @@
 //   Conditions: ObjectConfirmed(frames), ObjectInSight(lost_after_s), ObjectInGripper; WaitForObject(timeout_s)
 //   Search:     ArmToSearchHome, WristCircle(to = A | B | front), EndEffectorScan(side = A | B),
 //               TurnBase(angle_deg), LookAtLastSeen(sweep_deg)
-//   Approach:   ApproachObject(stop_depth_m, timeout_s)
-//   Grasp:      WalkIntoReach(timeout_s), GraspObject, LiftObject, ReleaseAndBackOff, HoldObject(duration_s)
+//   Approach:   WristToCrossing(timeout_s), TurnToObject(timeout_s, crossing out),
+//               WalkToObject(crossing, stop_depth_m, timeout_s)
+//   Grasp:      WalkIntoReach(timeout_s), EstimateObject(object out), PlaceBase(object), Settle,
+//               LeanTrunk(object, object_hf out), ReachPreGrasp(object_hf), DescendToGrasp(object_hf),
+//               CloseGripper, LiftObject, ReleaseAndBackOff(event), HoldObject(duration_s)
 //   Gait:       StartTrot, StopTrot
 // Every node reads the tick from and writes its References into the shared SagContext.
 #pragma once

@@ -1,25 +1,32 @@
 <?xml version="1.0"?>
 <!-- Search, Approach and Grasp (paper, Sec. III), in the BehaviorTree.CPP v4 format: it opens in Groot2 (load
-     the node palette from `sag tree --nodes`). The nodes are in src/robot/behavior/sag_nodes.cpp; {key} ports read the
+     the node palette from `sag tree` with its nodes option). The nodes are in src/robot/behavior/sag_*_nodes.cpp; {key} ports read the
      sag.* keys of the scenario (stop_depth_m, lost_after_s, confirm_frames, attempts). Every <BehaviorTree>
-     below can run on its own: `sag run SCENARIO --set behaviour.main_tree=Search` runs only the Search. -->
+     below can run on its own: setting behaviour.main_tree=Search runs only the Search. -->
 <root BTCPP_format="4" main_tree_to_execute="SAG">
 
   <BehaviorTree ID="SAG">
-    <Sequence name="SAG">
-      <!-- A lost object or a grasp that closes on nothing sends the tree back here: search (locally first),
-           approach and grasp again. -->
+    <!-- An object knocked over (seen lying on its side) ends the run: this grasp takes only upright ones. -->
+    <ReactiveSequence name="SAG">
+      <ObjectUpright name="NotKnockedOver" frames="10"/>
+      <!-- A lost object, a grasp that closes on nothing or a grip lost while lifting or holding sends the tree
+           back here: search (locally first), approach and grasp again. -->
       <RetryUntilSuccessful name="Attempts" num_attempts="{attempts}">
         <Sequence name="SearchApproachGrasp">
           <SubTree ID="FindAndApproach" name="FindAndApproach" _autoremap="true"/>
           <SubTree ID="Grasp" name="Grasp" _autoremap="true"/>
+          <Fallback name="HoldOrRelease">
+            <ReactiveSequence name="Hold">
+              <ObjectInGripper/>
+              <HoldObject duration_s="2.0"/>
+            </ReactiveSequence>
+            <ForceFailure>
+              <ReleaseAndBackOff name="GripLost" event="grip_lost"/>
+            </ForceFailure>
+          </Fallback>
         </Sequence>
       </RetryUntilSuccessful>
-      <ReactiveSequence name="Hold">
-        <ObjectInGripper/>
-        <HoldObject duration_s="2.0"/>
-      </ReactiveSequence>
-    </Sequence>
+    </ReactiveSequence>
   </BehaviorTree>
 
   <BehaviorTree ID="FindAndApproach">
@@ -56,19 +63,24 @@
     </Fallback>
   </BehaviorTree>
 
-  <!-- Sec. III-B: align with the object while the wrist servoes, then walk to stop_depth_m. -->
+  <!-- Sec. III-B: align with the object while the wrist servoes (the wrist to the crossing of the search circle
+       with the line to the object, then the base turning to face it), then walk to stop_depth_m. -->
   <BehaviorTree ID="Approach">
     <Sequence name="ApproachSeen">
       <WaitForObject timeout_s="3"/>
       <ReactiveSequence name="ApproachWhileInSight">
         <ObjectInSight lost_after_s="{lost_after_s}"/>
-        <ApproachObject stop_depth_m="{stop_depth_m}" timeout_s="60"/>
+        <Sequence name="AlignAndWalk">
+          <WristToCrossing timeout_s="60"/>
+          <TurnToObject crossing="{crossing}" timeout_s="60"/>
+          <WalkToObject crossing="{crossing}" stop_depth_m="{stop_depth_m}" timeout_s="60"/>
+        </Sequence>
       </ReactiveSequence>
     </Sequence>
   </BehaviorTree>
-
-  <!-- Sec. III-C: the servoed walk, then the open-loop grasp from the 3-D position; a grasp on nothing
-       re-opens, backs off and fails (the SAG tree then tries again). -->
+  <!-- Sec. III-C: the servoed walk, then the open-loop grasp from the 3-D position: estimate it, place the base,
+       stop the trot, settle, lean (eq. 11), reach, descend, close. A grasp on nothing re-opens, backs off and
+       fails (the SAG tree then tries again). -->
   <BehaviorTree ID="Grasp">
     <Sequence name="GraspSequence">
       <WaitForObject timeout_s="3"/>
@@ -76,15 +88,31 @@
         <ObjectInSight lost_after_s="{lost_after_s}"/>
         <WalkIntoReach timeout_s="40"/>
       </ReactiveSequence>
-      <GraspObject/>
+      <Sequence name="GraspObject">
+        <EstimateObject object="{object}"/>
+        <PlaceBase object="{object}"/>
+        <StopTrot/>
+        <Settle/>
+        <LeanTrunk object="{object}" object_hf="{object_hf}"/>
+        <ReachPreGrasp object_hf="{object_hf}"/>
+        <DescendToGrasp object_hf="{object_hf}"/>
+        <CloseGripper/>
+      </Sequence>
       <Fallback name="CheckGrasp">
         <ObjectInGripper/>
         <ForceFailure>
           <ReleaseAndBackOff/>
         </ForceFailure>
       </Fallback>
-      <LiftObject/>
+      <Fallback name="LiftHolding">
+        <ReactiveSequence name="LiftWhileHeld">
+          <ObjectInGripper/>
+          <LiftObject/>
+        </ReactiveSequence>
+        <ForceFailure>
+          <ReleaseAndBackOff name="SlippedInLift" event="grip_lost"/>
+        </ForceFailure>
+      </Fallback>
     </Sequence>
   </BehaviorTree>
-
 </root>

@@ -9,7 +9,7 @@
   </BehaviorTree>
   <BehaviorTree ID="Turn"><TurnBase angle_deg="{angle}"/></BehaviorTree>
   <BehaviorTree ID="Look"><LookAtLastSeen sweep_deg="{sweep}"/></BehaviorTree>
-  <BehaviorTree ID="Approach"><ApproachObject stop_depth_m="{depth}"/></BehaviorTree>
+  <BehaviorTree ID="Approach"><WalkToObject stop_depth_m="{depth}"/></BehaviorTree>
   <BehaviorTree ID="Unused"><WristCircle to="front"/></BehaviorTree>
   <TreeNodesModel>
     <SubTree ID="Turn"><input_port name="angle" default="180"/></SubTree>
