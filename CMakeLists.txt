@@ -69,16 +69,16 @@ target_link_libraries(sag_sim PUBLIC sag_robot OpenGL::EGL OpenGL::OpenGL PkgCon
 
 # The application layer (everything of the CLI but main) and the CLI itself.
 file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
-list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/(main|viewer|viewer_none)\\.cpp$")
+list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/(main|viewer|viewer_draw|viewer_none)\\.cpp$")
 add_library(sag_app STATIC ${SAG_APP_SOURCES})
 target_link_libraries(sag_app PUBLIC sag_sim CLI11::CLI11)
 # The viewer: its GLFW window (libGL through GLX) is opened only by `sag view`; MuJoCo binds GL to it there.
 if(TARGET glfw)
-  target_sources(sag_app PRIVATE src/app/viewer.cpp)
+  target_sources(sag_app PRIVATE src/app/viewer.cpp src/app/viewer_draw.cpp)
   target_link_libraries(sag_app PRIVATE glfw)
   message(STATUS "sag view: with GLFW ${glfw3_VERSION}")
 elseif(TARGET PkgConfig::GLFW3)
-  target_sources(sag_app PRIVATE src/app/viewer.cpp)
+  target_sources(sag_app PRIVATE src/app/viewer.cpp src/app/viewer_draw.cpp)
   target_link_libraries(sag_app PRIVATE PkgConfig::GLFW3)
   message(STATUS "sag view: with GLFW ${GLFW3_VERSION} (pkg-config)")
 else()

@@ -104,8 +104,6 @@ CameraRun runCamera(int threads, const CameraSensorParams& p, double duration_s 
   CameraRun r;
   if (!s.m) return r;
   RenderedCamera cam(s.m, s.cam, 320, 240, threads, p);
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
   for (long k = 0; k <= std::lround(duration_s * 1000); ++k) {
     const double t = k * 1e-3;
     s.at(t);
@@ -162,8 +160,6 @@ TEST(RenderedCamera, TheTwoStepCaptureIsTheOneStepCaptureOfAFrameRenderedInPlace
   CameraSensor sensor(p);
   sag::sim::RgbdFrame img;
   std::vector<Delivery> one_step;
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
   for (long k = 0; k <= 1000; ++k) {
     const double t = k * 1e-3;
     s.at(t);

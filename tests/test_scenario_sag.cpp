@@ -266,7 +266,9 @@ TEST_P(SagBottle, SearchesApproachesGraspsAndLiftsTheBottle) {
   const std::vector<double> t = firstSuccess(j, steps);
   for (size_t i = 0; i < steps.size(); ++i) {
     EXPECT_GE(t[i], 0.0) << steps[i] << " never succeeded";
-    if (i > 0) EXPECT_GE(t[i], t[i - 1]) << steps[i] << " before " << steps[i - 1];
+    if (i > 0) {
+      EXPECT_GE(t[i], t[i - 1]) << steps[i] << " before " << steps[i - 1];
+    }
   }
 }
 

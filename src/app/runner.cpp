@@ -244,8 +244,7 @@ void summarizePeople(const sim::People& people, const std::map<std::string, bool
 }
 
 // The supervisor's part: its state and each monitor's counts; a monitor configured to fail the run adds its check.
-void summarizeSupervisor(const Robot& robot, const RobotReport& rep, RunSummary& j) {
-  const control::Supervisor& sup = robot.wbc().supervisor();
+void summarizeSupervisor(const control::SupervisorParams& sp, const RobotReport& rep, RunSummary& j) {
   j.supervisor.state = rep.damping ? "damping" : "ok";
   j.supervisor.reason = std::string(control::toString(rep.trip_reason));
   if (rep.damping) j.supervisor.trip_s = rep.trip_s;
@@ -253,10 +252,15 @@ void summarizeSupervisor(const Robot& robot, const RobotReport& rep, RunSummary&
   for (int i = 0; i < control::kNumMonitors; ++i) {
     const auto id = static_cast<control::Monitor>(i);
     const control::MonitorStats& ms = rep.monitors[i];
-    const control::MonitorParams& mp = sup.params(id);
+    const control::MonitorParams& mp = sp.monitors[i];
     const std::string name(control::toString(id));
     MonitorSummary& e = j.supervisor.monitors[name];
-    e = {mp.enabled, mp.fail, ms.ticks, ms.episodes, ms.acted};
+    e = MonitorSummary{};
+    e.enabled = mp.enabled;
+    e.fail = mp.fail;
+    e.ticks = ms.ticks;
+    e.episodes = ms.episodes;
+    e.acted_ticks = ms.acted;
     const bool has_unit = !control::unitOf(id).empty();
     if (has_unit) {
       e.limit = mp.limit;
@@ -348,7 +352,7 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
   j.metrics["torque_saturations"] = sim.saturated();
   if (rec.wbc.has_qp) j.metrics["command_clamped_ticks"] = rec.wbc.clamped_commands;
   j.metrics["supervisor"] = std::string(control::toString(rep.trip_reason));
-  summarizeSupervisor(sim.robot(), rep, j);
+  summarizeSupervisor(s.robot.wbc.supervisor, rep, j);
   if (sim.robot().events().overflowed() > 0) j.metrics["events_dropped"] = sim.robot().events().overflowed();
   const sim::WarningReport warn = world.warnings();
   bool all_checks = true;

@@ -1,45 +1,14 @@
 #include "app/viewer.h"
 
-#include <GLFW/glfw3.h>
-#include <dlfcn.h>
-#include <link.h>
-
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <functional>
-#include <memory>
-#include <string>
-#include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include "app/interrupt.h"
-#include "app/simulation.h"
-#include "app/viewer_controls.h"
-#include "robot/behavior/sag_motion.h"
-#include "robot/model/robot_model.h"
-#include "sim/camera_sensor.h"
-#include "sim/depth_image.h"
-#include "sim/faults.h"
-#include "sim/world.h"
-#include "robot/vision/segmentation.h"
+#include "app/viewer_window.h"
 
 namespace sag::app {
 
 bool viewerAvailable() { return true; }
 
-namespace {
+using namespace viewer_detail;
 
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+namespace viewer_detail {
 
 // ---- keys ------------------------------------------------------------------------------------------------
 
@@ -96,7 +65,6 @@ ViewerAction keyAction(int key, bool paused) {
   return ViewerAction::None;
 }
 
-// The keys (mjr_overlay keeps a few hundred characters per column: short lines) and the mouse.
 void helpText(std::string& keys, std::string& what) {
   for (const KeyBinding& b : kKeys) {
     if (!b.keys) continue;
@@ -108,146 +76,8 @@ void helpText(std::string& keys, std::string& what) {
     what += b.what;
   }
 }
-constexpr const char* kMouseKeys = "Left drag\nRight drag\nScroll\nDouble-click\nRight double-click\nCtrl + Right drag";
-constexpr const char* kMouseWhat = "rotate the view\nmove the view\nzoom\nselect a body\nlook at the point\npush the selected body";
 
-// ---- one build of the scenario: what Backspace rebuilds --------------------------------------------------
 
-// The viewer's camera: rendered in the window's GL context (Viewer::renderCamera) at the sensor's rate.
-struct ViewerFrames : sim::FrameSource {
-  explicit ViewerFrames(const sim::CameraSensorParams& p) : sensor(p) {}
-  bool due(double t) const override { return sensor.due(t); }
-  void capture(const mjData*, double t) override {
-    render(image);
-    sensor.capture(image, t);
-  }
-  const sim::CameraFrame* deliver(double t) override { return sensor.deliver(t); }
-  sim::CameraSensor sensor;
-  std::function<void(sim::RgbdFrame&)> render;
-  sim::RgbdFrame image;  // the last rendered camera image (top-down)
-};
-
-struct Session {
-  Simulation sim;
-  ViewerFrames frames;
-  bool stopped = false;      // a fall or a MuJoCo reset: the physics waits for a reset
-  std::string stop_reason;
-  std::string last_event;
-  double max_tick_step_m = 0;  // the largest base displacement in one tick so far (a teleport would show)
-  Eigen::Vector3d last_base = Eigen::Vector3d::Constant(NAN);
-
-  Session(const Scenario& s, const behavior::Teleop* teleop, std::function<void(sim::RgbdFrame&)> render)
-      : sim(s), frames(s.sim.camera_sensor) {
-    sim.robot().setTeleop(teleop);
-    frames.render = std::move(render);
-    if (s.sim.camera_enabled) sim.setFrameSource(&frames);
-    last_base = sim.world().measure().state.base_pos;
-  }
-  sim::World& world() { return sim.world(); }
-  const sim::World& world() const { return sim.world(); }
-  const TickRecord& rec() const { return sim.record(); }
-};
-
-// ---- drawing helpers: decorations appended to the scene's geoms (as MuJoCo's own decor) -------------------
-
-bool addArrow(mjvScene& scn, const Eigen::Vector3d& from, const Eigen::Vector3d& to, const float rgba[4],
-              double width_m) {
-  if (scn.ngeom >= scn.maxgeom || !((to - from).squaredNorm() >= 1e-6) || !from.allFinite() || !to.allFinite()) {
-    return false;
-  }
-  mjvGeom& g = scn.geoms[scn.ngeom];
-  const mjtNum zero[3] = {0, 0, 0}, eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  mjv_initGeom(&g, mjGEOM_ARROW, zero, zero, eye, rgba);
-  mjv_makeConnector(&g, mjGEOM_ARROW, width_m, from.x(), from.y(), from.z(), to.x(), to.y(), to.z());
-  g.size[2] *= 2.0f;  // MuJoCo 2.2 draws an arrow over half its size[2] (see sim/renderer.cpp, addMarkers)
-  g.emission = 0.3f;
-  ++scn.ngeom;
-  return true;
-}
-
-bool addSphere(mjvScene& scn, const Eigen::Vector3d& p, double radius_m, const float rgba[4]) {
-  if (scn.ngeom >= scn.maxgeom || !p.allFinite()) return false;
-  mjvGeom& g = scn.geoms[scn.ngeom];
-  const mjtNum size[3] = {radius_m, radius_m, radius_m}, pos[3] = {p.x(), p.y(), p.z()};
-  const mjtNum eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  mjv_initGeom(&g, mjGEOM_SPHERE, size, pos, eye, rgba);
-  g.emission = 0.3f;
-  ++scn.ngeom;
-  return true;
-}
-
-void addSegment(mjvScene& scn, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const float rgba[4],
-                double radius_m) {
-  if (scn.ngeom >= scn.maxgeom) return;
-  mjvGeom& g = scn.geoms[scn.ngeom];
-  const mjtNum zero[3] = {0, 0, 0}, eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  mjv_initGeom(&g, mjGEOM_CAPSULE, zero, zero, eye, rgba);
-  mjv_makeConnector(&g, mjGEOM_CAPSULE, radius_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
-  g.emission = 0.3f;
-  ++scn.ngeom;
-}
-
-// ---- the viewer -----------------------------------------------------------------------------------------
-
-class Viewer {
- public:
-  Viewer(const Scenario& s, const ViewerOptions& o) : s_(s), o_(o) {}
-  ~Viewer();
-  int run();
-
- private:
-  void openWindow();
-  void makeGl();   // scenes and the MuJoCo GL context, for the session's model
-  void freeGl();
-  void rebuild();  // Backspace: a new session, as at start
-  bool tick();     // one Simulation step, as `sag run`; false when the physics stopped
-  void renderCamera(sim::RgbdFrame& out);
-  void render();
-  void addDecorations();
-  void drawInset(const mjrRect& vp);
-  void drawOverlay(const mjrRect& vp);
-  void writeState(double wall_s);
-
-  // GLFW callbacks (the viewer is the window's user pointer).
-  static Viewer* of(GLFWwindow* w) { return static_cast<Viewer*>(glfwGetWindowUserPointer(w)); }
-  static void onKey(GLFWwindow* w, int key, int scancode, int act, int mods);
-  static void onButton(GLFWwindow* w, int button, int act, int mods);
-  static void onMove(GLFWwindow* w, double x, double y);
-  static void onScroll(GLFWwindow* w, double dx, double dy);
-  void select(bool left, bool ctrl);
-
-  const Scenario& s_;
-  ViewerOptions o_;
-  ViewerControls c_;
-  std::unique_ptr<Session> ss_;
-  GLFWwindow* win_ = nullptr;
-  bool glfw_ = false;
-  mjvScene scn_{};
-  std::unique_ptr<sim::CameraScene> cam_scene_;  // what the robot's camera sees (as sag run draws it)
-  int cam_id_ = -1;
-  mjrContext con_{};
-  mjvOption opt_{};
-  mjvCamera cam_{};
-  mjvPerturb pert_{};
-  bool gl_made_ = false;
-  // Mouse (as MuJoCo's simulate).
-  bool left_ = false, right_ = false, middle_ = false;
-  double lastx_ = 0, lasty_ = 0, last_click_ = -1;
-  int last_button_ = -1;
-  long polls_ = 0, last_click_poll_ = -10;  // event polls so far; the one that saw the last press
-  // Pacing and what the overlay shows.
-  double rtf_ = 0;  // achieved real-time factor over the last second
-  double rtf_sim0_ = 0;
-  Clock::time_point rtf_wall0_;
-  int resets_ = 0;
-  long frames_drawn_ = 0;
-  double push_max_n_ = 0;       // the largest push force since the last state report [N]
-  double push_impulse_ns_ = 0;  // the push's impulse since start (|F| dt summed) [N s]
-  // The inset: the camera image with the detection, scaled, bottom-up for mjr_drawPixels.
-  std::vector<uint8_t> inset_top_down_, inset_bottom_up_, cam_rgb_bottom_up_;
-  std::vector<float> cam_depth_raw_;
-  cv::Mat inset_scaled_;
-};
 
 // Under LeakSanitizer (the sanitized build, scripts/sanitize.sh): glfwTerminate unloads the GLX driver, and the
 // few allocations the driver keeps from MuJoCo's texture upload are then reported from an unnamed module, which
@@ -394,185 +224,6 @@ bool Viewer::tick() {
 
 // The eye-in-hand camera in the window's context: the offscreen buffer, the model camera, RGB + depth read
 // back, then the window buffer again.
-void Viewer::renderCamera(sim::RgbdFrame& out) {
-  Session& ss = *ss_;
-  const mjModel* m = ss.world().model();
-  const int w = s_.sim.camera_width, h = s_.sim.camera_height;
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  cam_scene_->update(ss.world().data(), cam_id_);
-  const mjrRect vp{0, 0, w, h};
-  mjr_render(vp, &cam_scene_->mjv(), &con_);
-  mjr_readPixels(cam_rgb_bottom_up_.data(), cam_depth_raw_.data(), vp, &con_);
-  mjr_setBuffer(mjFB_WINDOW, &con_);
-  const size_t n = static_cast<size_t>(w) * h;
-  if (out.width != w || out.height != h) {
-    out.width = w;
-    out.height = h;
-    out.rgb.resize(3 * n);
-    out.depth_m.resize(n);
-  }
-  sim::flipRows(cam_rgb_bottom_up_.data(), w, h, out.rgb.data());
-  sim::depthFromBuffer(m, cam_depth_raw_.data(), w, h, out.depth_m.data());
-}
-
-void Viewer::addDecorations() {
-  const Session& ss = *ss_;
-  const RobotModel& model = ss.sim.robot().model();  // the robot's own estimate of where it is
-  const TickRecord& rec = ss.rec();
-  auto world_of = [&](const Eigen::Vector3d& p_hf) -> Eigen::Vector3d {
-    return model.basePosition() + model.horizontalRotation() * p_hf;
-  };
-  if (c_.ground_forces) {  // the trunk QP's forces ON the robot, at the feet: 1 m per 2 kN
-    static const float kGrf[4] = {0.1f, 0.8f, 0.2f, 1};
-    if (const locomotion::LocomotionController* loco = ss.sim.robot().wbc().locomotion()) {
-      const locomotion::GroundForces& gf = loco->telemetry().forces;
-      for (int l = 0; l < kNumLegs; ++l) {
-        const Eigen::Vector3d p = model.footPosition(l);
-        addArrow(scn_, p, p + 5e-4 * gf.F[l], kGrf, 0.015);
-      }
-    }
-  }
-  if (c_.search_circle) {  // the wrist's Search circle (sag.search.*), its front arc, and the limits A and B
-    static const float kArc[4] = {0.2f, 0.6f, 1.0f, 0.9f}, kLim[4] = {1.0f, 0.4f, 0.1f, 1};
-    const behavior::SearchParams& sp = s_.robot.behaviour.tree.sag.search;
-    const int n = 48;
-    const double a = -sp.limit_b_rad, b = sp.limit_a_rad;
-    Eigen::Vector3d prev = world_of(behavior::searchWristPoint(sp, a));
-    for (int i = 1; i <= n; ++i) {
-      const Eigen::Vector3d p = world_of(behavior::searchWristPoint(sp, a + (b - a) * i / n));
-      addSegment(scn_, prev, p, kArc, 0.006);
-      prev = p;
-    }
-    addSphere(scn_, world_of(behavior::searchLimitA(sp)), 0.025, kLim);
-    addSphere(scn_, world_of(behavior::searchLimitB(sp)), 0.025, kLim);
-  }
-  if (c_.arm_references) {  // what the arm follows: the Shelbow's wrist point (eq. 6), the TCP (eq. 7)
-    static const float kWrist[4] = {1.0f, 0.9f, 0.1f, 1}, kTcp[4] = {1.0f, 0.2f, 0.9f, 1};
-    addSphere(scn_, world_of(rec.wbc.arm_ref.wrist_pos_hf), 0.03, kWrist);
-    if (rec.wbc.arm_ref.wrist_mode == arm::WristMode::Cartesian) {
-      addSphere(scn_, world_of(rec.wbc.arm_ref.ee_pos_hf), 0.02, kTcp);
-    }
-  }
-  const Eigen::Vector3d f = ss.world().perturbationForce();
-  if (pert_.active && pert_.select > 0 && f.norm() > 1e-3) {  // the push, at the body's COM: 1 m per 1 kN
-    static const float kPush[4] = {1.0f, 0.15f, 0.1f, 1};
-    const Eigen::Vector3d p = Eigen::Map<const Eigen::Vector3d>(ss.world().data()->xipos + 3 * pert_.select);
-    addArrow(scn_, p - 1e-3 * f, p, kPush, 0.02);
-  }
-}
-
-void Viewer::drawInset(const mjrRect& vp) {
-  const sim::RgbdFrame& cam = ss_->frames.image;
-  if (cam.rgb.empty()) return;
-  // As the runner's video inset: the camera image with the detection the robot made.
-  inset_top_down_ = cam.rgb;
-  const vision::PerceptionOut& p = ss_->rec().perception;
-  if (p.everSeen() && p.det.valid) vision::drawDetection(inset_top_down_.data(), cam.width, cam.height, p.det);
-  const int ih = std::min(cam.height, vp.height / 3), iw = ih * cam.width / cam.height;
-  if (iw <= 0 || ih <= 0) return;
-  const cv::Mat src(cam.height, cam.width, CV_8UC3, inset_top_down_.data());
-  cv::resize(src, inset_scaled_, cv::Size(iw, ih), 0, 0, cv::INTER_AREA);
-  inset_bottom_up_.resize(3 * static_cast<size_t>(iw) * ih);
-  sim::flipRows(inset_scaled_.data, iw, ih, inset_bottom_up_.data());
-  const mjrRect frame{vp.width - iw - 10, vp.height - ih - 10, iw + 4, ih + 4};
-  mjr_rectangle(frame, 1, 1, 1, 1);
-  const mjrRect rect{vp.width - iw - 8, vp.height - ih - 8, iw, ih};
-  mjr_drawPixels(inset_bottom_up_.data(), nullptr, rect, &con_);
-}
-
-void Viewer::drawOverlay(const mjrRect& vp) {
-  const Session& ss = *ss_;
-  const TickRecord& rec = ss.rec();
-  const control::Supervisor& sup = ss.sim.robot().wbc().supervisor();
-  const bool teleop = c_.teleop.active;
-  const locomotion::BaseCommand& cmd = rec.references.base;
-  char keys[512], vals[1024];
-  std::snprintf(keys, sizeof(keys),
-                "Time\nReal-time factor\nSlow motion\nPhase\nBase command\nTrot\nSupervisor\nBase\nPush\n%s%s",
-                ss.last_event.empty() ? "" : "Last event\n", ss.stopped ? "STOPPED\n" : "");
-  const Eigen::Vector3d f = ss.world().perturbationForce();
-  char push[96] = "none (select: double-click, then Ctrl + right drag)";
-  if (f.norm() > 0) std::snprintf(push, sizeof(push), "%.0f N on %s", f.norm(), mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select));
-  else if (pert_.select > 0) std::snprintf(push, sizeof(push), "%s selected (Ctrl + right drag)", mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select));
-  std::snprintf(vals, sizeof(vals),
-                "%.2f s%s\n%.2fx%s\nx%.3g\n%s%s\nvx %+.2f  vy %+.2f m/s  yaw %+.2f rad/s  h %.2f m  pitch %+.2f rad\n"
-                "%s\n%s%s\nx %.2f  y %.2f  z %.2f m\n%s\n%s%s%s",
-                rec.t_s, c_.paused ? "  (paused)" : "", rtf_, rtf_ < 0.9 * c_.speed && !c_.paused ? "  (cannot keep up)" : "",
-                c_.speed, rec.phase[0] ? rec.phase : "-", teleop ? "  (G: start the behaviour)" : "", cmd.vx, cmd.vy,
-                cmd.yaw_rate, cmd.height, cmd.pitch, rec.wbc.trotting ? "on" : (rec.references.trot ? "starting" : "off"),
-                sup.tripped() ? "DAMPING: " : "ok", sup.tripped() ? std::string(control::toString(sup.reason())).c_str() : "",
-                rec.state.base_pos.x(), rec.state.base_pos.y(), rec.state.base_pos.z(), push,
-                ss.last_event.c_str(), ss.last_event.empty() ? "" : "\n", ss.stopped ? (ss.stop_reason + " (Backspace: reset)").c_str() : "");
-  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, vp, keys, vals, &con_);
-  if (c_.help) {
-    std::string hk, hw;
-    helpText(hk, hw);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMRIGHT, vp, hk.c_str(), hw.c_str(), &con_);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, kMouseKeys, kMouseWhat, &con_);
-  } else {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, vp, "H or F1", "help", &con_);
-  }
-}
-
-void Viewer::render() {
-  const Session& ss = *ss_;
-  int w = 0, h = 0;
-  glfwGetFramebufferSize(win_, &w, &h);
-  const mjrRect vp{0, 0, w, h};
-  mjr_setBuffer(mjFB_WINDOW, &con_);
-  opt_.flags[mjVIS_CONTACTFORCE] = c_.contact_forces;
-  opt_.flags[mjVIS_PERTFORCE] = 1;
-  mjv_updateScene(ss.world().model(), const_cast<mjData*>(ss.world().data()), &opt_, &pert_, &cam_, mjCAT_ALL, &scn_);
-  addDecorations();
-  mjr_render(vp, &scn_, &con_);
-  if (c_.inset && s_.sim.camera_enabled) drawInset(vp);
-  drawOverlay(vp);
-  glfwSwapBuffers(win_);
-  ++frames_drawn_;
-}
-
-void Viewer::writeState(double wall_s) {
-  const Session& ss = *ss_;
-  const TickRecord& rec = ss.rec();
-  const control::Supervisor& sup = ss.sim.robot().wbc().supervisor();
-  const locomotion::BaseCommand& cmd = rec.references.base;
-  const Eigen::Vector3d f = ss.world().perturbationForce();
-  const Eigen::Vector3d& p = rec.state.base_pos;
-  nlohmann::ordered_json j;
-  j["t_s"] = rec.t_s;
-  j["wall_s"] = wall_s;
-  j["real_time_factor"] = rtf_;
-  j["speed"] = c_.speed;
-  j["paused"] = c_.paused;
-  j["phase"] = rec.phase;
-  j["teleop"] = c_.teleop.active;
-  j["trot"] = rec.wbc.trotting;
-  j["base_pos"] = {p.x(), p.y(), p.z()};
-  j["base_cmd"] = {{"vx", cmd.vx}, {"vy", cmd.vy}, {"yaw_rate", cmd.yaw_rate}, {"height", cmd.height}, {"pitch", cmd.pitch}};
-  j["supervisor"] = sup.tripped() ? "damping" : "ok";
-  j["supervisor_reason"] = std::string(control::toString(sup.reason()));
-  j["selected_body"] = pert_.select > 0 ? mj_id2name(ss.world().model(), mjOBJ_BODY, pert_.select) : "";
-  j["push_active"] = pert_.active != 0;
-  j["push_force_n"] = {f.x(), f.y(), f.z()};
-  j["push_max_n"] = push_max_n_;  // since the last report
-  j["push_impulse_ns"] = push_impulse_ns_;
-  j["max_tick_step_m"] = ss.max_tick_step_m;
-  j["stopped"] = ss.stopped ? ss.stop_reason : "";
-  j["resets"] = resets_;
-  j["frames_drawn"] = frames_drawn_;
-  j["camera_frames"] = ss.frames.sensor.captured();
-  j["detection"] = rec.perception.det.valid;
-  push_max_n_ = 0;
-  // Whole or not at all: a reader never sees half of it.
-  const std::string tmp = o_.state_file + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump() << "\n";
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, o_.state_file, ec);
-}
-
 // ---- input (as MuJoCo's simulate) -------------------------------------------------------------------------
 
 void Viewer::onKey(GLFWwindow* w, int key, int, int act, int) {
@@ -741,7 +392,7 @@ int Viewer::run() {
   return 0;
 }
 
-}  // namespace
+}  // namespace viewer_detail
 
 int runViewer(const Scenario& s, const ViewerOptions& o) {
   cv::setNumThreads(1);  // as the runner: one OpenCV thread for the segmentation

@@ -1,6 +1,7 @@
 #include "sim/renderer.h"
 
 #include "sim/depth_image.h"
+#include "sim/mujoco_errors.h"
 
 // No X11 types from the EGL headers: we only use the surfaceless platform.
 #ifndef EGL_NO_X11
@@ -159,14 +160,6 @@ std::string eglErrorString(const char* call) {
 }
 
 // mju_error() normally prints, waits for Enter and exits; while the GL resources are created it throws.
-void throwMujocoError(const char* msg) { throw std::runtime_error(std::string("MuJoCo: ") + msg); }
-
-struct MujocoErrorsThrow {
-  void (*saved)(const char*);
-  MujocoErrorsThrow() : saved(mju_user_error) { mju_user_error = throwMujocoError; }
-  ~MujocoErrorsThrow() { mju_user_error = saved; }
-};
-
 }  // namespace
 
 struct Renderer::Gl {
@@ -432,111 +425,6 @@ void Renderer::checkSize(int width, int height, const char* what) const {
                                 std::to_string(max_h_));
 }
 
-bool ViewMarkers::addArrow(const double from[3], const double to[3], const float rgba[4], double width_m) {
-  if (n_arrows >= kMaxArrows) return false;
-  const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
-  if (!(dx * dx + dy * dy + dz * dz >= 1e-6)) return true;  // < 1 mm (or NaN): nothing to point with
-  ViewArrow& a = arrows[n_arrows++];
-  for (int i = 0; i < 3; ++i) {
-    a.from[i] = from[i];
-    a.to[i] = to[i];
-  }
-  for (int i = 0; i < 4; ++i) a.rgba[i] = rgba[i];
-  a.width_m = width_m;
-  return true;
-}
-
-bool ViewMarkers::addSphere(const double pos[3], double radius_m, const float rgba[4]) {
-  if (n_spheres >= kMaxSpheres) return false;
-  if (!(std::isfinite(pos[0]) && std::isfinite(pos[1]) && std::isfinite(pos[2]) && radius_m > 0)) return true;
-  ViewSphere& s = spheres[n_spheres++];
-  for (int i = 0; i < 3; ++i) s.pos[i] = pos[i];
-  s.radius_m = radius_m;
-  for (int i = 0; i < 4; ++i) s.rgba[i] = rgba[i];
-  return true;
-}
-
-namespace {
-int addMarkers(mjvScene& scn, const ViewMarkers& mk) {
-  // Appended to the geoms mjv_updateScene just made (decor category, no model object), as MuJoCo's own
-  // decorations are. camdist (the transparency sort key) is the distance to the head position, the mean of
-  // the two eyes (world = model space: the scene is not scaled or translated).
-  const mjvGLCamera* eye = scn.camera;
-  const float head[3] = {0.5f * (eye[0].pos[0] + eye[1].pos[0]), 0.5f * (eye[0].pos[1] + eye[1].pos[1]),
-                         0.5f * (eye[0].pos[2] + eye[1].pos[2])};
-  const mjtNum zero[3] = {0, 0, 0};
-  const mjtNum eye3[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  int drawn = 0;
-  auto finish = [&](mjvGeom& g) {
-    g.emission = 0.25f;  // a little self-lit: markers stay readable on the shaded side
-    const float dx = g.pos[0] - head[0], dy = g.pos[1] - head[1], dz = g.pos[2] - head[2];
-    g.camdist = std::sqrt(dx * dx + dy * dy + dz * dz);
-    g.transparent = g.rgba[3] < 1.0f;
-    ++scn.ngeom;
-    ++drawn;
-  };
-  const int n_arrows = std::clamp(mk.n_arrows, 0, ViewMarkers::kMaxArrows);
-  const int n_spheres = std::clamp(mk.n_spheres, 0, ViewMarkers::kMaxSpheres);
-  for (int i = 0; i < n_arrows && scn.ngeom < scn.maxgeom; ++i) {
-    const ViewArrow& a = mk.arrows[i];
-    const double dx = a.to[0] - a.from[0], dy = a.to[1] - a.from[1], dz = a.to[2] - a.from[2];
-    if (!(dx * dx + dy * dy + dz * dz >= 1e-6)) continue;  // degenerate (also when set by hand)
-    mjvGeom& g = scn.geoms[scn.ngeom];
-    mjv_initGeom(&g, mjGEOM_ARROW, zero, zero, eye3, a.rgba);
-    mjv_makeConnector(&g, mjGEOM_ARROW, a.width_m, a.from[0], a.from[1], a.from[2], a.to[0], a.to[1], a.to[2]);
-    // MuJoCo 2.2's renderer draws an arrow over half of size[2] (render_gl3.c: the shaft over 2/6 of it, the
-    // cone over 1/6), so twice the connector length puts the tip at `to` (test_video_overlay checks pixels).
-    g.size[2] *= 2.0f;
-    finish(g);
-  }
-  for (int i = 0; i < n_spheres && scn.ngeom < scn.maxgeom; ++i) {
-    const ViewSphere& s = mk.spheres[i];
-    const mjtNum size[3] = {s.radius_m, s.radius_m, s.radius_m};
-    mjvGeom& g = scn.geoms[scn.ngeom];
-    mjv_initGeom(&g, mjGEOM_SPHERE, size, s.pos, eye3, s.rgba);
-    finish(g);
-  }
-  return drawn;
-}
-
-// The options and scene both scene kinds share: sites hidden (markers such as the TCP dot, not things a camera
-// sees; the video draws its own), no shadows or reflections (extra passes on a CPU rasteriser).
-void makeScene(const mjModel* m, mjvOption& opt, mjvPerturb& pert, mjvScene& scn) {
-  mjv_defaultOption(&opt);
-  for (int i = 0; i < mjNGROUP; ++i) opt.sitegroup[i] = 0;
-  mjv_defaultPerturb(&pert);
-  mjv_defaultScene(&scn);
-  {
-    MujocoErrorsThrow trap;
-    mjv_makeScene(m, &scn, std::max(1000, 2 * m->ngeom + 100));
-  }
-  scn.flags[mjRND_SHADOW] = 0;
-  scn.flags[mjRND_REFLECTION] = 0;
-}
-
-}  // namespace
-
-ViewScene::ViewScene(const mjModel* m) : m_(m) {
-  if (!m) throw std::invalid_argument("ViewScene: null mjModel");
-  makeScene(m, opt_, pert_, scn_);  // the skybox on
-}
-
-ViewScene::~ViewScene() { mjv_freeScene(&scn_); }
-
-int ViewScene::update(const mjData* d, const FreeView& v, const ViewMarkers* markers) {
-  mjvCamera cam;
-  mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_FREE;
-  for (int i = 0; i < 3; ++i) cam.lookat[i] = v.lookat[i];
-  cam.distance = v.distance;
-  cam.azimuth = v.azimuth_deg;
-  cam.elevation = v.elevation_deg;
-  // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
-  mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
-  updated_ = true;
-  return markers ? addMarkers(scn_, *markers) : 0;
-}
-
 void Renderer::readBack(int width, int height, uint8_t* rgb_top_down, float* depth_top_down) {
   if (direct_) {
     // mjr_render leaves the single-sampled offscreen FBO bound for reading (mjr_setBuffer).
@@ -551,89 +439,6 @@ void Renderer::readBack(int width, int height, uint8_t* rgb_top_down, float* dep
   mjr_readPixels(rgb_bottom_up_.data(), depth_top_down ? depth_raw_.data() : nullptr, vp, &con_);
   flipRows(rgb_bottom_up_.data(), width, height, rgb_top_down);
   if (depth_top_down) depthFromBuffer(m_, depth_raw_.data(), width, height, depth_top_down);
-}
-
-namespace {
-// Drop the geoms of scn whose bounding sphere lies wholly outside the view frustum mjr_render will set for a
-// viewport of this aspect (its glFrustum: the mean of the scene's two cameras, the half-width matching the
-// aspect). Such a geom adds no pixel (no shadows or reflections are drawn), so the image is the same without it.
-// Only geoms of the model are tested (their bounding radius is the model's geom_rbound); planes, decor and the
-// rest stay. Returns how many were dropped.
-int cullOutsideFrustum(const mjModel* m, mjvScene& scn, double aspect) {
-  if (scn.enabletransform) return 0;  // the scene's own model transform: not allowed for here
-  const mjvGLCamera c = mjv_averageCamera(scn.camera, scn.camera + 1);
-  const double half_w = 0.5 * aspect * (c.frustum_top - c.frustum_bottom);
-  const double left = c.frustum_center - half_w, right = c.frustum_center + half_w;
-  const double bottom = c.frustum_bottom, top = c.frustum_top, near = c.frustum_near, far = c.frustum_far;
-  // Side planes through the eye, as inward normals in (x right, y up, z forward) of the eye frame.
-  const auto unit = [](double a, double b, double cc) {
-    const double l = std::sqrt(a * a + b * b + cc * cc);
-    return std::array<double, 3>{a / l, b / l, cc / l};
-  };
-  const std::array<std::array<double, 3>, 4> planes = {unit(near, 0, -left), unit(-near, 0, right),
-                                                        unit(0, near, -bottom), unit(0, -near, top)};
-  const double fwd[3] = {c.forward[0], c.forward[1], c.forward[2]}, up[3] = {c.up[0], c.up[1], c.up[2]};
-  double rgt[3];
-  mju_cross(rgt, fwd, up);
-  constexpr double kMargin = 0.01;  // [m], for the float pose and the facets' corners
-  int kept = 0;
-  for (int i = 0; i < scn.ngeom; ++i) {
-    const mjvGeom& g = scn.geoms[i];
-    bool inside = true;
-    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom && g.type != mjGEOM_PLANE &&
-        g.type != mjGEOM_HFIELD) {
-      const double r = m->geom_rbound[g.objid] + kMargin;
-      const double v[3] = {g.pos[0] - c.pos[0], g.pos[1] - c.pos[1], g.pos[2] - c.pos[2]};
-      const double e[3] = {mju_dot3(v, rgt), mju_dot3(v, up), mju_dot3(v, fwd)};
-      inside = e[2] + r >= near && e[2] - r <= far;
-      for (const auto& p : planes) inside = inside && p[0] * e[0] + p[1] * e[1] + p[2] * e[2] >= -r;
-    }
-    if (inside) scn.geoms[kept++] = g;
-  }
-  const int dropped = scn.ngeom - kept;
-  scn.ngeom = kept;
-  return dropped;
-}
-}  // namespace
-
-CameraScene::CameraScene(const mjModel* m, bool textures) : m_(m), textures_(textures) {
-  if (!m) throw std::invalid_argument("CameraScene: null mjModel");
-  if (!textures) {
-    tex_mean_.resize(m->ntex);
-    for (int i = 0; i < m->ntex; ++i) {
-      const long n = static_cast<long>(m->tex_width[i]) * m->tex_height[i];
-      double sum[3] = {0, 0, 0};
-      const mjtByte* rgb = m->tex_rgb + m->tex_adr[i];
-      for (long k = 0; k < n; ++k)
-        for (int c = 0; c < 3; ++c) sum[c] += rgb[3 * k + c];
-      for (int c = 0; c < 3; ++c) tex_mean_[i][c] = n > 0 ? static_cast<float>(sum[c] / (255.0 * n)) : 1.0f;
-    }
-  }
-  makeScene(m, opt_, pert_, scn_);
-  // The skybox is a textured box at ~0.7 far that writes depth: off, so that the background reads exactly far
-  // (and one full-screen pass less).
-  scn_.flags[mjRND_SKYBOX] = 0;
-}
-
-CameraScene::~CameraScene() { mjv_freeScene(&scn_); }
-
-void CameraScene::update(const mjData* d, int cam_id) {
-  if (cam_id < 0 || cam_id >= m_->ncam)
-    throw std::out_of_range("CameraScene::update: camera id " + std::to_string(cam_id) + " not in model");
-  cam_id_ = cam_id;
-  mjvCamera cam;
-  mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_FIXED;
-  cam.fixedcamid = cam_id;
-  // mjv_updateScene only reads the state; the non-const pointer is MuJoCo's API.
-  mjv_updateScene(m_, const_cast<mjData*>(d), &opt_, &pert_, &cam, mjCAT_ALL, &scn_);
-  if (textures_) return;
-  for (int i = 0; i < scn_.ngeom; ++i) {
-    mjvGeom& g = scn_.geoms[i];
-    if (g.texid < 0 || g.texid >= static_cast<int>(tex_mean_.size())) continue;
-    for (int c = 0; c < 3; ++c) g.rgba[c] *= tex_mean_[g.texid][c];  // MuJoCo modulates the texture by rgba
-    g.texid = -1;
-  }
 }
 
 void Renderer::renderCamera(const mjData* d, int cam_id, int width, int height, RgbdFrame& out) {
@@ -692,47 +497,6 @@ void Renderer::renderView(ViewScene& scene, int width, int height, std::vector<u
   mjr_render(vp, &scene.scn_, &con_);
   rgb_top_down.resize(3 * static_cast<size_t>(width) * height);
   readBack(width, height, rgb_top_down.data(), nullptr);
-}
-
-namespace {
-// cv::imwrite with its failures (false or an exception) as one error naming the writer and the path.
-void imwriteOrThrow(const char* writer, const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(std::string(writer) + "(" + path + "): " + e.what());
-  }
-  if (!ok) throw std::runtime_error(std::string(writer) + ": cannot write " + path);
-}
-}  // namespace
-
-void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, int h) {
-  if (w <= 0 || h <= 0 || rgb.size() != 3 * static_cast<size_t>(w) * h)
-    throw std::runtime_error("writePng(" + path + "): buffer size does not match " + std::to_string(w) + "x" +
-                             std::to_string(h) + "x3");
-  const cv::Mat view(h, w, CV_8UC3, const_cast<uint8_t*>(rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);  // OpenCV writes BGR
-  imwriteOrThrow("writePng", path, bgr);
-}
-
-void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m, int w, int h, double far_m) {
-  if (w <= 0 || h <= 0 || depth_m.size() != static_cast<size_t>(w) * h)
-    throw std::runtime_error("writeDepthPng16(" + path + "): buffer size does not match " + std::to_string(w) +
-                             "x" + std::to_string(h));
-  // 0.1 mm below far: the far value itself went through float arithmetic.
-  const double limit = std::min(far_m - 1e-4, 65.5355);
-  cv::Mat mm(h, w, CV_16UC1);
-  for (int r = 0; r < h; ++r) {
-    uint16_t* dst = mm.ptr<uint16_t>(r);
-    const float* src = depth_m.data() + static_cast<size_t>(r) * w;
-    for (int c = 0; c < w; ++c) {
-      const double z = src[c];
-      dst[c] = (std::isfinite(z) && z > 0.0 && z < limit) ? static_cast<uint16_t>(std::lround(z * 1000.0)) : 0;
-    }
-  }
-  imwriteOrThrow("writeDepthPng16", path, mm);
 }
 
 }  // namespace sag::sim

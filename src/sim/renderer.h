@@ -62,18 +62,35 @@ struct ViewSphere {
   double radius_m = 0.05;     // [m]
   float rgba[4] = {1, 1, 0, 1};
 };
+struct ViewSegment {  // a capsule from a to b
+  double a[3] = {0, 0, 0}, b[3] = {0, 0, 0};  // [m] world
+  float rgba[4] = {1, 1, 1, 1};
+  double radius_m = 0.005;  // [m]
+};
+// The markers of the video and of the viewer (one drawer: addMarkers), fixed capacities.
 struct ViewMarkers {
   static constexpr int kMaxArrows = 8;
   static constexpr int kMaxSpheres = 8;
+  static constexpr int kMaxSegments = 64;
   std::array<ViewArrow, kMaxArrows> arrows{};
   std::array<ViewSphere, kMaxSpheres> spheres{};
-  int n_arrows = 0, n_spheres = 0;
+  std::array<ViewSegment, kMaxSegments> segments{};
+  int n_arrows = 0, n_spheres = 0, n_segments = 0;
 
-  void clear() { n_arrows = n_spheres = 0; }
-  // Arrows shorter than 1 mm are skipped (no direction to draw) and count as added.
+  void clear() { n_arrows = n_spheres = n_segments = 0; }
+  // Arrows shorter than 1 mm are skipped (no direction to draw) and count as added; so are non-finite points.
   bool addArrow(const double from[3], const double to[3], const float rgba[4], double width_m = 0.02);
   bool addSphere(const double pos[3], double radius_m, const float rgba[4]);
+  bool addSegment(const double a[3], const double b[3], const float rgba[4], double radius_m);
 };
+
+// Appends the markers to a scene mjv_updateScene just made (decor geoms, as MuJoCo's own); returns how many were
+// drawn (render_scene.cpp).
+int addMarkers(mjvScene& scn, const ViewMarkers& markers);
+
+// Drops the geoms of scn wholly outside the view frustum of a viewport of this aspect (render_scene.cpp); returns
+// how many.
+int cullOutsideFrustum(const mjModel* m, mjvScene& scn, double aspect);
 
 // What a model camera sees at one instant, taken from mjData without any GL call (mjv_updateScene), so that
 // the physics thread can take it and a render thread draw it later (Renderer::renderCamera(CameraScene&, ...)).
