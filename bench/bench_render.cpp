@@ -1,6 +1,9 @@
-// Cost of one eye-in-hand RGB-D frame on scene_arena.xml: mjv_updateScene + mjr_render + readback + flip +
-// depth linearisation; and of one frame of the run's video view (960 x 540, skybox and textured floor). Wall-clock time (UseRealTime): Mesa's llvmpipe rasterises on worker threads, so the
-// CPU time of the calling thread would under-report.
+// Cost of one eye-in-hand RGB-D frame on scene_arena.xml as a run takes it: the scene (CameraScene::update,
+// mjv_updateScene, culling) + mjr_render + readback + flip + depth linearisation, with the camera's settings
+// (camera.textures false, the default: textured geoms in their mean colour) and with the floor's texture
+// (textures:1); and of one frame of the run's video view (960 x 540, skybox and textured floor). Wall-clock time
+// (UseRealTime): Mesa's llvmpipe rasterises on worker threads, so the CPU time of the calling thread would
+// under-report.
 #include "sim/renderer.h"
 
 #include <benchmark/benchmark.h>
@@ -19,9 +22,8 @@ struct Arena {
   mjModel* m = nullptr;
   mjData* d = nullptr;
   int cam = -1;
-  std::unique_ptr<sag::sim::Renderer> renderer;       // the model's MSAA (offsamples, MuJoCo default 4)
-  std::unique_ptr<sag::sim::Renderer> renderer_no_aa;  // multisamples = 0
-  std::unique_ptr<sag::sim::Renderer> video;           // the run's video view (its default size)
+  std::unique_ptr<sag::sim::Renderer> renderer;  // as sim::RenderedCamera makes it
+  std::unique_ptr<sag::sim::Renderer> video;     // the run's video view (its default size)
 
   Arena() {
     char err[1024] = "";
@@ -34,7 +36,6 @@ struct Arena {
     if (cam < 0) throw std::runtime_error("no camera eye_in_hand");
     lookAtStool();
     renderer = std::make_unique<sag::sim::Renderer>(m, 640, 480);
-    renderer_no_aa = std::make_unique<sag::sim::Renderer>(m, 640, 480, 0);
     video = std::make_unique<sag::sim::Renderer>(m, 960, 540);
     std::fprintf(stderr, "render backend: %s\n", renderer->backend());
   }
@@ -59,7 +60,6 @@ struct Arena {
 
   ~Arena() {
     renderer.reset();  // GL resources before the model
-    renderer_no_aa.reset();
     video.reset();
     mj_deleteData(d);
     mj_deleteModel(m);
@@ -71,22 +71,23 @@ Arena& arena() {
   return a;
 }
 
-void renderLoop(benchmark::State& state, sag::sim::Renderer& r) {
+// Args: width, height, textures (0: the camera's default, 1: camera.textures true).
+void BM_EyeInHandRgbd(benchmark::State& state) {
   Arena& a = arena();
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  sag::sim::CameraScene scene(a.m, state.range(2) != 0);
   sag::sim::RgbdFrame frame;
-  r.renderCamera(a.d, a.cam, w, h, frame);  // first call sizes the buffers
+  scene.update(a.d, a.cam);
+  a.renderer->renderCamera(scene, w, h, frame);  // first call sizes the buffers
   for (auto _ : state) {
-    r.renderCamera(a.d, a.cam, w, h, frame);
+    scene.update(a.d, a.cam);
+    a.renderer->renderCamera(scene, w, h, frame);
     benchmark::DoNotOptimize(frame.depth_m.data());
     benchmark::ClobberMemory();
   }
-  state.SetLabel(r.backend());
+  state.SetLabel(a.renderer->backend());
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-
-void BM_EyeInHandRgbd(benchmark::State& state) { renderLoop(state, *arena().renderer); }
-void BM_EyeInHandRgbdNoMsaa(benchmark::State& state) { renderLoop(state, *arena().renderer_no_aa); }
 
 // The video's view (app/video_recorder.h draws it the same way): the robot and the stool from 3.2 m.
 void BM_VideoView(benchmark::State& state) {
@@ -107,7 +108,12 @@ void BM_VideoView(benchmark::State& state) {
 }
 
 BENCHMARK(BM_VideoView)->Args({960, 540})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EyeInHandRgbd)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EyeInHandRgbdNoMsaa)->Args({640, 480})->Args({320, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EyeInHandRgbd)
+    ->ArgNames({"w", "h", "textures"})
+    ->Args({640, 480, 0})
+    ->Args({640, 480, 1})
+    ->Args({320, 240, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

@@ -1,5 +1,9 @@
-// One full RobotModel update (kinematics, M, h, 4 foot + wrist + EE + camera Jacobians) and one physics step.
+// One full RobotModel update (kinematics, M, h, 4 foot + wrist + EE + camera Jacobians), the posture tick, and
+// one simulation tick of the standing robot (the controller and MuJoCo's step).
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <vector>
 
 #include "app/scenario.h"
 #include "app/simulation.h"
@@ -39,18 +43,25 @@ static void BM_PostureControlTick(benchmark::State& state) {
 }
 BENCHMARK(BM_PostureControlTick)->Unit(benchmark::kMicrosecond);
 
+// One tick of the standing robot as `sag run` steps it (app::Simulation::step, no camera): the robot's computer
+// (the trunk QP's stand) and MuJoCo's step; counters: the median of each part [us].
 static void BM_PhysicsStepStanding(benchmark::State& state) {
-  const auto s = app::loadScenario("stand", {});
-  sim::World world(s.sim.scene_path);
-  app::setUpWorld(s, world);
-  RobotModel model(robotModelPath());
-  locomotion::PostureController controller(s.robot.wbc.posture);
-  for (int k = 0; k < 500; ++k) {  // settle on the feet first
-    const RobotState st = world.measure().state;
-    model.update(st);
-    world.setCommand(controller.compute(model, st));
-    world.step();
+  const auto s = app::loadScenario("stand", {"camera.enabled=false"});
+  app::Simulation sim(s);
+  for (int k = 0; k < 500; ++k) sim.step();  // settled on the feet first
+  std::vector<double> control, physics;
+  control.reserve(1 << 20);
+  physics.reserve(1 << 20);
+  for (auto _ : state) {
+    sim.step();
+    control.push_back(sim.controlUs());
+    physics.push_back(sim.physicsUs());
   }
-  for (auto _ : state) world.step();
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["control_us"] = median(control);
+  state.counters["physics_us"] = median(physics);
 }
 BENCHMARK(BM_PhysicsStepStanding)->Unit(benchmark::kMicrosecond);

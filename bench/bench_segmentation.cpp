@@ -1,4 +1,6 @@
-// Cost of the colour segmentation (vision::ColorSegmenter::detect) of one rendered eye-in-hand RGB-D frame.
+// Cost of the colour segmentation of one rendered eye-in-hand RGB-D frame: the whole per-frame path of the robot
+// (vision::Perception::onFrame: detectAll, the target selection, the object's 3-D position; BM_Perception_*) and
+// the single-blob ColorSegmenter::detect it is built on (BM_Detect_*).
 // The frame is rendered once (robot in its home pose in the arena, the blue bottle 2 m ahead on the optical
 // axis) outside the timed loop; only detect() is timed. Target: <= 2 ms at 640x480 (the camera runs at
 // 30 Hz, the servo loop needs the feature well inside a frame period). Run with
@@ -16,9 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "robot/model/robot_model.h"
+#include "robot/vision/perception.h"
+#include "robot/vision/segmentation.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
-#include "robot/vision/segmentation.h"
 
 namespace {
 
@@ -32,6 +36,8 @@ struct Frames {
   int cam = -1;
   sag::sim::RgbdFrame bottle_640, empty_640, bottle_320, worst_640;
   sag::vision::CameraIntrinsics K640, K320;
+  Eigen::Vector3d cam_pos, base_pos;  // the robot's own poses (RobotModel), world
+  Eigen::Matrix3d cam_rot, base_rot;
 
   Frames() {
     world = std::make_unique<sag::sim::World>(std::string(SAG_SOURCE_DIR) + "/models/scene_arena.xml");
@@ -43,6 +49,12 @@ struct Frames {
     world->setJointPositions(q);
     world->forward();
     const mjData* d = world->data();
+    sag::RobotModel model(sag::robotModelPath());
+    model.update(world->measure().state);
+    cam_pos = model.cameraPosition();
+    cam_rot = model.cameraRotation();
+    base_pos = model.basePosition();
+    base_rot = model.baseRotation();
     cam = mj_name2id(world->model(), mjOBJ_CAMERA, "eye_in_hand");
     renderer = std::make_unique<sag::sim::Renderer>(world->model(), 640, 480);
     K640 = renderer->intrinsics(cam, 640, 480);
@@ -103,6 +115,40 @@ void BM_Detect_320x240_Bottle2m(benchmark::State& state) {
   detectLoop(state, frames().bottle_320, frames().K320);
 }
 
+// The robot's whole per-frame path, as a run configures it (the bottle's radius and height for the selection).
+void perceptionLoop(benchmark::State& state, const sag::sim::RgbdFrame& f, const sag::vision::CameraIntrinsics& K) {
+  const Frames& fr = frames();
+  sag::vision::PerceptionParams p;
+  p.K = K;
+  p.width = f.width;
+  p.height = f.height;
+  p.object_radius_m = 0.033;
+  p.object_height_m = 0.20;
+  sag::vision::Perception perception(p);
+  double t = 0;
+  auto frame = [&] {
+    t += 1.0 / 30;
+    perception.beginTick(t);
+    const sag::vision::CameraImage img{t, f.rgb.data(), f.depth_m.data(), fr.cam_pos, fr.cam_rot, fr.base_pos,
+                                       fr.base_rot};
+    return perception.onFrame(img).seen;
+  };
+  const bool expected = frame();  // warm-up
+  bool seen = expected;
+  for (auto _ : state) {
+    seen = frame();
+    benchmark::DoNotOptimize(seen);
+  }
+  if (seen != expected) state.SkipWithError("the selection changed between frames");
+  state.counters["seen"] = seen ? 1 : 0;
+  state.counters["candidates"] = perception.out().candidates;
+}
+void BM_Perception_640x480_Bottle2m(benchmark::State& state) { perceptionLoop(state, frames().bottle_640, frames().K640); }
+void BM_Perception_640x480_NoBottle(benchmark::State& state) { perceptionLoop(state, frames().empty_640, frames().K640); }
+void BM_Perception_640x480_WorstCaseAllBlue(benchmark::State& state) {
+  perceptionLoop(state, frames().worst_640, frames().K640);
+}
+
 // The OpenCV stages of detect() alone, same frame.
 void BM_OpenCV_RgbToHsv_640x480(benchmark::State& state) {
   const auto& f = frames().bottle_640;
@@ -126,6 +172,9 @@ void BM_OpenCV_ConnectedComponents_640x480(benchmark::State& state) {
 }
 
 // Wall-clock time: OpenCV's parallel stages may run on worker threads.
+BENCHMARK(BM_Perception_640x480_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
+BENCHMARK(BM_Perception_640x480_NoBottle)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
+BENCHMARK(BM_Perception_640x480_WorstCaseAllBlue)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_NoBottle)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_WorstCaseAllBlue)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);

@@ -1,9 +1,11 @@
 // Scenario test: the real pipeline (sim, RobotModel, stand controller, camera at 30 Hz) end to end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
+#include "app/run_log.h"
 #include "app/run_summary.h"
 #include "app/runner.h"
 #include "app/scenario.h"
@@ -36,6 +38,19 @@ TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   EXPECT_TRUE(back.success);
   EXPECT_EQ(back.supervisor.monitors.size(), 7u);
   EXPECT_EQ(nlohmann::json(back), file);
+  // log.csv is written from one column table (app/run_log.h): its header, and every row as wide.
+  std::ifstream log(o.out_dir + "/log.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(log, line));
+  std::string header;
+  for (const auto& c : app::logColumns()) header += (header.empty() ? "" : ",") + c.header;
+  EXPECT_EQ(line, header);
+  int rows = 0;
+  while (std::getline(log, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), static_cast<long>(app::logColumns().size()) - 1) << rows;
+  }
+  EXPECT_NEAR(rows, 500, 2);  // 5 s at log.rate_hz 100
 }
 
 TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {

@@ -1,80 +1,140 @@
 #include "app/run_log.h"
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "common/math.h"
 
 namespace sag::app {
 
 namespace {
-void put(std::ofstream& o, const Eigen::Vector3d& v) { o << ',' << v.x() << ',' << v.y() << ',' << v.z(); }
+
+using Put = std::function<void(std::ostream&, const TickRecord&)>;
+double nanUnless(bool ok, double v) { return ok ? v : NAN; }
+
+// The columns, in order: one row each (a header, its unit, how to write it). Adding a column is one row here.
+struct ColumnTable {
+  std::vector<LogColumn> cols;
+  void add(std::string header, const char* unit, Put put) { cols.push_back({std::move(header), unit, std::move(put)}); }
+  // Three columns x, y, z of a vector: `stem` + "x" + `suffix` ...
+  void add3(const std::string& stem, const std::string& suffix, const char* unit,
+            std::function<Eigen::Vector3d(const TickRecord&)> get) {
+    for (int k = 0; k < 3; ++k) {
+      add(stem + "xyz"[k] + suffix, unit, [get, k](std::ostream& o, const TickRecord& r) { o << get(r)[k]; });
+    }
+  }
+};
+
+void baseColumns(ColumnTable& t) {
+  t.add("t_s", "s", [](std::ostream& o, const TickRecord& r) { o << r.state.time_s; });
+  t.add3("base_", "_m", "m", [](const TickRecord& r) { return r.state.base_pos; });
+  t.add("roll_rad", "rad", [](std::ostream& o, const TickRecord& r) { o << rollOf(r.R_base); });
+  t.add("pitch_rad", "rad", [](std::ostream& o, const TickRecord& r) { o << pitchOf(r.R_base); });
+  t.add("yaw_rad", "rad", [](std::ostream& o, const TickRecord& r) { o << headingOf(r.R_base); });
+  t.add3("base_v", "_mps", "m/s", [](const TickRecord& r) { return r.state.base_linvel_world; });
+  for (int j = 0; j < kNumJoints; ++j) {
+    t.add("q_" + std::string(kJointNames[j]), "rad | m", [j](std::ostream& o, const TickRecord& r) { o << r.state.q[j]; });
+  }
+  for (int a = 0; a < kNumActuators; ++a) {
+    t.add("tau_" + std::string(kActuatorNames[a]), "N m | N", [a](std::ostream& o, const TickRecord& r) { o << r.applied[a]; });
+  }
+  for (int l = 0; l < kNumLegs; ++l) {
+    t.add("fz_" + std::string(kLegNames[l]) + "_N", "N", [l](std::ostream& o, const TickRecord& r) { o << r.foot_force[l].z(); });
+  }
+}
+
+void armAndBaseCommandColumns(ColumnTable& t) {
+  t.add3("wrist_hf_", "_m", "m", [](const TickRecord& r) { return r.wrist_hf; });
+  t.add3("ee_hf_", "_m", "m", [](const TickRecord& r) { return r.ee_hf; });
+  t.add3("wrist_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.wbc.arm_ref.wrist_pos_hf; });
+  t.add3("ee_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.wbc.arm_ref.ee_pos_hf; });
+  t.add("cmd_vx_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.vx; });
+  t.add("cmd_vy_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.vy; });
+  t.add("cmd_yaw_rate_radps", "rad/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.yaw_rate; });
+  t.add("ref_z_m", "m", [](std::ostream& o, const TickRecord& r) {
+    o << (r.wbc.has_qp ? r.wbc.base_ref.pos.z() : r.state.base_pos.z());
+  });
+  for (int l = 0; l < kNumLegs; ++l) {
+    t.add("stance_" + std::string(kLegNames[l]), "0/1",
+          [l](std::ostream& o, const TickRecord& r) { o << (r.wbc.has_qp ? int(r.wbc.stance[l]) : 1); });
+  }
+  t.add("qp_status", "", [](std::ostream& o, const TickRecord& r) {
+    o << (r.wbc.has_qp ? locomotion::toString(r.wbc.qp_status) : "none");
+  });
+  // Relative to the horizontal frame (paper Fig. 3).
+  t.add3("wrist_hf_v", "_mps", "m/s", [](const TickRecord& r) { return r.wrist_vel_hf; });
+  for (int k = 0; k < 3; ++k) {
+    t.add("qref_J" + std::to_string(5 + k), "rad", [k](std::ostream& o, const TickRecord& r) { o << r.wbc.arm_ref.q_wr[k]; });
+  }
+}
+
+void visionColumns(ColumnTable& t) {
+  t.add("det_valid", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.perception.det.valid); });
+  t.add("det_u_px", "px", [](std::ostream& o, const TickRecord& r) {
+    o << nanUnless(r.perception.det.valid, r.perception.det.center_px.x());
+  });
+  t.add("det_v_px", "px", [](std::ostream& o, const TickRecord& r) {
+    o << nanUnless(r.perception.det.valid, r.perception.det.center_px.y());
+  });
+  t.add("det_depth_m", "m", [](std::ostream& o, const TickRecord& r) {
+    o << nanUnless(r.perception.det.valid, r.perception.det.depth_m);
+  });
+  static const char* kFeature[3] = {"feature_x", "feature_y", "feature_roll"};
+  for (int k = 0; k < 3; ++k) {
+    t.add(kFeature[k], "1 | rad", [k](std::ostream& o, const TickRecord& r) {
+      o << nanUnless(r.wbc.servoing && r.perception.det.valid, r.wbc.feature_error[k]);
+    });
+  }
+  t.add3("object_", "_m", "m", [](const TickRecord& r) { return r.perception.object_world; });
+  t.add3("object_base_", "_m", "m", [](const TickRecord& r) { return r.perception.object_base; });
+  t.add3("object_true_", "_m", "m", [](const TickRecord& r) { return r.object_truth_world; });
+}
+
+void peopleColumns(ColumnTable& t) {
+  for (int i = 0; i < PeopleRecord::kMax; ++i) {
+    const std::string p = "person" + std::to_string(i + 1);
+    auto here = [i](const TickRecord& r) { return i < r.people.count; };
+    t.add(p + "_x_m", "m", [i, here](std::ostream& o, const TickRecord& r) { o << nanUnless(here(r), r.people.body[i].x()); });
+    t.add(p + "_y_m", "m", [i, here](std::ostream& o, const TickRecord& r) { o << nanUnless(here(r), r.people.body[i].y()); });
+    t.add3(p + "_hand_", "_m", "m", [i, here](const TickRecord& r) {
+      return here(r) ? r.people.hand[i] : Eigen::Vector3d::Constant(NAN);
+    });
+  }
+  t.add("push_active", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.people.push_on); });
+  t.add("interaction_force_N", "N", [](std::ostream& o, const TickRecord& r) { o << r.people.push_force.norm(); });
+  // In the trunk frame: the pushes' axes.
+  t.add3("interaction_f", "_N", "N", [](const TickRecord& r) { return Eigen::Vector3d(r.R_base.transpose() * r.people.push_force); });
+  t.add("forearm_disp_m", "m", [](std::ostream& o, const TickRecord& r) { o << r.people.push_disp_m; });
+  t.add("object_in_flight", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.people.object_in_flight); });
+  t.add("phase", "", [](std::ostream& o, const TickRecord& r) { o << r.phase; });
+}
+
 }  // namespace
 
-RunLog::RunLog(const std::string& path) : out_(path) {
-  std::ofstream& o = out_;
-  o << "t_s,base_x_m,base_y_m,base_z_m,roll_rad,pitch_rad,yaw_rad,base_vx_mps,base_vy_mps,base_vz_mps";
-  for (const auto& n : kJointNames) o << ",q_" << n;
-  for (const auto& n : kActuatorNames) o << ",tau_" << n;
-  for (const auto& n : kLegNames) o << ",fz_" << n << "_N";
-  o << ",wrist_hf_x_m,wrist_hf_y_m,wrist_hf_z_m,ee_hf_x_m,ee_hf_y_m,ee_hf_z_m";
-  o << ",wrist_ref_hf_x_m,wrist_ref_hf_y_m,wrist_ref_hf_z_m,ee_ref_hf_x_m,ee_ref_hf_y_m,ee_ref_hf_z_m";
-  o << ",cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,ref_z_m";
-  for (const auto& n : kLegNames) o << ",stance_" << n;
-  o << ",qp_status,wrist_hf_vx_mps,wrist_hf_vy_mps,wrist_hf_vz_mps,qref_J5,qref_J6,qref_J7";
-  o << ",det_valid,det_u_px,det_v_px,det_depth_m,feature_x,feature_y,feature_roll,object_x_m,object_y_m,object_z_m";
-  o << ",object_base_x_m,object_base_y_m,object_base_z_m,object_true_x_m,object_true_y_m,object_true_z_m";
-  for (const char* p : {"person1", "person2"}) {
-    o << ',' << p << "_x_m," << p << "_y_m," << p << "_hand_x_m," << p << "_hand_y_m," << p << "_hand_z_m";
-  }
-  o << ",push_active,interaction_force_N,interaction_fx_N,interaction_fy_N,interaction_fz_N,forearm_disp_m";
-  o << ",object_in_flight,phase\n";
+const std::vector<LogColumn>& logColumns() {
+  static const std::vector<LogColumn> cols = [] {
+    ColumnTable t;
+    baseColumns(t);
+    armAndBaseCommandColumns(t);
+    visionColumns(t);
+    peopleColumns(t);
+    return t.cols;
+  }();
+  return cols;
+}
+
+RunLog::RunLog(const std::string& path) : out_(path), cols_(logColumns()) {
+  for (size_t i = 0; i < cols_.size(); ++i) out_ << (i ? "," : "") << cols_[i].header;
+  out_ << '\n';
 }
 
 void RunLog::row(const TickRecord& r) {
-  std::ofstream& o = out_;
-  const RobotState& st = r.state;
-  const Eigen::Matrix3d& R = r.R_base;
-  o << st.time_s;
-  put(o, st.base_pos);
-  o << ',' << rollOf(R) << ',' << pitchOf(R) << ',' << headingOf(R);
-  put(o, st.base_linvel_world);
-  for (int j = 0; j < kNumJoints; ++j) o << ',' << st.q[j];
-  for (int a = 0; a < kNumActuators; ++a) o << ',' << r.applied[a];
-  for (int l = 0; l < kNumLegs; ++l) o << ',' << r.foot_force[l].z();
-  put(o, r.wrist_hf);
-  put(o, r.ee_hf);
-  const arm::ArmReference& aref = r.wbc.arm_ref;
-  put(o, aref.wrist_pos_hf);
-  put(o, aref.ee_pos_hf);
-  const auto& cmd = r.references.base;
-  o << ',' << cmd.vx << ',' << cmd.vy << ',' << cmd.yaw_rate << ','
-    << (r.wbc.has_qp ? r.wbc.base_ref.pos.z() : st.base_pos.z());
-  for (int l = 0; l < kNumLegs; ++l) o << ',' << (r.wbc.has_qp ? int(r.wbc.stance[l]) : 1);
-  o << ',' << (r.wbc.has_qp ? locomotion::toString(r.wbc.qp_status) : "none");
-  put(o, r.wrist_vel_hf);  // relative to the horizontal frame (paper Fig. 3)
-  put(o, aref.q_wr);
-  const vision::Detection& det = r.perception.det;
-  const bool servo = r.wbc.servoing && det.valid;
-  o << ',' << int(det.valid) << ',' << (det.valid ? det.center_px.x() : NAN) << ','
-    << (det.valid ? det.center_px.y() : NAN) << ',' << (det.valid ? det.depth_m : NAN);
-  for (int k = 0; k < 3; ++k) o << ',' << (servo ? r.wbc.feature_error[k] : NAN);
-  put(o, r.perception.object_world);
-  put(o, r.perception.object_base);
-  put(o, r.object_truth_world);
-  const PeopleRecord& pr = r.people;
-  for (int i = 0; i < PeopleRecord::kMax; ++i) {
-    if (i < pr.count) {
-      o << ',' << pr.body[i].x() << ',' << pr.body[i].y();
-      put(o, pr.hand[i]);
-    } else {
-      o << ",nan,nan,nan,nan,nan";
-    }
+  for (size_t i = 0; i < cols_.size(); ++i) {
+    if (i) out_ << ',';
+    cols_[i].put(out_, r);
   }
-  const Eigen::Vector3d f_base = R.transpose() * pr.push_force;  // the trunk frame: the pushes' axes
-  o << ',' << int(pr.push_on) << ',' << pr.push_force.norm();
-  put(o, f_base);
-  o << ',' << pr.push_disp_m << ',' << int(pr.object_in_flight);
-  o << ',' << r.phase << '\n';
+  out_ << '\n';
 }
 
 void deriveFromModel(const RobotModel& model, TickRecord& r) {

@@ -3,11 +3,23 @@
 #pragma once
 
 #include <fstream>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "app/tick_record.h"
 
 namespace sag::app {
+
+// One column of log.csv: its header, its unit (for the docs; the header carries it as a suffix where it has one)
+// and how a tick's record writes it.
+struct LogColumn {
+  std::string header;
+  const char* unit;
+  std::function<void(std::ostream&, const TickRecord&)> put;
+};
+// The columns, in order: one table (run_log.cpp), the header and the rows both written from it.
+const std::vector<LogColumn>& logColumns();
 
 class RunLog {
  public:
@@ -17,6 +29,7 @@ class RunLog {
 
  private:
   std::ofstream out_;
+  const std::vector<LogColumn>& cols_;
 };
 
 }  // namespace sag::app
