@@ -255,26 +255,36 @@ void RunMetrics::finish(const Eigen::Vector3d& p_end, double t_end, bool fell, n
     m["final_object_bearing_deg"] = object_bearing_ * 180.0 / M_PI;
   }
 
-  for (const auto& c : s_.success.checks) {
-    bool ok = false;
-    if (c == "height") ok = max_height_err_ <= s_.success.max_base_height_error_m;
-    if (c == "tilt") ok = max_tilt_ <= s_.success.max_tilt_deg;
-    if (c == "drift") ok = m["drift_m"].get<double>() <= s_.success.max_drift_m;
-    if (c == "speed") ok = s_.robot.behaviour.script.command.vx != 0 && std::fabs(mean_speed / s_.robot.behaviour.script.command.vx - 1.0) <= s_.success.speed_tolerance_rel;
-    if (c == "heading") {
-      ok = std::fabs(m["heading_change_deg"].get<double>() - s_.robot.behaviour.script.yaw_delta_rad * 180.0 / M_PI) <=
-           s_.success.heading_tolerance_deg;
+  const Criteria& crit = s_.success;
+  const behavior::ScriptParams& script = s_.robot.behaviour.script;
+  for (const Check c : crit.checks) {
+    bool ok = false;  // Behaviour and Recentred: filled by the runner and ExperimentMetrics
+    switch (c) {
+      case Check::Height: ok = max_height_err_ <= crit.max_base_height_error_m; break;
+      case Check::Tilt: ok = max_tilt_ <= crit.max_tilt_deg; break;
+      case Check::Drift: ok = m["drift_m"].get<double>() <= crit.max_drift_m; break;
+      case Check::Speed:
+        ok = script.command.vx != 0 && std::fabs(mean_speed / script.command.vx - 1.0) <= crit.speed_tolerance_rel;
+        break;
+      case Check::Heading:
+        ok = std::fabs(m["heading_change_deg"].get<double>() - script.yaw_delta_rad * 180.0 / M_PI) <=
+             crit.heading_tolerance_deg;
+        break;
+      case Check::Recovered: ok = recovered; break;
+      case Check::Stiffness: ok = any && err <= crit.stiffness_tolerance_rel; break;
+      case Check::Wrist: ok = arm_n_ > 0 && 1e3 * wrist_max_ <= crit.max_wrist_error_mm; break;
+      case Check::Centred:
+        ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
+             m["time_to_center_s"].get<double>() <= crit.max_time_to_center_s;
+        break;
+      case Check::Grasped: ok = !std::isnan(held_since_) && t_end - held_since_ >= crit.hold_s - 1e-6; break;
+      case Check::InView:
+        ok = servo_frames_ > 0 && servo_frames_seen_ == servo_frames_ && feat_max_ <= crit.max_feature_err;
+        break;
+      case Check::Behaviour:
+      case Check::Recentred: break;
     }
-    if (c == "recovered") ok = recovered;
-    if (c == "stiffness") ok = any && err <= s_.success.stiffness_tolerance_rel;
-    if (c == "wrist") ok = arm_n_ > 0 && 1e3 * wrist_max_ <= s_.success.max_wrist_error_mm;
-    if (c == "centred") ok = m.contains("time_to_center_s") && !m["time_to_center_s"].is_null() &&
-                             m["time_to_center_s"].get<double>() <= s_.success.max_time_to_center_s;
-    if (c == "grasped") ok = !std::isnan(held_since_) && t_end - held_since_ >= s_.success.hold_s - 1e-6;
-    if (c == "in_view") {
-      ok = servo_frames_ > 0 && servo_frames_seen_ == servo_frames_ && feat_max_ <= s_.success.max_feature_err;
-    }
-    checks[c] = ok;
+    checks[toString(c)] = ok;
   }
 }
 

@@ -456,18 +456,17 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   Criteria& crit = s.success;
   crit.checks.clear();
   const YAML::Node& checks = c.getNode("success.checks");
-  static const std::vector<std::string> kChecks = {"height", "tilt", "drift", "speed", "heading", "recovered",
-                                                   "stiffness", "wrist", "centred", "in_view", "grasped", "behaviour",
-                                                   "recentred"};
   if (!checks.IsSequence()) throw InputError(c.origin("success.checks") + ": key 'success.checks': expected a list");
   for (const auto& item : checks) {
     const std::string name = item.IsScalar() ? item.Scalar() : "";
-    if (std::find(kChecks.begin(), kChecks.end(), name) == kChecks.end()) {
+    const auto* it = std::find(std::begin(kCheckNames), std::end(kCheckNames), name);
+    if (it == std::end(kCheckNames)) {
+      std::string all;
+      for (const char* n : kCheckNames) all += (all.empty() ? "" : ", ") + std::string(n);
       throw InputError(c.origin("success.checks") + ": key 'success.checks': unknown check '" + name +
-                       "', expected any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist, centred, in_view, "
-                       "grasped, behaviour, recentred");
+                       "', expected any of: " + all);
     }
-    crit.checks.push_back(name);
+    crit.checks.push_back(static_cast<Check>(it - std::begin(kCheckNames)));
   }
   crit.max_drift_m = c.getInRange("success.max_drift_m", Range::leftOpen(0, kFar));
   crit.speed_tolerance_rel = c.getInRange("success.speed_tolerance_rel", Range::leftOpen(0, 10));

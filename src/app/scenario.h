@@ -78,8 +78,16 @@ struct OutputSetup {
   double log_rate_hz = 100;
 };
 
+// The success checks a scenario may ask for (success.checks), parsed once.
+enum class Check { Height, Tilt, Drift, Speed, Heading, Recovered, Stiffness, Wrist, Centred, InView, Grasped,
+                   Behaviour, Recentred };
+inline constexpr const char* kCheckNames[] = {"height",    "tilt",  "drift",   "speed",   "heading",
+                                              "recovered", "stiffness", "wrist", "centred", "in_view",
+                                              "grasped",   "behaviour", "recentred"};
+inline const char* toString(Check c) { return kCheckNames[static_cast<int>(c)]; }
+
 struct Criteria {
-  std::vector<std::string> checks;
+  std::vector<Check> checks;
   double max_base_height_error_m = 0.02, max_tilt_deg = 5, settle_s = 0.5;
   double max_drift_m = 0.3, speed_tolerance_rel = 0.15, heading_tolerance_deg = 15;
   double stiffness_tolerance_rel = 0.15, max_wrist_error_mm = 20;
