@@ -104,93 +104,207 @@ void printCampaign(const nlohmann::ordered_json& c, const std::string& out) {
               c["total_wall_time_s"].get<double>(), c["parallel_efficiency"].get<double>(), out.c_str());
 }
 
+// ---- the subcommands: each adds its options, then runs with them ------------------------------------------
+
+struct RunCommand {
+  CLI::App* app = nullptr;
+  std::string scenario = "sag-bottle", out;
+  double duration = 0;
+  long long seed = 0;
+  std::vector<std::string> sets;
+  bool no_video = false, no_plots = false;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("run", "Run a scenario and write its run folder");
+    app->add_option("SCENARIO", scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
+    app->add_option("--out", out, "Run folder (default runs/<scenario>-<timestamp>)");
+    app->add_option("--duration", duration, "Simulated time [s]");
+    app->add_option("--seed", seed, "Random seed");
+    app->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
+    app->add_flag("--no-video", no_video, "Do not write video.mp4");
+    app->add_flag("--no-plots", no_plots, "Do not draw the PNG plots (log.csv holds their data)");
+  }
+  int exec() {
+    // The flags' values are checked here, so that the message names the flag (not the --set it becomes).
+    if (app->count("--duration")) sets.push_back(durationSet(duration));
+    if (app->count("--seed")) sets.push_back(seedSet(seed));
+    const auto s = sag::app::loadScenario(scenario, sets);
+    sag::app::RunOptions opts;
+    opts.out_dir = out;
+    opts.video = !no_video;
+    opts.plots = !no_plots;
+    const sag::app::StopSignals stop;  // SIGINT/SIGTERM: the run ends at the end of the tick, the folder written
+    const auto r = sag::app::runScenario(s, opts);
+    const auto& j = r.summary;
+    const std::string outcome = r.signal ? std::string("INTERRUPTED (") + sag::app::signalName(r.signal) + ")"
+                                         : r.success ? "SUCCESS" : "FAILED";
+    std::printf("%s: %s in %.2f s simulated (%.2fx real time), warnings %d%s -> %s\n", s.name.c_str(),
+                outcome.c_str(), j["sim_time_s"].get<double>(), j["real_time_factor"].get<double>(),
+                j["mujoco_warnings"].get<int>(), j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
+    std::printf("metrics: %s\n", j["metrics"].dump().c_str());
+    if (r.signal) return sag::app::exitCodeForSignal(r.signal);
+    return r.success ? sag::app::kExitSuccess : sag::app::kExitFailed;
+  }
+};
+
+struct RenderCommand {
+  CLI::App* app = nullptr;
+  std::string scenario, out;
+  long long seed = 0;
+  std::vector<std::string> sets;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("render", "Render the scenario's initial state to PNG files");
+    app->add_option("SCENARIO", scenario, "Scenario name or YAML path")->required();
+    app->add_option("--out", out, "Output folder")->required();
+    app->add_option("--seed", seed, "Random seed");
+    app->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
+  }
+  int exec() {
+    if (app->count("--seed")) sets.push_back(seedSet(seed));
+    const auto s = sag::app::loadScenario(scenario, sets);
+    sag::app::renderScenario(s, out);
+    std::printf("wrote %s/scene.png, camera_rgb.png, camera_depth.png\n", out.c_str());
+    return 0;
+  }
+};
+
+struct ViewCommand {
+  CLI::App* app = nullptr;
+  std::string scenario = "sag-bottle";
+  long long seed = 0;
+  std::vector<std::string> sets;
+  sag::app::ViewerOptions vo;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("view", "Run a scenario in an interactive window (GLFW), paced to real time");
+    app->add_option("SCENARIO", scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
+    app->add_option("--seed", seed, "Random seed");
+    app->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
+    app->add_option("--state-file", vo.state_file,
+                    "Rewrite this JSON file once a second: sim time, base position and command, supervisor, push");
+    app->add_option("--fps", vo.fps, "At most this many window frames per second")->capture_default_str();
+    app->add_option("--speed", vo.speed, "Slow-motion factor at start (simulated s per wall s, 1/64..4)")
+        ->capture_default_str();
+    app->add_option("--width", vo.width, "Window width [px]")->capture_default_str()->check(CLI::Range(320, 8192));
+    app->add_option("--height", vo.height, "Window height [px]")->capture_default_str()->check(CLI::Range(240, 8192));
+  }
+  int exec() {
+    if (!sag::app::viewerAvailable()) return sag::app::runViewer({}, vo);  // says it was built without GLFW
+    if (app->count("--seed")) sets.push_back(seedSet(seed));
+    if (!(vo.fps > 0 && vo.fps <= 240)) throw sag::InputError("--fps: expected a rate in (0, 240] Hz, got " + sag::numberText(vo.fps));
+    if (!(vo.speed >= 1.0 / 64 && vo.speed <= 4)) {
+      throw sag::InputError("--speed: expected a factor in [1/64, 4], got " + sag::numberText(vo.speed));
+    }
+    const auto s = sag::app::loadScenario(scenario, sets);
+    const sag::app::StopSignals stop;  // SIGINT/SIGTERM close the window
+    return sag::app::runViewer(s, vo);
+  }
+};
+
+struct TreeCommand {
+  CLI::App* app = nullptr;
+  std::string file;
+  bool nodes = false;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("tree", "Validate a behaviour tree (BT.CPP v4/v3 XML) and print its outline");
+    app->add_option("FILE", file, "Tree XML (e.g. config/trees/sag.xml)");
+    app->add_flag("--nodes", nodes, "Print the TreeNodesModel XML of every registered node (for Groot2)");
+  }
+  int exec() {
+    sag::behavior::Factory f;
+    sag::behavior::registerSagNodesForTools(f);
+    if (nodes) {
+      std::cout << f.treeNodesModelXml();
+      return 0;
+    }
+    if (file.empty()) throw sag::InputError("sag tree: expected a FILE or --nodes");
+    const auto t = f.createTreeFromFile(file);
+    std::cout << t.outline();
+    std::fprintf(stderr, "%s: valid (%zu nodes)\n", file.c_str(), t.nodes().size());
+    return 0;
+  }
+};
+
+struct CampaignCommand {
+  CLI::App* app = nullptr;
+  sag::app::CampaignOptions co;
+  double duration = 0;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("campaign", "Run N seeded trials of a scenario, J at a time, and tabulate them");
+    app->add_option("SCENARIO", co.scenario, "Scenario name (config/scenarios/) or YAML path")->required();
+    app->add_option("--trials", co.trials, "Number of trials N (trial i: seed S + i)")->required();
+    app->add_option("--jobs", co.jobs, "Trials at a time (default: the number of cores)");
+    app->add_option("--seed", co.seed, "First seed S (default: the scenario's scenario.seed)");
+    app->add_option("--randomize", co.randomize, "KEY=LO:HI or KEY[i]=LO:HI: drawn uniformly per trial (repeatable)");
+    app->add_option("--set", co.sets, "Override a key in every trial: --set key=value (repeatable)");
+    app->add_option("--duration", duration, "Simulated time of each trial [s]");
+    app->add_option("--compare", co.compare, "KEY=V1,V2,...: run the same trials once per value (--set KEY=V), side by side")
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    app->add_option("--shard", co.shard, "I/K: run only the trials with index % K == I");
+    app->add_flag("--resume", co.resume,
+                  "Keep the finished trials of an earlier run of this campaign in --out (their trial.json: same "
+                  "campaign, trial and executable) and run only the others");
+    app->add_option("--out", co.out_dir, "Campaign folder (trial-XXXX/ or KEY=V/trial-XXXX/, campaign.json, campaign.md)")
+        ->required();
+  }
+  int exec(const std::string& command_line) {
+    if (app->count("--jobs") && co.jobs < 1) {
+      throw sag::InputError("--jobs: expected an integer >= 1, got " + std::to_string(co.jobs));
+    }
+    if (app->count("--seed") && co.seed < 0) {
+      throw sag::InputError("--seed: expected an integer >= 0, got " + std::to_string(co.seed));
+    }
+    if (app->count("--duration")) co.sets.push_back(durationSet(duration));
+    if (app->count("--compare") && co.compare.empty()) {
+      throw sag::InputError("--compare: expected KEY=V1,V2,... (one documented key, at least 2 distinct values)");
+    }
+    co.command_line = command_line;
+    // SIGINT/SIGTERM: forwarded to the running trials, no new one starts, campaign.json written with those so far.
+    const sag::app::StopSignals stop;
+    const auto c = sag::app::runCampaign(co);
+    printCampaign(c, co.out_dir);
+    if (const int sig = sag::app::stopSignal()) return sag::app::exitCodeForSignal(sig);
+    return 0;
+  }
+};
+
+struct MergeCommand {
+  CLI::App* app = nullptr;
+  std::vector<std::string> dirs;
+  std::string out;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("campaign-merge", "Join the shards of one campaign into one table");
+    app->add_option("DIRS", dirs, "The shards' --out folders")->required();
+    app->add_option("--out", out, "Merged campaign folder")->required();
+  }
+  int exec(const std::string& command_line) {
+    const auto c = sag::app::mergeCampaigns(dirs, out, command_line);
+    printCampaign(c, out);
+    return 0;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sag: Search, Approach and Grasp with a torque-controlled quadruped manipulator (MuJoCo)"};
   app.require_subcommand(1);
-
   auto* info = app.add_subcommand("info", "Describe the robot as loaded");
   bool json = false;
   info->add_flag("--json", json, "Print JSON");
-
-  auto* run = app.add_subcommand("run", "Run a scenario and write its run folder");
-  std::string scenario = "sag-bottle", out;
-  double duration = 0;
-  long long seed = 0;
-  std::vector<std::string> sets;
-  bool no_video = false;
-  run->add_option("SCENARIO", scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
-  run->add_option("--out", out, "Run folder (default runs/<scenario>-<timestamp>)");
-  run->add_option("--duration", duration, "Simulated time [s]");
-  run->add_option("--seed", seed, "Random seed");
-  run->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
-  run->add_flag("--no-video", no_video, "Do not write video.mp4");
-  bool no_plots = false;
-  run->add_flag("--no-plots", no_plots, "Do not draw the PNG plots (log.csv holds their data)");
-
-  auto* render = app.add_subcommand("render", "Render the scenario's initial state to PNG files");
-  std::string render_scenario, render_out;
-  render->add_option("SCENARIO", render_scenario, "Scenario name or YAML path")->required();
-  render->add_option("--out", render_out, "Output folder")->required();
-  long long render_seed = 0;
-  std::vector<std::string> render_sets;
-  render->add_option("--seed", render_seed, "Random seed");
-  render->add_option("--set", render_sets, "Override a key: --set key=value (repeatable)");
-
-  auto* view = app.add_subcommand("view", "Run a scenario in an interactive window (GLFW), paced to real time");
-  std::string view_scenario = "sag-bottle";
-  long long view_seed = 0;
-  std::vector<std::string> view_sets;
-  sag::app::ViewerOptions vo;
-  view->add_option("SCENARIO", view_scenario, "Scenario name (config/scenarios/) or YAML path")->capture_default_str();
-  view->add_option("--seed", view_seed, "Random seed");
-  view->add_option("--set", view_sets, "Override a key: --set key=value (repeatable)");
-  view->add_option("--state-file", vo.state_file,
-                   "Rewrite this JSON file once a second: sim time, base position and command, supervisor, push");
-  view->add_option("--fps", vo.fps, "At most this many window frames per second")->capture_default_str();
-  view->add_option("--speed", vo.speed, "Slow-motion factor at start (simulated s per wall s, 1/64..4)")
-      ->capture_default_str();
-  view->add_option("--width", vo.width, "Window width [px]")->capture_default_str()->check(CLI::Range(320, 8192));
-  view->add_option("--height", vo.height, "Window height [px]")->capture_default_str()->check(CLI::Range(240, 8192));
-
-  auto* tree = app.add_subcommand("tree", "Validate a behaviour tree (BT.CPP v4/v3 XML) and print its outline");
-  std::string tree_file;
-  bool tree_nodes = false;
-  tree->add_option("FILE", tree_file, "Tree XML (e.g. config/trees/sag.xml)");
-  tree->add_flag("--nodes", tree_nodes, "Print the TreeNodesModel XML of every registered node (for Groot2)");
-
-  auto* campaign = app.add_subcommand("campaign", "Run N seeded trials of a scenario, J at a time, and tabulate them");
-  sag::app::CampaignOptions co;
-  double c_duration = 0;
-  campaign->add_option("SCENARIO", co.scenario, "Scenario name (config/scenarios/) or YAML path")->required();
-  campaign->add_option("--trials", co.trials, "Number of trials N (trial i: seed S + i)")->required();
-  campaign->add_option("--jobs", co.jobs, "Trials at a time (default: the number of cores)");
-  campaign->add_option("--seed", co.seed, "First seed S (default: the scenario's scenario.seed)");
-  campaign->add_option("--randomize", co.randomize,
-                       "KEY=LO:HI or KEY[i]=LO:HI: drawn uniformly per trial (repeatable)");
-  campaign->add_option("--set", co.sets, "Override a key in every trial: --set key=value (repeatable)");
-  campaign->add_option("--duration", c_duration, "Simulated time of each trial [s]");
-  campaign->add_option("--compare", co.compare,
-                       "KEY=V1,V2,...: run the same trials once per value (--set KEY=V), side by side")
-      ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
-  campaign->add_option("--shard", co.shard, "I/K: run only the trials with index % K == I");
-  campaign->add_flag("--resume", co.resume,
-                     "Keep the finished trials of an earlier run of this campaign in --out (their trial.json: same "
-                     "campaign, trial and executable) and run only the others");
-  campaign->add_option("--out", co.out_dir,
-                       "Campaign folder (trial-XXXX/ or KEY=V/trial-XXXX/, campaign.json, campaign.md)")
-      ->required();
-
-  auto* merge = app.add_subcommand("campaign-merge", "Join the shards of one campaign into one table");
-  std::vector<std::string> merge_dirs;
-  std::string merge_out;
-  merge->add_option("DIRS", merge_dirs, "The shards' --out folders")->required();
-  merge->add_option("--out", merge_out, "Merged campaign folder")->required();
+  RunCommand run;
+  RenderCommand render;
+  ViewCommand view;
+  TreeCommand tree;
+  CampaignCommand campaign;
+  MergeCommand merge;
+  run.add(app);
+  render.add(app);
+  view.add(app);
+  tree.add(app);
+  campaign.add(app);
+  merge.add(app);
 
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + sag::app::shellQuote(argv[i]);
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -203,89 +317,16 @@ int main(int argc, char** argv) {
   try {
     if (*info) {
       const auto j = sag::app::robotInfo(sag::sagRoot() + "/models/scene_arena.xml");
-      if (json) {
-        std::cout << j.dump(2) << "\n";
-      } else {
-        printInfo(j);
-      }
+      if (json) std::cout << j.dump(2) << "\n";
+      else printInfo(j);
       return 0;
     }
-    if (*run) {
-      // The flags' values are checked here, so that the message names the flag (not the --set it becomes).
-      if (run->count("--duration")) sets.push_back(durationSet(duration));
-      if (run->count("--seed")) sets.push_back(seedSet(seed));
-      const auto s = sag::app::loadScenario(scenario, sets);
-      sag::app::RunOptions opts;
-      opts.out_dir = out;
-      opts.video = !no_video;
-      opts.plots = !no_plots;
-      const sag::app::StopSignals stop;  // SIGINT/SIGTERM: the run ends at the end of the tick, the folder written
-      const auto r = sag::app::runScenario(s, opts);
-      const auto& j = r.summary;
-      const std::string outcome = r.signal ? std::string("INTERRUPTED (") + sag::app::signalName(r.signal) + ")"
-                                           : r.success ? "SUCCESS" : "FAILED";
-      std::printf("%s: %s in %.2f s simulated (%.2fx real time), warnings %d%s -> %s\n", s.name.c_str(),
-                  outcome.c_str(), j["sim_time_s"].get<double>(), j["real_time_factor"].get<double>(),
-                  j["mujoco_warnings"].get<int>(), j["fell"].get<bool>() ? ", FELL" : "", r.out_dir.c_str());
-      std::printf("metrics: %s\n", j["metrics"].dump().c_str());
-      if (r.signal) return sag::app::exitCodeForSignal(r.signal);
-      return r.success ? sag::app::kExitSuccess : sag::app::kExitFailed;
-    }
-    if (*view) {
-      if (!sag::app::viewerAvailable()) return sag::app::runViewer({}, vo);  // says it was built without GLFW
-      if (view->count("--seed")) view_sets.push_back(seedSet(view_seed));
-      if (!(vo.fps > 0 && vo.fps <= 240)) throw sag::InputError("--fps: expected a rate in (0, 240] Hz, got " + sag::numberText(vo.fps));
-      if (!(vo.speed >= 1.0 / 64 && vo.speed <= 4)) {
-        throw sag::InputError("--speed: expected a factor in [1/64, 4], got " + sag::numberText(vo.speed));
-      }
-      const auto s = sag::app::loadScenario(view_scenario, view_sets);
-      const sag::app::StopSignals stop;  // SIGINT/SIGTERM close the window
-      return sag::app::runViewer(s, vo);
-    }
-    if (*tree) {
-      sag::behavior::Factory f;
-      sag::behavior::registerSagNodesForTools(f);
-      if (tree_nodes) {
-        std::cout << f.treeNodesModelXml();
-        return 0;
-      }
-      if (tree_file.empty()) throw sag::InputError("sag tree: expected a FILE or --nodes");
-      const auto t = f.createTreeFromFile(tree_file);
-      std::cout << t.outline();
-      std::fprintf(stderr, "%s: valid (%zu nodes)\n", tree_file.c_str(), t.nodes().size());
-      return 0;
-    }
-    if (*campaign) {
-      if (campaign->count("--jobs") && co.jobs < 1) {
-        throw sag::InputError("--jobs: expected an integer >= 1, got " + std::to_string(co.jobs));
-      }
-      if (campaign->count("--seed") && co.seed < 0) {
-        throw sag::InputError("--seed: expected an integer >= 0, got " + std::to_string(co.seed));
-      }
-      if (campaign->count("--duration")) co.sets.push_back(durationSet(c_duration));
-      if (campaign->count("--compare") && co.compare.empty()) {
-        throw sag::InputError("--compare: expected KEY=V1,V2,... (one documented key, at least 2 distinct values)");
-      }
-      co.command_line = command_line;
-      // SIGINT/SIGTERM: forwarded to the running trials, no new one starts, campaign.json written with those so far.
-      const sag::app::StopSignals stop;
-      const auto c = sag::app::runCampaign(co);
-      printCampaign(c, co.out_dir);
-      if (const int sig = sag::app::stopSignal()) return sag::app::exitCodeForSignal(sig);
-      return 0;
-    }
-    if (*merge) {
-      const auto c = sag::app::mergeCampaigns(merge_dirs, merge_out, command_line);
-      printCampaign(c, merge_out);
-      return 0;
-    }
-    if (*render) {
-      if (render->count("--seed")) render_sets.push_back(seedSet(render_seed));
-      const auto s = sag::app::loadScenario(render_scenario, render_sets);
-      sag::app::renderScenario(s, render_out);
-      std::printf("wrote %s/scene.png, camera_rgb.png, camera_depth.png\n", render_out.c_str());
-      return 0;
-    }
+    if (*run.app) return run.exec();
+    if (*view.app) return view.exec();
+    if (*tree.app) return tree.exec();
+    if (*campaign.app) return campaign.exec(command_line);
+    if (*merge.app) return merge.exec(command_line);
+    if (*render.app) return render.exec();
   } catch (const std::exception& e) {
     const int code = sag::app::exitCodeFor(e);
     std::fprintf(stderr, "sag: %s: %s\n", code == sag::app::kExitBadInput ? "error" : "internal error", e.what());
