@@ -98,10 +98,6 @@ Tree Factory::createTreeFromFile(const std::string& path, const std::string& mai
 }
 
 
-namespace {
-bool completed(Status s) { return s == Status::Success || s == Status::Failure; }
-}  // namespace
-
 // ---- Tree -----------------------------------------------------------------------------------------------
 
 Tree::Tree() : ctx_(std::make_unique<TreeContext>()) {}

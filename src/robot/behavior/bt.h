@@ -38,6 +38,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -50,6 +51,7 @@ namespace sag::behavior {
 // Skipped (BT.CPP v4's SKIPPED): the node asks to be treated as if it were not there (RunOnce after its run).
 enum class Status { Idle, Running, Success, Failure, Skipped };
 const char* toString(Status s);
+inline bool completed(Status s) { return s == Status::Success || s == Status::Failure; }  // BT.CPP's isStatusCompleted
 
 enum class NodeKind { Action, Condition, Control, Decorator, SubTree };
 const char* toString(NodeKind k);  // the TreeNodesModel element: "Action", ...
@@ -362,6 +364,16 @@ bool TreeNode::getInput(std::string_view port, T& out) const {
   if (!v) return false;
   out = *v;
   return true;
+}
+
+// A port that must be readable at tick time (a {key} not set yet is a tree bug, as BT.CPP's RuntimeError).
+template <class T>
+T require(const TreeNode& n, std::string_view port) {
+  T v{};
+  if (!n.getInput(port, v)) {
+    throw std::runtime_error("node '" + n.fullPath() + "': port '" + std::string(port) + "' is not set");
+  }
+  return v;
 }
 
 template <class T>

@@ -13,10 +13,6 @@
 
 namespace sag::behavior {
 
-namespace {
-bool completed(Status s) { return s == Status::Success || s == Status::Failure; }
-}  // namespace
-
 // ---- Node kinds (BT.CPP tree_node.cpp, action_node.cpp, control_node.cpp, decorator_node.cpp) -------------
 
 void TreeNode::setStatus(Status s) {
@@ -87,16 +83,6 @@ void DecoratorNode::resetChild() {
 // ---- Built-in nodes -------------------------------------------------------------------------------------
 
 namespace {
-
-// A port that must be readable at tick time (a {key} not set yet is a tree bug, as BT.CPP's RuntimeError).
-template <class T>
-T require(const TreeNode& n, std::string_view port) {
-  T v{};
-  if (!n.getInput(port, v)) {
-    throw std::runtime_error("node '" + n.fullPath() + "': port '" + std::string(port) + "' is not set");
-  }
-  return v;
-}
 
 // sequence_node.cpp (memory = false) and sequence_with_memory_node.cpp (memory = true).
 class Sequence : public ControlNode {

@@ -17,8 +17,6 @@ namespace sag::behavior {
 
 namespace {
 
-bool completed(Status s) { return s == Status::Success || s == Status::Failure; }
-
 void needChildren(const TreeNode& n, size_t lo, size_t hi) {
   const size_t k = n.children().size();
   if (k < lo || k > hi) {
@@ -165,8 +163,7 @@ class Sleep : public StatefulActionNode {
 
  protected:
   Status onStart() override {
-    int msec = 0;
-    if (!getInput("msec", msec)) throw std::runtime_error("node '" + fullPath() + "': port 'msec' is not set");
+    const int msec = require<int>(*this, "msec");
     if (msec <= 0) return Status::Success;
     end_s_ = now() + msec * 1e-3;
     return Status::Running;
@@ -189,10 +186,7 @@ class Delay : public DecoratorNode {
  protected:
   Status tick() override {
     if (!started_) {
-      int msec = 0;
-      if (!getInput("delay_msec", msec)) {
-        throw std::runtime_error("node '" + fullPath() + "': port 'delay_msec' is not set");
-      }
+      const int msec = require<int>(*this, "delay_msec");
       started_ = true;
       end_s_ = now() + msec * 1e-3;
       setStatus(Status::Running);
