@@ -219,7 +219,13 @@ class People {
     PersonStatus status;
   };
 
-  void validate(const mjModel* m);
+  void validate(const mjModel* m);  // the steps below, in order
+  void bindPerson(const mjModel* m, int i);
+  void checkScript(int i) const;
+  void bindPushes(const mjModel* m, int i);
+  void findInitialHolder();
+  void planThrows(const mjModel* m);
+  void checkHandUse() const;
   // The least distance between the bottle, upright with its origin at c, and person i's colliding geoms at
   // time t (negative: they overlap); *geom the nearest one.
   double figureClearance(const mjModel* m, int i, double t, const Eigen::Vector3d& c, int* geom) const;

@@ -16,113 +16,135 @@ namespace sag::sim {
 using namespace people_detail;
 
 void People::validate(const mjModel* m) {
-  // Each person: the scene's bodies and weld, the scripts.
   for (int i = 0; i < numPeople(); ++i) {
-    const PersonScript& s = scripts_[i];
-    Runtime& r = rt_[i];
-    const std::string who = "person '" + s.name + "': ";
-    if (s.name.empty()) throw InputError("people[" + std::to_string(i) + "].name: empty");
-    for (int j = 0; j < i; ++j)
-      if (scripts_[j].name == s.name) throw InputError(who + "name: given twice");
-    const auto mocap = [&](const std::string& body, bool required) {
-      const int b = mj_name2id(m, mjOBJ_BODY, body.c_str());
-      if (b < 0) {
-        if (!required) return -1;
-        throw InputError(who + "name: the scene has no body '" + body + "'");
-      }
-      if (m->body_mocapid[b] < 0) throw InputError(who + "name: the body '" + body + "' is not a mocap body");
-      return b;
-    };
-    r.body_id = mocap(s.name, true);
-    r.body_mocap = m->body_mocapid[r.body_id];
-    r.hand_body = mocap(s.name + "_hand", true);
-    r.hand_mocap = m->body_mocapid[r.hand_body];
-    const int arm = mocap(s.name + "_arm", false);
-    if (arm >= 0 && m->body_geomnum[arm] >= 1 && m->geom_type[m->body_geomadr[arm]] == mjGEOM_CAPSULE) {
-      r.arm_mocap = m->body_mocapid[arm];
-      r.arm_geom = m->body_geomadr[arm];
-    }
-    const std::string weld = "hold_" + s.name;
-    r.weld = mj_name2id(m, mjOBJ_EQUALITY, weld.c_str());
-    if (r.weld < 0) throw InputError(who + "name: the scene has no weld '" + weld + "'");
-    if (m->eq_type[r.weld] != mjEQ_WELD || m->eq_obj1id[r.weld] != r.hand_body ||
-        m->eq_obj2id[r.weld] != object_body_) {
-      throw InputError(who + "name: the equality '" + weld + "' is not a weld with body1 = '" + s.name +
-                       "_hand' and body2 = the object");
-    }
+    bindPerson(m, i);
+    checkScript(i);
+    bindPushes(m, i);
+  }
+  findInitialHolder();
+  planThrows(m);
+  checkHandUse();
+}
 
-    // The weld's lag (people.h): bottle acceleration -imp B v - K imp^2 e, imp = dmax.
-    const mjtNum* ref = m->eq_solref + mjNREF * r.weld;
-    const mjtNum* imp = m->eq_solimp + mjNIMP * r.weld;
-    const double dmax = std::clamp(static_cast<double>(imp[1]), mjMINIMP, mjMAXIMP);
-    double B, K;
-    if (ref[0] > 0) {
-      double tc = ref[0];
-      if (!(m->opt.disableflags & mjDSBL_REFSAFE)) tc = std::max(tc, 2 * m->opt.timestep);
-      B = 2 / (dmax * tc);
-      K = 1 / (dmax * dmax * tc * tc * ref[1] * ref[1]);
-    } else {
-      K = -ref[0] / (dmax * dmax);
-      B = -ref[1] / dmax;
+// A person's bodies and weld in the scene, and the weld's lag.
+void People::bindPerson(const mjModel* m, int i) {
+  const PersonScript& s = scripts_[i];
+  Runtime& r = rt_[i];
+  const std::string who = "person '" + s.name + "': ";
+  if (s.name.empty()) throw InputError("people[" + std::to_string(i) + "].name: empty");
+  for (int j = 0; j < i; ++j)
+    if (scripts_[j].name == s.name) throw InputError(who + "name: given twice");
+  const auto mocap = [&](const std::string& body, bool required) {
+    const int b = mj_name2id(m, mjOBJ_BODY, body.c_str());
+    if (b < 0) {
+      if (!required) return -1;
+      throw InputError(who + "name: the scene has no body '" + body + "'");
     }
-    r.lag_c1 = (B * dmax) / (K * dmax * dmax);
-    r.lag_c2 = 1 / (K * dmax * dmax);
-
-    if (s.body.empty()) throw InputError(who + "body: needs at least one waypoint");
-    for (size_t k = 0; k < s.body.size(); ++k) {
-      const BodyWaypoint& w = s.body[k];
-      const std::string f = who + "body[" + std::to_string(k) + "]";
-      if (!std::isfinite(w.t_s) || !std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.yaw))
-        throw InputError(f + ": a value is not finite");
-      if (k > 0 && !(w.t_s > s.body[k - 1].t_s))
-        throw InputError(f + ".t_s: " + num(w.t_s) + " s is not after the previous waypoint's " +
-                         num(s.body[k - 1].t_s) + " s (waypoints in increasing time)");
-    }
-    if (s.hand.empty()) throw InputError(who + "hand: needs at least one waypoint");
-    for (size_t k = 0; k < s.hand.size(); ++k) {
-      const HandWaypoint& w = s.hand[k];
-      const std::string f = who + "hand[" + std::to_string(k) + "]";
-      if (!std::isfinite(w.t_s) || !finite3(w.pos)) throw InputError(f + ": a value is not finite");
-      if (k > 0 && !(w.t_s > s.hand[k - 1].t_s))
-        throw InputError(f + ".t_s: " + num(w.t_s) + " s is not after the previous waypoint's " +
-                         num(s.hand[k - 1].t_s) + " s (waypoints in increasing time)");
-    }
-    if (!(s.catch_radius_m > 0) || !std::isfinite(s.catch_radius_m))
-      throw InputError(who + "catch_radius_m: expected a finite value > 0");
-    if (!(s.catch_reach_m >= 0) || !std::isfinite(s.catch_reach_m))
-      throw InputError(who + "catch_reach_m: expected a finite value >= 0");
-    if (!(s.catch_speed_mps > 0) || !std::isfinite(s.catch_speed_mps))
-      throw InputError(who + "catch_speed_mps: expected a finite value > 0");
-    if (!finite3(s.grip_offset)) throw InputError(who + "grip_offset: a value is not finite");
-
-    double busy_until = -1e300;
-    for (size_t k = 0; k < s.pushes.size(); ++k) {
-      const SpringPush& p = s.pushes[k];
-      const std::string f = who + "pushes[" + std::to_string(k) + "]";
-      const int site = mj_name2id(m, mjOBJ_SITE, p.site.c_str());
-      if (site < 0) throw InputError(f + ".site: the scene has no site '" + p.site + "'");
-      const int root = m->body_rootid[m->site_bodyid[site]];
-      if (root == 0 || m->body_weldid[m->site_bodyid[site]] == 0)
-        throw InputError(f + ".site: '" + p.site + "' is on a static body (nothing to push)");
-      r.push_site.push_back(site);
-      r.push_root.push_back(root);
-      if (!std::isfinite(p.start_s) || !finite3(p.move_base) || !std::isfinite(p.move_s) ||
-          !std::isfinite(p.hold_s) || !std::isfinite(p.reach_s) || !std::isfinite(p.stiffness) ||
-          !std::isfinite(p.damping))
-        throw InputError(f + ": a value is not finite");
-      if (!(p.move_s > 0)) throw InputError(f + ".move_s: expected > 0");
-      if (!(p.hold_s >= 0)) throw InputError(f + ".hold_s: expected >= 0");
-      if (!(p.reach_s > 0)) throw InputError(f + ".reach_s: expected > 0");
-      if (!(p.stiffness >= 0)) throw InputError(f + ".stiffness: expected >= 0");
-      if (!(p.damping >= 0)) throw InputError(f + ".damping: expected >= 0");
-      if (p.start_s - p.reach_s < busy_until - kTimeEps)
-        throw InputError(f + ".start_s: its reach starts at " + num(p.start_s - p.reach_s) +
-                         " s, before the previous push has let go and returned (" + num(busy_until) +
-                         " s): pushes of one person may not overlap");
-      busy_until = p.start_s + p.move_s + p.hold_s + p.reach_s;
-    }
+    if (m->body_mocapid[b] < 0) throw InputError(who + "name: the body '" + body + "' is not a mocap body");
+    return b;
+  };
+  r.body_id = mocap(s.name, true);
+  r.body_mocap = m->body_mocapid[r.body_id];
+  r.hand_body = mocap(s.name + "_hand", true);
+  r.hand_mocap = m->body_mocapid[r.hand_body];
+  const int arm = mocap(s.name + "_arm", false);
+  if (arm >= 0 && m->body_geomnum[arm] >= 1 && m->geom_type[m->body_geomadr[arm]] == mjGEOM_CAPSULE) {
+    r.arm_mocap = m->body_mocapid[arm];
+    r.arm_geom = m->body_geomadr[arm];
+  }
+  const std::string weld = "hold_" + s.name;
+  r.weld = mj_name2id(m, mjOBJ_EQUALITY, weld.c_str());
+  if (r.weld < 0) throw InputError(who + "name: the scene has no weld '" + weld + "'");
+  if (m->eq_type[r.weld] != mjEQ_WELD || m->eq_obj1id[r.weld] != r.hand_body ||
+      m->eq_obj2id[r.weld] != object_body_) {
+    throw InputError(who + "name: the equality '" + weld + "' is not a weld with body1 = '" + s.name +
+                     "_hand' and body2 = the object");
   }
 
+  // The weld's lag (people.h): bottle acceleration -imp B v - K imp^2 e, imp = dmax.
+  const mjtNum* ref = m->eq_solref + mjNREF * r.weld;
+  const mjtNum* imp = m->eq_solimp + mjNIMP * r.weld;
+  const double dmax = std::clamp(static_cast<double>(imp[1]), mjMINIMP, mjMAXIMP);
+  double B, K;
+  if (ref[0] > 0) {
+    double tc = ref[0];
+    if (!(m->opt.disableflags & mjDSBL_REFSAFE)) tc = std::max(tc, 2 * m->opt.timestep);
+    B = 2 / (dmax * tc);
+    K = 1 / (dmax * dmax * tc * tc * ref[1] * ref[1]);
+  } else {
+    K = -ref[0] / (dmax * dmax);
+    B = -ref[1] / dmax;
+  }
+  r.lag_c1 = (B * dmax) / (K * dmax * dmax);
+  r.lag_c2 = 1 / (K * dmax * dmax);
+}
+
+// A person's waypoints (in increasing time, finite) and catching parameters.
+void People::checkScript(int i) const {
+  const PersonScript& s = scripts_[i];
+  const std::string who = "person '" + s.name + "': ";
+  if (s.body.empty()) throw InputError(who + "body: needs at least one waypoint");
+  for (size_t k = 0; k < s.body.size(); ++k) {
+    const BodyWaypoint& w = s.body[k];
+    const std::string f = who + "body[" + std::to_string(k) + "]";
+    if (!std::isfinite(w.t_s) || !std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.yaw))
+      throw InputError(f + ": a value is not finite");
+    if (k > 0 && !(w.t_s > s.body[k - 1].t_s))
+      throw InputError(f + ".t_s: " + num(w.t_s) + " s is not after the previous waypoint's " +
+                       num(s.body[k - 1].t_s) + " s (waypoints in increasing time)");
+  }
+  if (s.hand.empty()) throw InputError(who + "hand: needs at least one waypoint");
+  for (size_t k = 0; k < s.hand.size(); ++k) {
+    const HandWaypoint& w = s.hand[k];
+    const std::string f = who + "hand[" + std::to_string(k) + "]";
+    if (!std::isfinite(w.t_s) || !finite3(w.pos)) throw InputError(f + ": a value is not finite");
+    if (k > 0 && !(w.t_s > s.hand[k - 1].t_s))
+      throw InputError(f + ".t_s: " + num(w.t_s) + " s is not after the previous waypoint's " +
+                       num(s.hand[k - 1].t_s) + " s (waypoints in increasing time)");
+  }
+  if (!(s.catch_radius_m > 0) || !std::isfinite(s.catch_radius_m))
+    throw InputError(who + "catch_radius_m: expected a finite value > 0");
+  if (!(s.catch_reach_m >= 0) || !std::isfinite(s.catch_reach_m))
+    throw InputError(who + "catch_reach_m: expected a finite value >= 0");
+  if (!(s.catch_speed_mps > 0) || !std::isfinite(s.catch_speed_mps))
+    throw InputError(who + "catch_speed_mps: expected a finite value > 0");
+  if (!finite3(s.grip_offset)) throw InputError(who + "grip_offset: a value is not finite");
+}
+
+// A person's pushes: their sites in the scene, their values, one at a time.
+void People::bindPushes(const mjModel* m, int i) {
+  const PersonScript& s = scripts_[i];
+  Runtime& r = rt_[i];
+  const std::string who = "person '" + s.name + "': ";
+  double busy_until = -1e300;
+  for (size_t k = 0; k < s.pushes.size(); ++k) {
+    const SpringPush& p = s.pushes[k];
+    const std::string f = who + "pushes[" + std::to_string(k) + "]";
+    const int site = mj_name2id(m, mjOBJ_SITE, p.site.c_str());
+    if (site < 0) throw InputError(f + ".site: the scene has no site '" + p.site + "'");
+    const int root = m->body_rootid[m->site_bodyid[site]];
+    if (root == 0 || m->body_weldid[m->site_bodyid[site]] == 0)
+      throw InputError(f + ".site: '" + p.site + "' is on a static body (nothing to push)");
+    r.push_site.push_back(site);
+    r.push_root.push_back(root);
+    if (!std::isfinite(p.start_s) || !finite3(p.move_base) || !std::isfinite(p.move_s) ||
+        !std::isfinite(p.hold_s) || !std::isfinite(p.reach_s) || !std::isfinite(p.stiffness) ||
+        !std::isfinite(p.damping))
+      throw InputError(f + ": a value is not finite");
+    if (!(p.move_s > 0)) throw InputError(f + ".move_s: expected > 0");
+    if (!(p.hold_s >= 0)) throw InputError(f + ".hold_s: expected >= 0");
+    if (!(p.reach_s > 0)) throw InputError(f + ".reach_s: expected > 0");
+    if (!(p.stiffness >= 0)) throw InputError(f + ".stiffness: expected >= 0");
+    if (!(p.damping >= 0)) throw InputError(f + ".damping: expected >= 0");
+    if (p.start_s - p.reach_s < busy_until - kTimeEps)
+      throw InputError(f + ".start_s: its reach starts at " + num(p.start_s - p.reach_s) +
+                       " s, before the previous push has let go and returned (" + num(busy_until) +
+                       " s): pushes of one person may not overlap");
+    busy_until = p.start_s + p.move_s + p.hold_s + p.reach_s;
+  }
+}
+
+void People::findInitialHolder() {
   // Who holds the bottle at t = 0.
   for (int i = 0; i < numPeople(); ++i) {
     if (!scripts_[i].holds_object) continue;
@@ -131,7 +153,9 @@ void People::validate(const mjModel* m) {
                        "' already holds the bottle at t = 0");
     initial_holder_ = i;
   }
+}
 
+void People::planThrows(const mjModel* m) {
   // Throws: in order, each from the person who will hold the bottle by then; the plan.
   int holder = initial_holder_;
   double prev_arrival = -1e300;
@@ -201,7 +225,9 @@ void People::validate(const mjModel* m) {
     prev_arrival = rec.t_arrival;
     holder = th.caught ? rec.to : -1;
   }
+}
 
+void People::checkHandUse() const {
   // A person's hand does one thing at a time: pushes vs. throws and catches.
   for (int i = 0; i < numPeople(); ++i) {
     const PersonScript& s = scripts_[i];
@@ -226,6 +252,5 @@ void People::validate(const mjModel* m) {
     }
   }
 }
-
 
 }  // namespace sag::sim
