@@ -134,11 +134,17 @@ class EventsFile {
   std::ofstream f_;
 };
 
+ExperimentMetricsParams experimentParams(const Scenario& s) {
+  ExperimentMetricsParams p;
+  p.max_recenter_time_s = s.success.max_recenter_time_s;
+  return p;
+}
+
 // The observers of a run: each tick's record goes to every one of them.
 struct Observers {
   Observers(const Scenario& s, const RunOptions& o, const fs::path& out, const mjModel* m)
       : events(out / "events.jsonl"), log((out / "log.csv").string()), metrics(s),
-        experiments(ExperimentMetricsParams{0.02, s.success.max_recenter_time_s}),
+        experiments(experimentParams(s)),
         progress(s.name, s.sim.duration_s, o.progress) {
     if (o.video && s.outputs.video_enabled) video = std::make_unique<RunVideo>(s, m, (out / "video.mp4").string());
     const size_t n_ticks = static_cast<size_t>(std::lround(s.sim.duration_s * 1000)) + 2;
