@@ -34,6 +34,148 @@ namespace sag::app {
 
 using namespace campaign_detail;
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The campaign's progress line: on a terminal one line redrawn at each trial; otherwise (a log file) a line a
+// minute at most. Counts what finished, in all and per --compare configuration.
+class CampaignProgress {
+ public:
+  CampaignProgress(const CampaignPlan& plan, size_t n, const CampaignOptions& o)
+      : plan_(plan), n_(n), on_(o.progress), every_s_(o.log_every_s), tty_(isatty(STDERR_FILENO)),
+        c_done_(std::max<size_t>(1, plan.configs.size()), 0), c_ok_(c_done_.size(), 0),
+        c_total_(n / c_done_.size()), t0_(Clock::now()) {}
+  void count(int config, bool success, bool resumed) {
+    ++done_;
+    resumed_ += resumed;
+    ok_ += success;
+    if (config >= 0) {
+      ++c_done_[config];
+      c_ok_[config] += success;
+    }
+    report();
+  }
+  void report() {
+    if (!on_) return;
+    const double el = elapsed();
+    if (!tty_ && (done_ == 0 || el - last_line_ < every_s_)) return;
+    last_line_ = el;
+    const size_t ran = done_ - resumed_;  // the ETA from the trials run now
+    const std::string eta = ran > 0 ? ", eta " + etaText(el / ran * (n_ - done_)) : "";
+    const std::string kept_text = resumed_ > 0 ? ", " + std::to_string(resumed_) + " resumed" : "";
+    std::string per;  // e.g. " (impedance 3/10 2 ok, velocity 4/10 4 ok)"
+    for (size_t k = 0; k < plan_.configs.size(); ++k) {
+      per += (k ? ", " : " (") + plan_.configs[k].value + " " + std::to_string(c_done_[k]) + "/" +
+             std::to_string(c_total_) + " " + std::to_string(c_ok_[k]) + " ok";
+    }
+    if (!per.empty()) per += ")";
+    std::fprintf(stderr, tty_ ? "\r[campaign] %zu/%zu done, %d ok%s%s%s   " : "[campaign] %zu/%zu done, %d ok%s%s%s\n",
+                 done_, n_, ok_, per.c_str(), kept_text.c_str(), eta.c_str());
+    std::fflush(stderr);
+  }
+  void end() const {
+    if (on_ && tty_) std::fprintf(stderr, "\n");
+  }
+  size_t done() const { return done_; }
+  size_t resumed() const { return resumed_; }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+ private:
+  const CampaignPlan& plan_;
+  size_t n_;
+  bool on_;
+  double every_s_;
+  bool tty_;
+  std::vector<int> c_done_, c_ok_;
+  size_t c_total_;
+  Clock::time_point t0_;
+  size_t done_ = 0, resumed_ = 0;
+  int ok_ = 0;
+  double last_line_ = 0;
+};
+
+// --resume: the record of a finished trial of this very campaign, trial and executable, or null.
+ojson keptRecord(const CampaignPlan& plan, const TrialPlan& t, const fs::path& out, const std::string& sag,
+                 const std::string& exe_id) {
+  std::ifstream in(out / t.dir / "trial.json");
+  if (!in || exe_id.empty()) return nullptr;
+  ojson j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;  // not a record (e.g. edited by hand): run the trial again
+  }
+  if (!j.is_object() || j.value("campaign_id", "") != plan.id || j.value("executable_fnv1a", "") != exe_id ||
+      !j.contains("record") || !j["record"].is_object()) {
+    return nullptr;
+  }
+  const ojson& r = j["record"];
+  if (r.value("index", -1) != t.index || r.value("dir", "") != t.dir ||
+      r.value("rerun", "") != rerunCommand(sag, plan.scenario, t) || r.value("interrupted", false) ||
+      !fs::exists(out / t.dir / "summary.json")) {
+    return nullptr;
+  }
+  return r;
+}
+
+// Starts `sag run` of one trial into its folder (stdout and stderr to run.log). Returns posix_spawn's error code
+// (0: started, *pid set).
+int spawnTrial(const std::string& exe, const CampaignPlan& plan, const TrialPlan& t, const fs::path& dir, pid_t* pid) {
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // a trial folder of an earlier campaign in the same place
+  fs::create_directories(dir, ec);
+  std::vector<std::string> args{exe, "run", plan.scenario, "--out", dir.string(),
+                                "--seed", std::to_string(t.seed), "--no-video", "--no-plots"};
+  for (const auto& s : t.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = (dir / "run.log").string();
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&fa, STDIN_FILENO);
+  const int rc = posix_spawn(pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc;
+}
+
+// campaign.json's description of the campaign (before its results).
+ojson campaignHeader(const CampaignPlan& plan, const CampaignOptions& o, const std::vector<const TrialPlan*>& mine,
+                     const std::string& sag, int jobs) {
+  ojson c;
+  c["campaign_id"] = plan.id;
+  c["command_line"] = o.command_line;
+  c["scenario"] = plan.scenario;
+  c["scenario_file"] = resolveScenario(plan.scenario);
+  c["n_trials"] = plan.trials;
+  c["seed"] = plan.seed;
+  ojson seeds = ojson::array();
+  for (const auto* t : mine) {
+    if (t->config <= 0) seeds.push_back(t->seed);  // with --compare, once per trial index
+  }
+  c["seeds"] = seeds;
+  c["shard"] = {{"index", plan.shard.index}, {"count", plan.shard.count}};
+  ojson rnd = ojson::array();
+  for (const auto& s : plan.randomize) {
+    rnd.push_back({{"arg", s.text}, {"name", s.name()}, {"key", s.key}, {"index", s.index >= 0 ? ojson(s.index) : ojson(nullptr)},
+                   {"lo", s.lo}, {"hi", s.hi}, {"integer", s.integer}});
+  }
+  c["randomize"] = rnd;
+  c["sets"] = plan.sets;
+  if (!plan.configs.empty()) c["compare"] = compareJson(plan);
+  c["sag"] = sag;
+  c["jobs"] = jobs;
+  return c;
+}
+
+}  // namespace
+
 ojson runCampaign(const CampaignOptions& o) {
   const CampaignPlan plan = planCampaign(o);
   const int cores = std::max(1u, std::thread::hardware_concurrency());
@@ -51,54 +193,15 @@ ojson runCampaign(const CampaignOptions& o) {
   const std::string exe = env_exe && *env_exe ? env_exe : sag;
   const std::string exe_id = fileFingerprint(exe);  // trial.json: a trial kept by --resume ran this executable
 
-  using Clock = std::chrono::steady_clock;
   struct Running {
     size_t slot;
     Clock::time_point start;
   };
   std::map<pid_t, Running> running;
   std::vector<ojson> records(mine.size());
-  const auto t0 = Clock::now();
-  size_t next = 0, done = 0, resumed = 0;
+  size_t next = 0;
   double resumed_wall = 0;
-  int ok = 0;
-  // --compare: done and ok per configuration, and the trials per configuration in this shard.
-  const size_t n_configs = std::max<size_t>(1, plan.configs.size());
-  std::vector<int> c_done(n_configs, 0), c_ok(n_configs, 0);
-  const size_t c_total = mine.size() / n_configs;
-  // On a terminal, one line redrawn at each trial; otherwise (a log file) a line a minute at most.
-  const bool tty = isatty(STDERR_FILENO);
-  const bool progress = o.progress;
-  double last_line = 0;
-  auto report = [&] {
-    if (!progress) return;
-    const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!tty && (done == 0 || el - last_line < o.log_every_s)) return;
-    last_line = el;
-    const size_t ran = done - resumed;  // the ETA from the trials run now
-    const std::string eta = ran > 0 ? ", eta " + etaText(el / ran * (mine.size() - done)) : "";
-    const std::string kept_text = resumed > 0 ? ", " + std::to_string(resumed) + " resumed" : "";
-    std::string per;  // e.g. " (impedance 3/10 2 ok, velocity 4/10 4 ok)"
-    for (size_t k = 0; k < plan.configs.size(); ++k) {
-      per += (k ? ", " : " (") + plan.configs[k].value + " " + std::to_string(c_done[k]) + "/" +
-             std::to_string(c_total) + " " + std::to_string(c_ok[k]) + " ok";
-    }
-    if (!per.empty()) per += ")";
-    std::fprintf(stderr, tty ? "\r[campaign] %zu/%zu done, %d ok%s%s%s   " : "[campaign] %zu/%zu done, %d ok%s%s%s\n",
-                 done, mine.size(), ok, per.c_str(), kept_text.c_str(), eta.c_str());
-    std::fflush(stderr);
-  };
-  auto count = [&](size_t slot) {
-    const TrialPlan& t = *mine[slot];
-    ++done;
-    const bool success = records[slot]["success"].get<bool>();
-    if (success) ++ok;
-    if (t.config >= 0) {
-      ++c_done[t.config];
-      if (success) ++c_ok[t.config];
-    }
-    report();
-  };
+  CampaignProgress progress(plan, mine.size(), o);
   auto finish = [&](size_t slot, int status, bool spawned, const std::string& err, double wall) {
     const TrialPlan& t = *mine[slot];
     records[slot] = trialRecord(t, plan.randomize, t.config >= 0 ? plan.configs[t.config].set : std::string(),
@@ -112,36 +215,14 @@ ojson runCampaign(const CampaignOptions& o) {
       std::error_code rename_ec;
       fs::rename(tmp, out / t.dir / "trial.json", rename_ec);
     }
-    count(slot);
+    progress.count(t.config, records[slot]["success"].get<bool>(), false);
   };
-  // --resume: the record of a finished trial of this very campaign, trial and executable, or null.
-  auto kept = [&](const TrialPlan& t) -> ojson {
-    std::ifstream in(out / t.dir / "trial.json");
-    if (!in || exe_id.empty()) return nullptr;
-    ojson j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::exception&) {
-      return nullptr;  // not a record (e.g. edited by hand): run the trial again
-    }
-    if (!j.is_object() || j.value("campaign_id", "") != plan.id || j.value("executable_fnv1a", "") != exe_id ||
-        !j.contains("record") || !j["record"].is_object()) {
-      return nullptr;
-    }
-    const ojson& r = j["record"];
-    if (r.value("index", -1) != t.index || r.value("dir", "") != t.dir ||
-        r.value("rerun", "") != rerunCommand(sag, plan.scenario, t) || r.value("interrupted", false) ||
-        !fs::exists(out / t.dir / "summary.json")) {
-      return nullptr;
-    }
-    return r;
-  };
-  report();
+  progress.report();
   // SIGINT/SIGTERM (main's StopSignals): forwarded to the running trials, which stop at the end of a tick and write
   // their folders; no new trial starts; campaign.json holds the finished trials and marks the stopped ones.
   int stop = 0;
   std::vector<size_t> stopped;  // the slots running when the signal came
-  while (done < mine.size()) {
+  while (progress.done() < mine.size()) {
     if (!stop && (stop = stopSignal()) != 0) {
       for (const auto& [pid, r] : running) {
         kill(pid, stop);
@@ -152,38 +233,18 @@ ojson runCampaign(const CampaignOptions& o) {
     while (!stop && next < mine.size() && static_cast<int>(running.size()) < jobs) {
       const size_t slot = next++;
       const TrialPlan& t = *mine[slot];
-      const fs::path dir = out / t.dir;
       if (o.resume) {
-        ojson r = kept(t);
+        ojson r = keptRecord(plan, t, out, sag, exe_id);
         if (!r.is_null()) {
           if (r.contains("wall_time_s") && r["wall_time_s"].is_number()) resumed_wall += r["wall_time_s"].get<double>();
           records[slot] = std::move(r);
-          ++resumed;
-          count(slot);
+          progress.count(t.config, records[slot]["success"].get<bool>(), true);
           continue;
         }
       }
-      fs::remove_all(dir, ec);  // a trial folder of an earlier campaign in the same place
-      fs::create_directories(dir, ec);
-      std::vector<std::string> args{exe, "run", plan.scenario, "--out", dir.string(),
-                                    "--seed", std::to_string(t.seed), "--no-video", "--no-plots"};
-      for (const auto& s : t.sets) {
-        args.push_back("--set");
-        args.push_back(s);
-      }
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t fa;
-      posix_spawn_file_actions_init(&fa);
-      const std::string log = (dir / "run.log").string();
-      posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-      posix_spawn_file_actions_addclose(&fa, STDIN_FILENO);
       pid_t pid = 0;
       const auto start = Clock::now();
-      const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&fa);
+      const int rc = spawnTrial(exe, plan, t, out / t.dir, &pid);
       if (rc != 0) {
         finish(slot, 0, false, exe + ": " + std::strerror(rc), 0.0);
         continue;
@@ -208,33 +269,11 @@ ojson runCampaign(const CampaignOptions& o) {
     running.erase(it);
     finish(slot, status, true, "", wall);
   }
-  if (progress && tty) std::fprintf(stderr, "\n");
-  const double total = std::chrono::duration<double>(Clock::now() - t0).count();
+  progress.end();
+  const double total = progress.elapsed();
 
-  ojson c;
-  c["campaign_id"] = plan.id;
-  c["command_line"] = o.command_line;
-  c["scenario"] = plan.scenario;
-  c["scenario_file"] = resolveScenario(plan.scenario);
-  c["n_trials"] = plan.trials;
-  c["seed"] = plan.seed;
-  ojson seeds = ojson::array();
-  for (const auto* t : mine) {
-    if (t->config <= 0) seeds.push_back(t->seed);  // with --compare, once per trial index
-  }
-  c["seeds"] = seeds;
-  c["shard"] = {{"index", plan.shard.index}, {"count", plan.shard.count}};
-  ojson rnd = ojson::array();
-  for (const auto& s : plan.randomize) {
-    rnd.push_back({{"arg", s.text}, {"name", s.name()}, {"key", s.key}, {"index", s.index >= 0 ? ojson(s.index) : ojson(nullptr)},
-                   {"lo", s.lo}, {"hi", s.hi}, {"integer", s.integer}});
-  }
-  c["randomize"] = rnd;
-  c["sets"] = plan.sets;
-  if (!plan.configs.empty()) c["compare"] = compareJson(plan);
-  c["sag"] = sag;
-  c["jobs"] = jobs;
-  if (o.resume) c["resumed_trials"] = resumed;  // kept from an earlier run (trial.json), not run again
+  ojson c = campaignHeader(plan, o, mine, sag, jobs);
+  if (o.resume) c["resumed_trials"] = progress.resumed();  // kept from an earlier run (trial.json), not run again
   // Stopped by a signal: the statistics are those of the trials that finished; the stopped ones (their folders
   // hold what they reached) and the number never started are listed apart.
   std::vector<ojson> finished;
