@@ -26,8 +26,8 @@ void ExperimentMetrics::onTick(const TickRecord& r) {
 }
 
 void ExperimentMetrics::onFrame(const TickRecord& r) {
-  const vision::Detection& d = r.perception.det;
-  const double err = r.wbc.servoing && d.valid ? r.wbc.feature_error.head<2>().norm() : NAN;
+  const vision::Detection& d = r.robot.perception.det;
+  const double err = r.robot.wbc.servoing && d.valid ? r.robot.wbc.feature_error.head<2>().norm() : NAN;
   // A frame is (stamp, detected, err) for the flights; recentring is judged on the servo's error.
   frames_.push_back({d.stamp_s, d.valid, err});
   for (PushStats& p : pushes_) {

@@ -46,7 +46,7 @@ void RunMetrics::onTick(const TickRecord& r) {
     }
     max_height_err_ = std::max(max_height_err_, std::fabs(st.base_pos.z() - z_ref_));
     max_tilt_ = std::max(max_tilt_, tilt_);
-    const double z_cmd = r.wbc.has_qp ? r.wbc.base_ref.pos.z() : z_ref_;
+    const double z_cmd = r.robot.wbc.has_qp ? r.robot.wbc.base_ref.pos.z() : z_ref_;
     height_sq_ += (st.base_pos.z() - z_cmd) * (st.base_pos.z() - z_cmd);
     ++height_n_;
   }
@@ -59,15 +59,15 @@ void RunMetrics::onTick(const TickRecord& r) {
     tilt_after_push_ = std::max(tilt_after_push_, tilt_);
     // Back to the commanded motion: the base velocity against the trunk's reference (the rate-limited command),
     // not against zero, so that a push while walking can count as recovered.
-    const Eigen::Vector2d v_cmd = r.wbc.has_qp ? Eigen::Vector2d(r.wbc.base_ref.vel.head<2>()) : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d v_cmd = r.robot.wbc.has_qp ? Eigen::Vector2d(r.robot.wbc.base_ref.vel.head<2>()) : Eigen::Vector2d::Zero();
     speed_after_push_ = std::max(speed_after_push_, (st.base_linvel_world.head<2>() - v_cmd).norm());
   }
 
   // Arm.
   // SAG bookkeeping (the phase names are static strings: compared by address).
-  if (phase_s_.empty() || phase_s_.back().first != r.phase) {
-    auto it = std::find_if(phase_s_.begin(), phase_s_.end(), [&](const auto& e) { return e.first == r.phase; });
-    if (it == phase_s_.end()) phase_s_.emplace_back(r.phase, 0.0);
+  if (phase_s_.empty() || phase_s_.back().first != r.robot.phase) {
+    auto it = std::find_if(phase_s_.begin(), phase_s_.end(), [&](const auto& e) { return e.first == r.robot.phase; });
+    if (it == phase_s_.end()) phase_s_.emplace_back(r.robot.phase, 0.0);
     else std::rotate(it, it + 1, phase_s_.end());  // the current phase last
   }
   phase_s_.back().second += r.dt_s;
@@ -82,15 +82,15 @@ void RunMetrics::onTick(const TickRecord& r) {
   const bool held = pads && object_z_ >= object_z0_ + s_.success.min_lift_m;
   if (!held) held_since_ = NAN;
   else if (std::isnan(held_since_)) held_since_ = t;
-  if (r.perception.new_frame && r.perception.seen) last_depth_ = r.perception.det.depth_m;
+  if (r.robot.perception.new_frame && r.robot.perception.seen) last_depth_ = r.robot.perception.det.depth_m;
   const Eigen::Vector3d o_hf = rotZ(headingOf(R)).transpose() * (r.object_truth_world - st.base_pos);
   object_dist_ = o_hf.head<2>().norm();
   object_bearing_ = std::atan2(o_hf.y(), o_hf.x());
 
   if (s_.robot.wbc.kind == control::WholeBodyParams::Kind::Posture) return;  // no arm controller
-  arm_saturated_ = r.wbc.arm_saturated;
+  arm_saturated_ = r.robot.wbc.arm_saturated;
   const Eigen::Vector3d& wrist_hf = r.wrist_hf;
-  const arm::ArmReference& aref = r.wbc.arm_ref;
+  const arm::ArmReference& aref = r.robot.wbc.arm_ref;
   for (auto& w : wrist_pushes_) {
     if (t >= w.end - kSteadyS && t < w.end) {
       w.ref_sum += aref.wrist_pos_hf;
@@ -109,7 +109,7 @@ void RunMetrics::onTick(const TickRecord& r) {
 }
 
 void RunMetrics::onFrame(const TickRecord& r) {
-  const vision::PerceptionOut& p = r.perception;
+  const vision::PerceptionOut& p = r.robot.perception;
   const vision::Detection& d = p.det;
   const bool window = d.stamp_s >= s_.success.vision_metrics_start_s;
   // in_view_fraction: every frame delivered from vision.metrics_start_s on, whatever the phase.
@@ -123,13 +123,13 @@ void RunMetrics::onFrame(const TickRecord& r) {
     size_ratio_max_ = std::max(size_ratio_max_, d.size_ratio);
   }
   if (d.valid && std::isfinite(d.extent_ratio)) extent_ratio_max_ = std::max(extent_ratio_max_, d.extent_ratio);
-  if (!r.wbc.servoing) return;
+  if (!r.robot.wbc.servoing) return;
   if (window) {
     ++servo_frames_;
     servo_frames_seen_ += d.valid;
   }
   if (!d.valid) return;
-  const double e = r.wbc.feature_error.head<2>().norm();
+  const double e = r.robot.wbc.feature_error.head<2>().norm();
   feature_.emplace_back(d.stamp_s, e);
   feat_last_ = e;
   if (window) {

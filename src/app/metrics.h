@@ -27,7 +27,7 @@ class RunMetrics {
   void finish(const Eigen::Vector3d& p_end, double t_end, bool fell, nlohmann::json& metrics,
               nlohmann::json& checks) const;
   double tilt() const { return tilt_; }  // of the last tick [deg]
-  // At a tick where perception processed a delivered frame (r.perception.new_frame).
+  // At a tick where perception processed a delivered frame (r.robot.perception.new_frame).
   void onFrame(const TickRecord& r);
 
  private:

@@ -47,47 +47,47 @@ void baseColumns(ColumnTable& t) {
 void armAndBaseCommandColumns(ColumnTable& t) {
   t.add3("wrist_hf_", "_m", "m", [](const TickRecord& r) { return r.wrist_hf; });
   t.add3("ee_hf_", "_m", "m", [](const TickRecord& r) { return r.ee_hf; });
-  t.add3("wrist_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.wbc.arm_ref.wrist_pos_hf; });
-  t.add3("ee_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.wbc.arm_ref.ee_pos_hf; });
-  t.add("cmd_vx_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.vx; });
-  t.add("cmd_vy_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.vy; });
-  t.add("cmd_yaw_rate_radps", "rad/s", [](std::ostream& o, const TickRecord& r) { o << r.references.base.yaw_rate; });
+  t.add3("wrist_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.robot.wbc.arm_ref.wrist_pos_hf; });
+  t.add3("ee_ref_hf_", "_m", "m", [](const TickRecord& r) { return r.robot.wbc.arm_ref.ee_pos_hf; });
+  t.add("cmd_vx_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.robot.references.base.vx; });
+  t.add("cmd_vy_mps", "m/s", [](std::ostream& o, const TickRecord& r) { o << r.robot.references.base.vy; });
+  t.add("cmd_yaw_rate_radps", "rad/s", [](std::ostream& o, const TickRecord& r) { o << r.robot.references.base.yaw_rate; });
   t.add("ref_z_m", "m", [](std::ostream& o, const TickRecord& r) {
-    o << (r.wbc.has_qp ? r.wbc.base_ref.pos.z() : r.state.base_pos.z());
+    o << (r.robot.wbc.has_qp ? r.robot.wbc.base_ref.pos.z() : r.state.base_pos.z());
   });
   for (int l = 0; l < kNumLegs; ++l) {
     t.add("stance_" + std::string(kLegNames[l]), "0/1",
-          [l](std::ostream& o, const TickRecord& r) { o << (r.wbc.has_qp ? int(r.wbc.stance[l]) : 1); });
+          [l](std::ostream& o, const TickRecord& r) { o << (r.robot.wbc.has_qp ? int(r.robot.wbc.stance[l]) : 1); });
   }
   t.add("qp_status", "", [](std::ostream& o, const TickRecord& r) {
-    o << (r.wbc.has_qp ? locomotion::toString(r.wbc.qp_status) : "none");
+    o << (r.robot.wbc.has_qp ? locomotion::toString(r.robot.wbc.qp_status) : "none");
   });
   // Relative to the horizontal frame (paper Fig. 3).
   t.add3("wrist_hf_v", "_mps", "m/s", [](const TickRecord& r) { return r.wrist_vel_hf; });
   for (int k = 0; k < 3; ++k) {
-    t.add("qref_J" + std::to_string(5 + k), "rad", [k](std::ostream& o, const TickRecord& r) { o << r.wbc.arm_ref.q_wr[k]; });
+    t.add("qref_J" + std::to_string(5 + k), "rad", [k](std::ostream& o, const TickRecord& r) { o << r.robot.wbc.arm_ref.q_wr[k]; });
   }
 }
 
 void visionColumns(ColumnTable& t) {
-  t.add("det_valid", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.perception.det.valid); });
+  t.add("det_valid", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.robot.perception.det.valid); });
   t.add("det_u_px", "px", [](std::ostream& o, const TickRecord& r) {
-    o << nanUnless(r.perception.det.valid, r.perception.det.center_px.x());
+    o << nanUnless(r.robot.perception.det.valid, r.robot.perception.det.center_px.x());
   });
   t.add("det_v_px", "px", [](std::ostream& o, const TickRecord& r) {
-    o << nanUnless(r.perception.det.valid, r.perception.det.center_px.y());
+    o << nanUnless(r.robot.perception.det.valid, r.robot.perception.det.center_px.y());
   });
   t.add("det_depth_m", "m", [](std::ostream& o, const TickRecord& r) {
-    o << nanUnless(r.perception.det.valid, r.perception.det.depth_m);
+    o << nanUnless(r.robot.perception.det.valid, r.robot.perception.det.depth_m);
   });
   static const char* kFeature[3] = {"feature_x", "feature_y", "feature_roll"};
   for (int k = 0; k < 3; ++k) {
     t.add(kFeature[k], "1 | rad", [k](std::ostream& o, const TickRecord& r) {
-      o << nanUnless(r.wbc.servoing && r.perception.det.valid, r.wbc.feature_error[k]);
+      o << nanUnless(r.robot.wbc.servoing && r.robot.perception.det.valid, r.robot.wbc.feature_error[k]);
     });
   }
-  t.add3("object_", "_m", "m", [](const TickRecord& r) { return r.perception.object_world; });
-  t.add3("object_base_", "_m", "m", [](const TickRecord& r) { return r.perception.object_base; });
+  t.add3("object_", "_m", "m", [](const TickRecord& r) { return r.robot.perception.object_world; });
+  t.add3("object_base_", "_m", "m", [](const TickRecord& r) { return r.robot.perception.object_base; });
   t.add3("object_true_", "_m", "m", [](const TickRecord& r) { return r.object_truth_world; });
 }
 
@@ -107,7 +107,7 @@ void peopleColumns(ColumnTable& t) {
   t.add3("interaction_f", "_N", "N", [](const TickRecord& r) { return Eigen::Vector3d(r.R_base.transpose() * r.people.push_force); });
   t.add("forearm_disp_m", "m", [](std::ostream& o, const TickRecord& r) { o << r.people.push_disp_m; });
   t.add("object_in_flight", "0/1", [](std::ostream& o, const TickRecord& r) { o << int(r.people.object_in_flight); });
-  t.add("phase", "", [](std::ostream& o, const TickRecord& r) { o << r.phase; });
+  t.add("phase", "", [](std::ostream& o, const TickRecord& r) { o << r.robot.phase; });
 }
 
 }  // namespace

@@ -43,9 +43,9 @@ RunVideo::RunVideo(const Scenario& s, const mjModel* m, const std::string& path)
 
 void RunVideo::onTick(const TickRecord& rec, const mjData* d, const sim::RgbdFrame* inset) {
   const double t = rec.t_s;
-  if (rec.phase != last_phase_) {  // snapshots at the phases' starts and at the people's events
-    if (rec.phase[0]) picker_.mark(t, rec.phase);
-    last_phase_ = rec.phase;
+  if (rec.robot.phase != last_phase_) {  // snapshots at the phases' starts and at the people's events
+    if (rec.robot.phase[0]) picker_.mark(t, rec.robot.phase);
+    last_phase_ = rec.robot.phase;
   }
   if (!rec_ || t + 1e-9 < next_) return;
   const PeopleRecord& pr = rec.people;
@@ -54,17 +54,17 @@ void RunVideo::onTick(const TickRecord& rec, const mjData* d, const sim::RgbdFra
   if (pr.push_on) addForceArrow(markers_, pr.push_point, pr.push_force);
   char caption[160], push[40] = "";
   if (pr.push_on) std::snprintf(push, sizeof(push), "   person's push %.1f N", pr.push_force.norm());
-  std::snprintf(caption, sizeof(caption), "t = %5.1f s   %s%s%s", t, rec.phase[0] ? rec.phase : s_.name.c_str(), push,
+  std::snprintf(caption, sizeof(caption), "t = %5.1f s   %s%s%s", t, rec.robot.phase[0] ? rec.robot.phase : s_.name.c_str(), push,
                 pr.object_in_flight ? "   bottle in flight" : "");
   VideoFrameInput in;
   in.t_s = t;
   in.view = &view;
   in.markers = &markers_;
   in.inset = inset;
-  if (rec.perception.everSeen() && rec.perception.det.valid) in.detection = &rec.perception.det;
+  if (rec.robot.perception.everSeen() && rec.robot.perception.det.valid) in.detection = &rec.robot.perception.det;
   in.caption = caption;
   if (picker_.due(t)) {
-    in.snapshot_label = picker_.label(rec.phase);
+    in.snapshot_label = picker_.label(rec.robot.phase);
     picker_.taken(t);
   }
   rec_->submit(d, in);

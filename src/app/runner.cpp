@@ -157,7 +157,7 @@ struct Observers {
     (sim.frameDelivered() ? t_detect : t_control).push_back(sim.controlUs() * (sim.frameDelivered() ? 1e-3 : 1.0));
     metrics.onTick(rec);
     experiments.onTick(rec);
-    if (rec.perception.new_frame) {
+    if (rec.robot.perception.new_frame) {
       metrics.onFrame(rec);
       experiments.onFrame(rec);
     }
@@ -208,7 +208,7 @@ void runLoop(Simulation& sim, Observers& obs, RunEnd& end) {
       return;
     }
     end.t_end = sim.world().time();
-    obs.progress.update(end.t_end, rec.phase);
+    obs.progress.update(end.t_end, rec.robot.phase);
     if (status == StepStatus::BehaviourDone) return;  // a behaviour tree that ended ends the run
     if (stopSignal() != 0) {  // SIGINT/SIGTERM: the run ends with this tick, the folder is written as always
       end.stopped_by = stopSignal();
@@ -356,7 +356,7 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
   if (const sim::People* people = world.people()) summarizePeople(*people, j.checks, j);
   if (j.checks.count("behaviour")) j.checks["behaviour"] = rep.succeeded;
   j.metrics["torque_saturations"] = sim.saturated();
-  if (rec.wbc.has_qp) j.metrics["command_clamped_ticks"] = rec.wbc.clamped_commands;
+  if (rec.robot.wbc.has_qp) j.metrics["command_clamped_ticks"] = rec.robot.wbc.clamped_commands;
   j.metrics["supervisor"] = std::string(control::toString(rep.trip_reason));
   summarizeSupervisor(s.robot.wbc.supervisor, rep, j);
   if (sim.robot().events().overflowed() > 0) j.metrics["events_dropped"] = sim.robot().events().overflowed();
@@ -392,10 +392,10 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
                 {"stiffness_tolerance_rel", crit.stiffness_tolerance_rel},
                 {"max_wrist_error_mm", crit.max_wrist_error_mm}, {"no_mujoco_warnings", true}, {"no_fall", true}};
   summarizeTiming(obs, camera, rep, s.sim.camera_sensor.rate_hz, j);
-  if (rec.perception.everSeen()) {
+  if (rec.robot.perception.everSeen()) {
     // Evaluation only (the controllers never see it): the estimate is the visible front surface's centre,
     // so about one bottle radius (0.033 m) short of the body's axis along the view.
-    j.metrics["object_position_error_m"] = (rec.perception.object_world - rec.object_truth_world).norm();
+    j.metrics["object_position_error_m"] = (rec.robot.perception.object_world - rec.object_truth_world).norm();
   }
   return j;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace sag::app {
 
@@ -64,7 +65,7 @@ Simulation::Simulation(const Scenario& s)
   rp.period_s = world_.timestep();  // the robot ticks once per physics step
   robot_ = std::make_unique<Robot>(rp);
   if (state_faults_.active()) truth_model_ = std::make_unique<RobotModel>(robot_->model().path());
-  bottle_ = world_.bodyId("bottle");
+  bottle_ = mj_name2id(world_.model(), mjOBJ_BODY, "bottle");  // a scene without the target: NaN in the record
 }
 
 // What the robot's sensors read at this tick (the transitional base state: the truth, or the faults' estimate).
@@ -93,13 +94,9 @@ void Simulation::recordTick(const sim::Measurements& meas) {
   rec_.applied = world_.appliedCommand();
   if (truth_model_) truth_model_->update(st);
   deriveFromModel(truth_model_ ? *truth_model_ : robot_->model(), rec_);
-  for (int i = 0; i < 3; ++i) rec_.object_truth_world[i] = world_.data()->xpos[3 * bottle_ + i];
+  for (int i = 0; i < 3; ++i) rec_.object_truth_world[i] = bottle_ >= 0 ? world_.data()->xpos[3 * bottle_ + i] : NAN;
   if (const sim::People* people = world_.people()) recordPeople(*people, st.time_s, rec_.people, push_attach_);
-  robot_->report(report_);
-  rec_.perception = report_.perception;
-  rec_.references = report_.references;
-  rec_.phase = report_.phase;
-  rec_.wbc = report_.wbc;
+  robot_->report(rec_.robot);
 }
 
 StepStatus Simulation::step() {
@@ -129,7 +126,7 @@ StepStatus Simulation::step() {
   world_.step();
   physics_us_ = usBetween(p0, Clock::now());
   if (world_.stateWasReset()) return StepStatus::MujocoReset;
-  if (report_.finished) return StepStatus::BehaviourDone;
+  if (rec_.robot.finished) return StepStatus::BehaviourDone;
   return StepStatus::Running;
 }
 

@@ -39,7 +39,7 @@ class Simulation {
   // found NaN/Inf/huge values and reset the state during the step. BehaviourDone: a behaviour tree ended.
   StepStatus step();
   const TickRecord& record() const { return rec_; }
-  const RobotReport& report() const { return report_; }
+  const RobotReport& report() const { return rec_.robot; }
   const char* fallReason() const { return fall_reason_; }
   bool frameDelivered() const { return frame_delivered_; }  // at the last step
   double controlUs() const { return control_us_; }          // the robot's tick at the last step [us]
@@ -75,7 +75,6 @@ class Simulation {
   RobotSensors sensors_;
   CameraFrameIn frame_in_;
   TickRecord rec_;
-  RobotReport report_;
   Eigen::Vector3d push_attach_ = Eigen::Vector3d::Zero();
   const char* fall_reason_ = nullptr;
   bool frame_delivered_ = false;

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "robot/behavior/references.h"
+#include "robot/robot.h"
 #include "robot/control/whole_body_controller.h"
 #include "robot/model/robot_model.h"
 #include "robot/vision/perception.h"
@@ -37,11 +38,8 @@ struct TickRecord {
   double tilt_deg = 0;
   Eigen::Vector3d wrist_hf = Eigen::Vector3d::Zero(), ee_hf = Eigen::Vector3d::Zero();
   Eigen::Vector3d wrist_vel_hf = Eigen::Vector3d::Zero();  // wrist point velocity relative to the HF
-  // The stages.
-  vision::PerceptionOut perception;  // new_frame: a frame was processed at this tick
-  behavior::References references;
-  const char* phase = "";            // the behaviour's current phase or node
-  control::WholeBodyOutput wbc;
+  // What the robot's computer reported at this tick (perception, references, phase, controller output, ...).
+  RobotReport robot;
   // Evaluation only, from the simulator (never seen by the controllers): the target object's true position.
   Eigen::Vector3d object_truth_world = Eigen::Vector3d::Zero();
   PeopleRecord people;

@@ -75,9 +75,9 @@ void Viewer::addDecorations() {
   }
   if (c_.arm_references) {  // what the arm follows: the Shelbow's wrist point (eq. 6), the TCP (eq. 7)
     static const float kWrist[4] = {1.0f, 0.9f, 0.1f, 1}, kTcp[4] = {1.0f, 0.2f, 0.9f, 1};
-    addSphere(markers_, world_of(rec.wbc.arm_ref.wrist_pos_hf), 0.03, kWrist);
-    if (rec.wbc.arm_ref.wrist_mode == arm::WristMode::Cartesian) {
-      addSphere(markers_, world_of(rec.wbc.arm_ref.ee_pos_hf), 0.02, kTcp);
+    addSphere(markers_, world_of(rec.robot.wbc.arm_ref.wrist_pos_hf), 0.03, kWrist);
+    if (rec.robot.wbc.arm_ref.wrist_mode == arm::WristMode::Cartesian) {
+      addSphere(markers_, world_of(rec.robot.wbc.arm_ref.ee_pos_hf), 0.02, kTcp);
     }
   }
   const Eigen::Vector3d f = ss.world().perturbationForce();
@@ -93,7 +93,7 @@ void Viewer::drawInset(const mjrRect& vp) {
   if (cam.rgb.empty()) return;
   // As the runner's video inset: the camera image with the detection the robot made.
   inset_top_down_ = cam.rgb;
-  const vision::PerceptionOut& p = ss_->rec().perception;
+  const vision::PerceptionOut& p = ss_->rec().robot.perception;
   if (p.everSeen() && p.det.valid) vision::drawDetection(inset_top_down_.data(), cam.width, cam.height, p.det);
   const int ih = std::min(cam.height, vp.height / 3), iw = ih * cam.width / cam.height;
   if (iw <= 0 || ih <= 0) return;
@@ -112,7 +112,7 @@ void Viewer::drawOverlay(const mjrRect& vp) {
   const TickRecord& rec = ss.rec();
   const RobotReport& rep = ss.sim.report();
   const bool teleop = c_.teleop.active;
-  const locomotion::BaseCommand& cmd = rec.references.base;
+  const locomotion::BaseCommand& cmd = rec.robot.references.base;
   char keys[512], vals[1024];
   std::snprintf(keys, sizeof(keys),
                 "Time\nReal-time factor\nSlow motion\nPhase\nBase command\nTrot\nSupervisor\nBase\nPush\n%s%s",
@@ -125,8 +125,8 @@ void Viewer::drawOverlay(const mjrRect& vp) {
                 "%.2f s%s\n%.2fx%s\nx%.3g\n%s%s\nvx %+.2f  vy %+.2f m/s  yaw %+.2f rad/s  h %.2f m  pitch %+.2f rad\n"
                 "%s\n%s%s\nx %.2f  y %.2f  z %.2f m\n%s\n%s%s%s",
                 rec.t_s, c_.paused ? "  (paused)" : "", rtf_, rtf_ < 0.9 * c_.speed && !c_.paused ? "  (cannot keep up)" : "",
-                c_.speed, rec.phase[0] ? rec.phase : "-", teleop ? "  (G: start the behaviour)" : "", cmd.vx, cmd.vy,
-                cmd.yaw_rate, cmd.height, cmd.pitch, rec.wbc.trotting ? "on" : (rec.references.trot ? "starting" : "off"),
+                c_.speed, rec.robot.phase[0] ? rec.robot.phase : "-", teleop ? "  (G: start the behaviour)" : "", cmd.vx, cmd.vy,
+                cmd.yaw_rate, cmd.height, cmd.pitch, rec.robot.wbc.trotting ? "on" : (rec.robot.references.trot ? "starting" : "off"),
                 rep.damping ? "DAMPING: " : "ok", rep.damping ? std::string(control::toString(rep.trip_reason)).c_str() : "",
                 rec.state.base_pos.x(), rec.state.base_pos.y(), rec.state.base_pos.z(), push,
                 ss.last_event.c_str(), ss.last_event.empty() ? "" : "\n", ss.stopped ? (ss.stop_reason + " (Backspace: reset)").c_str() : "");
@@ -164,7 +164,7 @@ void Viewer::writeState(double wall_s) {
   const Session& ss = *ss_;
   const TickRecord& rec = ss.rec();
   const RobotReport& rep = ss.sim.report();
-  const locomotion::BaseCommand& cmd = rec.references.base;
+  const locomotion::BaseCommand& cmd = rec.robot.references.base;
   const Eigen::Vector3d f = ss.world().perturbationForce();
   const Eigen::Vector3d& p = rec.state.base_pos;
   nlohmann::ordered_json j;
@@ -173,9 +173,9 @@ void Viewer::writeState(double wall_s) {
   j["real_time_factor"] = rtf_;
   j["speed"] = c_.speed;
   j["paused"] = c_.paused;
-  j["phase"] = rec.phase;
+  j["phase"] = rec.robot.phase;
   j["teleop"] = c_.teleop.active;
-  j["trot"] = rec.wbc.trotting;
+  j["trot"] = rec.robot.wbc.trotting;
   j["base_pos"] = {p.x(), p.y(), p.z()};
   j["base_cmd"] = {{"vx", cmd.vx}, {"vy", cmd.vy}, {"yaw_rate", cmd.yaw_rate}, {"height", cmd.height}, {"pitch", cmd.pitch}};
   j["supervisor"] = rep.damping ? "damping" : "ok";
@@ -190,7 +190,7 @@ void Viewer::writeState(double wall_s) {
   j["resets"] = resets_;
   j["frames_drawn"] = frames_drawn_;
   j["camera_frames"] = ss.frames.sensor.captured();
-  j["detection"] = rec.perception.det.valid;
+  j["detection"] = rec.robot.perception.det.valid;
   push_max_n_ = 0;
   // Whole or not at all: a reader never sees half of it.
   const std::string tmp = o_.state_file + ".tmp";
