@@ -37,7 +37,23 @@ RobotModel::RobotModel(const std::string& robot_xml) : path_(robot_xml) {
   // The controller needs no contacts nor constraints: kinematics and rigid-body dynamics only.
   m_->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT;
   d_ = mj_makeData(m_);
+  try {
+    bindNames(robot_xml);
+  } catch (...) {  // a model that lacks a name: the destructor will not run, free it here
+    mj_deleteData(d_);
+    mj_deleteModel(m_);
+    d_ = nullptr;
+    m_ = nullptr;
+    throw;
+  }
+  M_.setZero();
+  h_.setZero();
+  u_.setZero();
+}
 
+// The ids of every joint, site, geom, camera, body and actuator the controllers use; throws InputError naming
+// what the model lacks.
+void RobotModel::bindNames(const std::string& robot_xml) {
   const int base_joint = requireId(m_, mjOBJ_JOINT, kBaseJoint, robot_xml);
   base_qpos_ = m_->jnt_qposadr[base_joint];
   for (int i = 0; i < 6; ++i) dof_of_u_[i] = m_->jnt_dofadr[base_joint] + i;
@@ -65,9 +81,6 @@ RobotModel::RobotModel(const std::string& robot_xml) : path_(robot_xml) {
     const int id = requireId(m_, mjOBJ_ACTUATOR, std::string(kActuatorNames[a]).c_str(), robot_xml);
     limits_[a] = std::min(std::fabs(m_->actuator_ctrlrange[2 * id]), std::fabs(m_->actuator_ctrlrange[2 * id + 1]));
   }
-  M_.setZero();
-  h_.setZero();
-  u_.setZero();
 }
 
 RobotModel::~RobotModel() {

@@ -92,6 +92,7 @@ class RobotModel {
   void siteJacobian(int site, Eigen::Vector3d& p, Jacobian3* Jp, Jacobian6* J6, Eigen::Matrix3d* R) const;
 
   std::string path_;
+  void bindNames(const std::string& robot_xml);
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::array<int, kNumJoints> qpos_adr_{};
