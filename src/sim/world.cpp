@@ -173,23 +173,25 @@ void World::perturbModel(const ModelMismatch& mm) {
   mj_forward(m_, d_);
 }
 
+// A geom's own friction for every contact it makes: MuJoCo takes the higher-priority geom's friction, not the max.
+static void imposeFriction(mjModel* m, int geom, double mu) {
+  int top = 0;
+  for (int g = 0; g < m->ngeom; ++g) top = std::max(top, m->geom_priority[g]);
+  m->geom_friction[3 * geom] = mu;
+  m->geom_priority[geom] = top + 1;
+}
+
 void World::setFloorFriction(double mu) {
   const int floor = mj_name2id(m_, mjOBJ_GEOM, "floor");
   if (floor < 0) throw InputError(file_ + ": the scene has no geom 'floor' (faults.world.floor_friction)");
-  int top = 0;
-  for (int g = 0; g < m_->ngeom; ++g) top = std::max(top, m_->geom_priority[g]);
-  m_->geom_friction[3 * floor] = mu;
-  m_->geom_priority[floor] = top + 1;  // its friction, not max(floor, foot), for every contact with the floor
+  imposeFriction(m_, floor, mu);
 }
 
 void World::setFootFriction(int leg, double mu) {
   const std::string name(kFootSites[leg]);  // the foot's geom has its site's name
   const int foot = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
   if (foot < 0) throw InputError(file_ + ": the robot has no geom '" + name + "' (faults.world.slip_leg)");
-  int top = 0;
-  for (int g = 0; g < m_->ngeom; ++g) top = std::max(top, m_->geom_priority[g]);
-  m_->geom_friction[3 * foot] = mu;
-  m_->geom_priority[foot] = top + 1;
+  imposeFriction(m_, foot, mu);
 }
 
 void World::addKick(const Kick& kick) {
