@@ -1,21 +1,20 @@
-// The base state estimator's work in one 1 kHz tick, as Robot::tick runs it: BaseEstimator::predict (IMU),
-// ContactEstimator::update (the feet's contacts from the joint torques) and BaseEstimator::update (leg odometry,
-// slip gate, height anchors), on a recorded trot. Target (the estimator's issue): p99 <= 20 us.
+// The robot's state estimation in one 1 kHz tick, as Robot::tick runs it (estimation::StateEstimator): predict
+// (the IMU) and correct (the feet's contacts from the joint torques, leg odometry, slip gate, height anchors), on a
+// recorded trot. Target (the estimator's issue): p99 <= 20 us.
 //
-// The recording: 12 s of `trot-in-place` (no camera) on the robot's own EKF (estimation.source=ekf), through the
-// real pipeline (app::Simulation). At each tick it keeps what the robot's computer read: the IMU reading, the
-// encoders' q and qd and the measured torques, taken through a twin of the Simulation's sensor models
-// (sim::ImuModel, sim::JointSensors: same parameters, same seeds, same calls), and the transitional base (what
-// the estimator starts from). The replay runs these through a standalone BaseEstimator + ContactEstimator +
-// RobotModel in Robot::tick's order: the start until the four feet have stood for 50 ticks (Robot::predictBase),
-// predict, the state with the predicted base => RobotModel::update, contacts, update. replay_dpos_m is the
-// largest distance between the replay's position estimate and the robot's own (0: the replay is the robot's EKF).
+// The recording: 12 s of `trot-in-place` (no camera) on the robot's own EKF, through the real pipeline
+// (app::Simulation). At each tick it keeps what the robot's computer read: the IMU reading, the encoders' q and qd
+// and the measured torques, taken through a twin of the Simulation's sensor models (sim::ImuModel,
+// sim::JointSensors: same parameters, same seeds, same calls). The replay runs these through a standalone
+// StateEstimator and RobotModel in Robot::tick's order (align at the first tick; predict, RobotModel::update,
+// correct). replay_dpos_m is the largest distance between the replay's position estimate and the robot's own
+// (0: the replay is the robot's EKF).
 //
 // Each tick from t = 1 s on is timed with steady_clock (three reads, ~60 ns, included); RobotModel::update is
 // excluded from the estimator's time (bench_robot_model measures it) and reported on its own. Counters: p50_us /
-// p99_us / max_us of the estimator's tick; predict_/contacts_/update_p50_us its parts; model_p50_us /
-// model_p99_us / model_max_us the model's update; feet_used the mean stance feet in the odometry update. Time is
-// the mean estimator tick (manual time); Iterations the timed ticks.
+// p99_us / max_us of the estimator's tick; predict_/correct_p50_us its parts; model_p50_us / model_p99_us /
+// model_max_us the model's update; feet_used the mean stance feet in the odometry update. Time is the mean
+// estimator tick (manual time); Iterations the timed ticks.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,8 +25,7 @@
 
 #include "app/scenario.h"
 #include "app/simulation.h"
-#include "robot/estimation/base_estimator.h"
-#include "robot/estimation/contact_estimator.h"
+#include "robot/estimation/state_estimator.h"
 #include "robot/io.h"
 #include "robot/model/robot_model.h"
 #include "sim/imu_model.h"
@@ -42,7 +40,6 @@ namespace {
 constexpr int kRecordTicks = 12000;  // 12 s at 1 kHz
 constexpr int kFirstTimed = 1000;    // from t = 1 s: standing up and the EKF's start are not timed
 constexpr int kTimedTicks = kRecordTicks - kFirstTimed;
-constexpr int kSettleTicks = 50;     // Robot::predictBase: four feet down this long before the odometry starts
 constexpr double kTargetP99Us = 20;
 
 // What the robot's computer read at one tick (only what the estimator takes), and its EKF's estimate after it.
@@ -50,7 +47,6 @@ struct RecordedTick {
   ImuReading imu;
   JointVector q, qd;
   ActuatorVector tau_measured;
-  TruthUntilEstimator base;  // the transitional base (the EKF's start)
   double time_s = 0;
   Eigen::Vector3d robot_est_pos = Eigen::Vector3d::Zero();
 };
@@ -86,7 +82,6 @@ const Recording& recording() {
       t.q = joints.q();
       t.qd = joints.qd();
       t.tau_measured = joints.tau();
-      t.base = {m.state.base_pos, m.state.base_quat, m.state.base_linvel_world, m.state.base_angvel_body};
       t.time_s = m.state.time_s;
       const app::StepStatus status = sim.step();
       t.robot_est_pos = sim.report().base.pos;
@@ -104,70 +99,52 @@ const Recording& recording() {
   return rec;
 }
 
-// The estimator's share of Robot::tick, on its own.
+// The estimator's share of Robot::tick, on its own: estimation::StateEstimator in Robot::tick's order.
 class Replay {
  public:
   struct Times {
-    double estimator_s = 0, predict_s = 0, contacts_s = 0, update_s = 0, model_s = 0;
-    bool predicted = false;  // false: the start (reset), not the odometry
+    double estimator_s = 0, predict_s = 0, correct_s = 0, model_s = 0;
   };
 
-  explicit Replay(const Recording& r)
-      : model_(r.model_path), contacts_(r.params.contact), ekf_(r.params.base), dt_(r.dt) {}
+  explicit Replay(const Recording& r) : model_(r.model_path), estimator_(r.params), dt_(r.dt) {}
 
   Times tick(const RecordedTick& in) {
     state_.time_s = in.time_s;
     state_.q = in.q;
     state_.qd = in.qd;
-    if (settled_ < kSettleTicks) {
-      bool all = true;
-      for (int l = 0; l < kNumLegs; ++l) all = all && contacts_.contact(l);
-      settled_ = all ? settled_ + 1 : 0;
+    sensors_.imu = in.imu;
+    sensors_.tau_measured = in.tau_measured;
+    if (!estimator_.started()) {
+      model_.update(state_);
+      estimator_.align(model_, in.imu, state_);
     }
     Times t;
-    t.predicted = settled_ >= kSettleTicks;
     const auto t0 = Clock::now();
-    if (t.predicted) {
-      ekf_.predict(in.imu, dt_);
-    } else {
-      ekf_.reset(in.base.base_pos, in.base.base_quat, in.base.base_linvel_world);
-    }
+    estimator_.predict(in.imu, dt_, state_);
     const auto t1 = Clock::now();
-    writeBase();
     model_.update(state_);
     const auto t2 = Clock::now();
-    contacts_.update(model_, state_.qd, in.tau_measured, dt_);
+    estimator_.correct(sensors_, model_, dt_, state_);
     const auto t3 = Clock::now();
-    ekf_.update(model_, state_.qd, contacts_);
-    const auto t4 = Clock::now();
-    benchmark::DoNotOptimize(ekf_.estimate().pos.data());
+    benchmark::DoNotOptimize(estimator_.base().estimate().pos.data());
     t.predict_s = seconds(t0, t1);
     t.model_s = seconds(t1, t2);
-    t.contacts_s = seconds(t2, t3);
-    t.update_s = seconds(t3, t4);
-    t.estimator_s = t.predict_s + t.contacts_s + t.update_s;
+    t.correct_s = seconds(t2, t3);
+    t.estimator_s = t.predict_s + t.correct_s;
     return t;
   }
-  const estimation::BaseEstimate& estimate() const { return ekf_.estimate(); }
+  const estimation::BaseEstimate& estimate() const { return estimator_.base().estimate(); }
 
  private:
   static double seconds(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
   }
-  void writeBase() {
-    const estimation::BaseEstimate& e = ekf_.estimate();
-    state_.base_pos = e.pos;
-    state_.base_quat = e.quat;
-    state_.base_linvel_world = e.linvel_world;
-    state_.base_angvel_body = e.angvel_body;
-  }
 
   RobotModel model_;
-  estimation::ContactEstimator contacts_;
-  estimation::BaseEstimator ekf_;
+  estimation::StateEstimator estimator_;
   double dt_;
   RobotState state_;
-  int settled_ = 0;
+  RobotSensors sensors_;
 };
 
 double percentile(std::vector<double>& us, double q) {
@@ -191,35 +168,31 @@ static void BM_EstimatorTickRecordedTrot(benchmark::State& state) {
     replay.tick(rec.ticks[i]);
     check(i);
   }
-  std::vector<double> est, predict, contacts, update, model;
-  for (auto* v : {&est, &predict, &contacts, &update, &model}) v->reserve(kTimedTicks);
-  long feet = 0, resets = 0;
+  std::vector<double> est, predict, correct, model;
+  for (auto* v : {&est, &predict, &correct, &model}) v->reserve(kTimedTicks);
+  long feet = 0;
   for (auto _ : state) {
     const Replay::Times t = replay.tick(rec.ticks[i]);
     check(i++);
     state.SetIterationTime(t.estimator_s);
     est.push_back(1e6 * t.estimator_s);
     predict.push_back(1e6 * t.predict_s);
-    contacts.push_back(1e6 * t.contacts_s);
-    update.push_back(1e6 * t.update_s);
+    correct.push_back(1e6 * t.correct_s);
     model.push_back(1e6 * t.model_s);
     feet += replay.estimate().feet_used;
-    resets += !t.predicted;
   }
   const double p99 = percentile(est, 0.99);
   state.counters["p50_us"] = percentile(est, 0.5);
   state.counters["p99_us"] = p99;
   state.counters["max_us"] = est.back();
   state.counters["predict_p50_us"] = percentile(predict, 0.5);
-  state.counters["contacts_p50_us"] = percentile(contacts, 0.5);
-  state.counters["update_p50_us"] = percentile(update, 0.5);
+  state.counters["correct_p50_us"] = percentile(correct, 0.5);
   state.counters["model_p50_us"] = percentile(model, 0.5);
   state.counters["model_p99_us"] = percentile(model, 0.99);
   state.counters["model_max_us"] = model.back();
   state.counters["feet_used"] = static_cast<double>(feet) / est.size();
   state.counters["replay_dpos_m"] = dpos;
   std::string label = p99 <= kTargetP99Us ? "target p99 <= 20 us: met" : "target p99 <= 20 us: MISSED";
-  if (resets) label += "; " + std::to_string(resets) + " timed ticks restarted the EKF";
   if (dpos > 1e-9) label += "; the replay differs from the robot's EKF";
   state.SetLabel(label);
 }

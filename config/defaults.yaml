@@ -195,7 +195,7 @@ command:                          # base commands, horizontal frame, rate-limite
   pitch_deg: 0.0                  # base pitch [deg], positive nose down, [-90, 90]
 
 estimation:                       # what the robot's computer infers from its own sensors
-  source: truth                   # the base state: ekf (its own estimator) or truth (the simulator's, as before)
+  source: truth                   # the base state: ekf (its own estimator) or truth (the simulator's, for comparison)
   ekf:                            # error-state EKF: IMU prediction, leg-odometry update (robot/estimation/base_estimator.h)
     gyro_noise: 0.001             # gyro white noise density [rad/s/sqrt(Hz)], (0, 1]
     accel_noise: 0.02             # accelerometer white noise density [m/s^2/sqrt(Hz)], (0, 10]
@@ -366,27 +366,27 @@ throws:                           # the bottle thrown from one person to another
 # Fault injection (sim/faults.h): everything off by default, every draw seeded from scenario.seed. The summary's
 # "faults" block lists what a run injected ({} when nothing).
 faults:
-  state:                          # the controllers get an estimate, not the truth (metrics and log: the truth)
-    noise: false                  # true: white Gaussian noise per tick (1 kHz) at the sigmas below
-    orientation_sigma_rad: 1.0e-3 # base attitude, a small rotation per trunk axis [rad], [0, 0.1] (tactical-grade
-                                  #   IMU/AHRS, ~0.05 deg RMS roll/pitch)
-    angvel_sigma_radps: 1.0e-3    # gyro, trunk frame [rad/s], [0, 1] (ARW 0.1 deg/sqrt(h) over a 500 Hz bandwidth)
-    linvel_sigma_mps: 0.02        # base linear velocity, world [m/s], [0, 1] (leg odometry + IMU filters: cm/s)
-    q_sigma_rad: 1.4e-5           # leg and arm encoders [rad], [0, 0.1] (17-bit: LSB 4.8e-5 rad, / sqrt(12))
-    qd_sigma_radps: 0.02          # joint velocities [rad/s], [0, 1] (that encoder differenced at 1 kHz)
-    orientation_bias_rad: [0.0, 0.0, 0.0]  # constant attitude error, rotation vector in the trunk frame [rad],
-                                           #   each [-0.2, 0.2]
-    angvel_bias_radps: [0.0, 0.0, 0.0]     # gyro bias, trunk frame [rad/s], each [-1, 1]
-    linvel_bias_mps: [0.0, 0.0, 0.0]       # velocity bias, world [m/s], each [-1, 1]
+  state:                          # the sensors' readings (sim/sensor_faults.h), after their models: the robot's
+                                  #   estimator is what these reach (with estimation.source truth the base does not)
+    noise: false                  # true: extra white Gaussian noise per tick (1 kHz) at the sigmas below
+    gyro_sigma_radps: 1.0e-3      # gyro, trunk frame [rad/s], [0, 1]
+    accel_sigma_mps2: 0.02        # accelerometer, trunk frame [m/s^2], [0, 10]
+    q_sigma_rad: 1.4e-5           # leg and arm encoders [rad], [0, 0.1] (one more 17-bit quantisation)
+    qd_sigma_radps: 0.02          # joint velocities [rad/s], [0, 1]
+    tau_sigma_nm: 1.0             # leg and arm joint torque sensors [N m], [0, 100]
+    gyro_bias_radps: [0.0, 0.0, 0.0]   # constant gyro offset, trunk frame [rad/s], each [-1, 1]
+    accel_bias_mps2: [0.0, 0.0, 0.0]   # constant accelerometer offset, trunk frame [m/s^2], each [-2, 2]
+                                       #   (0.2 m/s^2 sideways reads as a 1.2 deg tilt to a still robot)
     q_bias_rad: 0.0               # the same offset on every leg and arm encoder [rad], [-0.1, 0.1]
     qd_bias_radps: 0.0            # [rad/s], [-1, 1]
-    stuck_channel: none           # a sensor that holds its value: none, all, base_orientation,
-                                  #   base_angular_velocity, base_linear_velocity, imu (gyro and accelerometer) or a
-                                  #   joint (LF_KFE, J4: q and qd)
+    tau_bias_nm: 0.0              # the same offset on every leg and arm torque sensor [N m], [-100, 100]
+    stuck_channel: none           # a sensor that holds its reading: none, all, imu (gyro and accelerometer), gyro,
+                                  #   accelerometer, torques (every joint torque sensor) or a joint (LF_KFE, J4:
+                                  #   its encoder's q and qd and its torque sensor)
     stuck_start_s: 0.0            # from here [s] ...
     stuck_ticks: 0                # ... for this many ticks (0: off), 0..86400000
-    dropout_channel: none         # a sensor that reads NaN (the same channels): the Supervisor damps within a tick
-                                  #   (the EKF coasts through a lost IMU sample)
+    dropout_channel: none         # a sensor that reads NaN (the same channels): an encoder's NaN trips the
+                                  #   Supervisor within the tick; the EKF coasts through a lost IMU sample
     dropout_start_s: 0.0          # from here [s] ...
     dropout_ticks: 0              # ... for this many ticks (0: off), 0..86400000
   model:                          # the simulated robot differs from the controller's model (which stays nominal)

@@ -33,11 +33,11 @@ camp model-all --set faults.model.trunk_mass_scale=1.1 --set faults.model.leg_ma
     --set faults.model.arm_payload_kg=2 --set "faults.model.com_offset_m=[0.02,0,0]"
 # State estimation.
 camp state-noise --set faults.state.noise=true
-camp state-noise-bias --set faults.state.noise=true --set "faults.state.orientation_bias_rad=[0.02,0.02,0]" \
+camp state-noise-bias --set faults.state.noise=true --set "faults.state.accel_bias_mps2=[0.2,0.2,0]" \
     --set faults.state.q_bias_rad=0.01
 camp state-stuck-knee --set faults.state.stuck_channel=LF_KFE --set faults.state.stuck_start_s=3 \
     --set faults.state.stuck_ticks=100
-camp state-nan-attitude --set faults.state.dropout_channel=base_orientation --set faults.state.dropout_start_s=3 \
+camp state-nan-encoder --set faults.state.dropout_channel=LF_HFE --set faults.state.dropout_start_s=3 \
     --set faults.state.dropout_ticks=10
 # Actuators.
 camp actuator-delay --compare faults.actuator.delay_ticks=1,3,5

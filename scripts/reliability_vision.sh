@@ -63,11 +63,11 @@ for part in "${PARTS[@]}"; do
           --set "faults.model.com_offset_m=[0.02,0,0]" --set faults.model.leg_mass_scale=1.1 \
           --set faults.model.arm_payload_kg=0.1
       sagb sag-state-noise --set faults.state.noise=true
-      sagb sag-state-noise-bias --set faults.state.noise=true --set "faults.state.orientation_bias_rad=[0.02,0.02,0]" \
+      sagb sag-state-noise-bias --set faults.state.noise=true --set "faults.state.accel_bias_mps2=[0.2,0.2,0]" \
           --set faults.state.q_bias_rad=0.01
       sagb sag-state-stuck-knee --set faults.state.stuck_channel=LF_KFE --set faults.state.stuck_start_s=15 \
           --set faults.state.stuck_ticks=100
-      sagb sag-state-nan-attitude --set faults.state.dropout_channel=base_orientation \
+      sagb sag-state-nan-encoder --set faults.state.dropout_channel=LF_HFE \
           --set faults.state.dropout_start_s=15 --set faults.state.dropout_ticks=10
       sagb sag-actuator-delay --compare faults.actuator.delay_ticks=1,3,5
       sagb sag-actuator-weak-knee --set faults.actuator.scale_joint=LF_KFE --set faults.actuator.scale=0.5

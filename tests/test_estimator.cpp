@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "robot/estimation/base_estimator.h"
+#include "robot/estimation/start_alignment.h"
 #include "support/pipeline.h"
 
 using namespace sag;
@@ -39,6 +40,34 @@ TEST(BaseEstimator, ThePredictionIntegratesTheImuExactly) {
   EXPECT_NEAR(r.estimate().linvel_world.norm(), 0.0, 1e-9);
 }
 
+// The start's pose from the feet against a pose built the other way: four feet's centres a radius above the floor
+// at a trunk pose (roll 3 deg, pitch -5 deg, yaw given, height 0.52 m), seen from the trunk; the alignment gives
+// that pose back. Uneven feet (one 2 cm higher) tilt the fitted floor (checked for the sign).
+TEST(BaseEstimator, TheStartPoseFromTheFeetIsThePoseTheyWerePlacedAt) {
+  const double r = 0.03;
+  const estimation::StartPose start{Eigen::Vector2d(1.5, -0.4), 0.7};
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(-5 * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitX());
+  const Eigen::Vector3d p(1.5, -0.4, 0.52);
+  const double xy[4][2] = {{0.45, 0.3}, {0.45, -0.3}, {-0.45, 0.3}, {-0.45, -0.3}};  // LF, RF, LH, RH on the floor
+  std::array<Eigen::Vector3d, kNumLegs> feet;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const Eigen::Vector3d world(p.x() + xy[l][0], p.y() + xy[l][1], r);
+    feet[l] = q.conjugate() * (world - p);
+  }
+  const estimation::BasePose e = estimation::poseOnFeet(feet, r, start);
+  EXPECT_LT((e.pos - p).norm(), 1e-12);
+  EXPECT_LT(e.quat.angularDistance(q), 1e-12);
+  // A level trunk, the left front foot on a 2 cm step: the fitted floor rises towards it, so relative to that floor
+  // the trunk reads nose down (pitch > 0 in REP-103) and left side down (roll < 0).
+  std::array<Eigen::Vector3d, kNumLegs> step;
+  for (int l = 0; l < kNumLegs; ++l) step[l] = Eigen::Vector3d(xy[l][0], xy[l][1], r + (l == 0 ? 0.02 : 0.0) - 0.52);
+  const Eigen::Matrix3d R = estimation::poseOnFeet(step, r, {}).quat.toRotationMatrix();
+  EXPECT_GT(std::asin(-R(2, 0)), 0.0);
+  EXPECT_LT(std::atan2(R(2, 1), R(2, 2)), 0.0);
+}
+
 // A lost IMU sample (NaN) coasts on the last rate at constant velocity; the estimate stays finite and the
 // covariance grows.
 TEST(BaseEstimator, ANaNImuSampleCoasts) {
@@ -62,7 +91,7 @@ TEST(BaseEstimator, ANaNImuSampleCoasts) {
 // count in walk, turn and trot-in-place: the drop onto the floor at t = 0, which all runs share.
 TEST(Estimator, WalkingTheShadowEkfKeepsItsPositionWithin1p5PercentOfTheDistance) {
   bool ok = false;
-  const nlohmann::json j = test::runSummary("walk", {"camera.enabled=false"}, &ok);
+  const nlohmann::json j = test::runSummary("walk", {"camera.enabled=false", "estimation.source=truth"}, &ok);
   EXPECT_TRUE(ok);
   const nlohmann::json& e = j["estimation"];
   EXPECT_EQ(e["source"], "truth");

@@ -1,4 +1,5 @@
-// Fault injection (sim/faults.h, keys faults.*): the estimate's noise, bias, stuck and dropped-out channels, the
+// Fault injection (sim/faults.h, sim/sensor_faults.h, keys faults.*): the sensors' noise, bias, stuck and dropped-out
+// channels, the
 // actuators' delay, weak and limp joints, the world's model mismatch and floor friction, the camera's extra drops,
 // latency and depth holes, and the keys' ranges.
 #include <gtest/gtest.h>
@@ -10,37 +11,42 @@
 #include "app/scenario.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
+#include "sim/sensor_faults.h"
 #include "support/alloc_counter.h"
 #include "support/camera_fixtures.h"
 #include "support/input_error.h"
 #include "support/pipeline.h"
 
 using namespace sag;
-using sim::StateFaultParams;
-using sim::StateFaults;
+using sim::SensorFaultParams;
+using sim::SensorFaults;
 
 namespace {
 constexpr double kDt = 1e-3;
 
-// A standing robot's true state, moving a little so that every channel is non-zero.
-RobotState truthAt(long k) {
-  RobotState s;
+// A standing robot's sensor readings, moving a little so that every channel is non-zero.
+RobotSensors readingsAt(long k) {
+  RobotSensors s;
   s.time_s = k * kDt;
-  s.base_pos = Eigen::Vector3d(0.1, 0.0, 0.49);
-  s.base_quat = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * std::sin(s.time_s), Eigen::Vector3d::UnitZ()));
-  s.base_linvel_world = Eigen::Vector3d(0.3, 0.0, 0.01);
-  s.base_angvel_body = Eigen::Vector3d(0.0, 0.0, 0.1 * std::cos(s.time_s));
+  s.imu.angular_rate_radps = Eigen::Vector3d(0.01, -0.02, 0.1 * std::cos(s.time_s));
+  s.imu.specific_force_mps2 = Eigen::Vector3d(0.1 * std::sin(s.time_s), 0.0, 9.81);
   for (int j = 0; j < kNumJoints; ++j) {
     s.q[j] = 0.5 + 0.01 * j + 0.1 * std::sin(s.time_s + j);
     s.qd[j] = 0.1 * std::cos(s.time_s + j);
   }
+  for (int a = 0; a < kNumActuators; ++a) s.tau_measured[a] = 10.0 + a + std::sin(s.time_s + a);
   return s;
 }
 
-// The rotation vector of R_true^T R_est (the error rotation in the trunk frame).
-Eigen::Vector3d rotationError(const RobotState& truth, const RobotState& est) {
-  const Eigen::AngleAxisd aa(truth.base_quat.conjugate() * est.base_quat);
-  return aa.angle() * aa.axis();
+RobotSensors faulty(SensorFaults& f, long k) {
+  RobotSensors s = readingsAt(k);
+  f.apply(s);
+  return s;
+}
+
+bool allFinite(const RobotSensors& s) {
+  return s.imu.angular_rate_radps.allFinite() && s.imu.specific_force_mps2.allFinite() && s.q.allFinite() &&
+         s.qd.allFinite() && s.tau_measured.allFinite();
 }
 
 double sampleStd(const std::vector<double>& v) {
@@ -72,132 +78,139 @@ TEST(Faults, AllOffByDefaultInEveryShippedScenario) {
   }
 }
 
-TEST(Faults, WithoutFaultsTheEstimateIsTheTruthBitForBit) {
-  StateFaults sf(StateFaultParams{});
+TEST(Faults, WithoutFaultsTheReadingsAreUntouchedBitForBit) {
+  SensorFaults sf(SensorFaultParams{});
   EXPECT_FALSE(sf.active());
   for (long k = 0; k < 100; ++k) {
-    const RobotState t = truthAt(k);
-    const RobotState& e = sf.estimate(t);
-    EXPECT_EQ(e.base_quat.coeffs(), t.base_quat.coeffs());
-    EXPECT_EQ(e.base_linvel_world, t.base_linvel_world);
-    EXPECT_EQ(e.base_angvel_body, t.base_angvel_body);
+    const RobotSensors t = readingsAt(k), e = faulty(sf, k);
+    EXPECT_EQ(e.imu.angular_rate_radps, t.imu.angular_rate_radps);
+    EXPECT_EQ(e.imu.specific_force_mps2, t.imu.specific_force_mps2);
     EXPECT_EQ(e.q, t.q);
     EXPECT_EQ(e.qd, t.qd);
+    EXPECT_EQ(e.tau_measured, t.tau_measured);
   }
 }
 
-TEST(Faults, TheSameSeedGivesTheSameEstimateSequenceAnotherSeedAnother) {
-  StateFaultParams p;
+TEST(Faults, TheSameSeedGivesTheSameReadingsAnotherSeedOthers) {
+  SensorFaultParams p;
   p.noise = true;
   p.seed = 7;
-  StateFaults a(p), b(p);
+  SensorFaults a(p), b(p);
   p.seed = 8;
-  StateFaults c(p);
+  SensorFaults c(p);
   int differ = 0;
   for (long k = 0; k < 1000; ++k) {
-    const RobotState t = truthAt(k);
-    const RobotState ea = a.estimate(t), eb = b.estimate(t), ec = c.estimate(t);
+    const RobotSensors ea = faulty(a, k), eb = faulty(b, k), ec = faulty(c, k);
     ASSERT_EQ(ea.q, eb.q) << k;
-    ASSERT_EQ(ea.base_quat.coeffs(), eb.base_quat.coeffs()) << k;
-    ASSERT_EQ(ea.base_linvel_world, eb.base_linvel_world) << k;
+    ASSERT_EQ(ea.imu.angular_rate_radps, eb.imu.angular_rate_radps) << k;
+    ASSERT_EQ(ea.tau_measured, eb.tau_measured) << k;
     differ += ea.q != ec.q;
   }
   EXPECT_EQ(differ, 1000);
 }
 
-TEST(Faults, NoiseHasTheSetSigmaOnEveryChannel) {
+TEST(Faults, NoiseHasTheSetSigmaOnEverySensor) {
   // 20000 samples: the sample std's own std is sigma / sqrt(2 n) = 0.5 %; 3 % is 6 of those.
-  StateFaultParams p;
+  SensorFaultParams p;
   p.noise = true;
-  p.orientation_sigma_rad = 2e-3;
-  p.angvel_sigma_radps = 5e-3;
-  p.linvel_sigma_mps = 0.03;
+  p.gyro_sigma_radps = 5e-3;
+  p.accel_sigma_mps2 = 0.03;
   p.q_sigma_rad = 1e-4;
   p.qd_sigma_radps = 0.02;
-  StateFaults sf(p);
+  p.tau_sigma_nm = 2.0;
+  SensorFaults sf(p);
   const int n = 20000;
-  std::vector<double> rot(n), w(n), v(n), q(n), qd(n), q_arm(n);
+  std::vector<double> w(n), f(n), q(n), qd(n), q_arm(n), tau(n);
   for (int k = 0; k < n; ++k) {
-    const RobotState t = truthAt(k);
-    const RobotState& e = sf.estimate(t);
-    rot[k] = rotationError(t, e).y();
-    w[k] = (e.base_angvel_body - t.base_angvel_body).x();
-    v[k] = (e.base_linvel_world - t.base_linvel_world).z();
+    const RobotSensors t = readingsAt(k), e = faulty(sf, k);
+    w[k] = (e.imu.angular_rate_radps - t.imu.angular_rate_radps).x();
+    f[k] = (e.imu.specific_force_mps2 - t.imu.specific_force_mps2).z();
     q[k] = e.q[2] - t.q[2];  // LF_KFE
     q_arm[k] = e.q[kArmJoint + 3] - t.q[kArmJoint + 3];  // J4
     qd[k] = e.qd[5] - t.qd[5];
-    EXPECT_EQ(e.q[kGripperJoint], t.q[kGripperJoint]);  // the gripper's slides keep their readings
+    tau[k] = e.tau_measured[kArmJoint + 1] - t.tau_measured[kArmJoint + 1];  // J2
+    EXPECT_EQ(e.q[kGripperJoint], t.q[kGripperJoint]);  // the gripper's slides and effort keep their readings
+    EXPECT_EQ(e.tau_measured[kGripperActuator], t.tau_measured[kGripperActuator]);
   }
-  EXPECT_NEAR(sampleStd(rot), p.orientation_sigma_rad, 0.03 * p.orientation_sigma_rad);
-  EXPECT_NEAR(sampleStd(w), p.angvel_sigma_radps, 0.03 * p.angvel_sigma_radps);
-  EXPECT_NEAR(sampleStd(v), p.linvel_sigma_mps, 0.03 * p.linvel_sigma_mps);
+  EXPECT_NEAR(sampleStd(w), p.gyro_sigma_radps, 0.03 * p.gyro_sigma_radps);
+  EXPECT_NEAR(sampleStd(f), p.accel_sigma_mps2, 0.03 * p.accel_sigma_mps2);
   // q: 0.5 + 0.1 sin(t) is exact to 1e-16 at these values, far below the 1e-4 rad sigma.
   EXPECT_NEAR(sampleStd(q), p.q_sigma_rad, 0.03 * p.q_sigma_rad);
   EXPECT_NEAR(sampleStd(q_arm), p.q_sigma_rad, 0.03 * p.q_sigma_rad);
   EXPECT_NEAR(sampleStd(qd), p.qd_sigma_radps, 0.03 * p.qd_sigma_radps);
+  EXPECT_NEAR(sampleStd(tau), p.tau_sigma_nm, 0.03 * p.tau_sigma_nm);
 }
 
-TEST(Faults, BiasIsAConstantOffsetAndTheOrientationBiasASmallRotationInTheTrunkFrame) {
-  StateFaultParams p;
-  p.orientation_bias_rad = Eigen::Vector3d(0.01, -0.02, 0.0);
-  p.angvel_bias_radps = Eigen::Vector3d(0.0, 0.0, 0.05);
-  p.linvel_bias_mps = Eigen::Vector3d(0.1, 0.0, 0.0);
+TEST(Faults, BiasIsAConstantOffsetOnEachSensor) {
+  SensorFaultParams p;
+  p.gyro_bias_radps = Eigen::Vector3d(0.0, 0.0, 0.05);
+  p.accel_bias_mps2 = Eigen::Vector3d(0.2, -0.1, 0.0);
   p.q_bias_rad = 0.003;
   p.qd_bias_radps = -0.01;
-  StateFaults sf(p);
+  p.tau_bias_nm = 4.0;
+  SensorFaults sf(p);
   ASSERT_TRUE(sf.active());
   for (long k = 0; k < 50; ++k) {
-    const RobotState t = truthAt(k);
-    const RobotState& e = sf.estimate(t);
-    EXPECT_LT((rotationError(t, e) - p.orientation_bias_rad).norm(), 1e-12);
-    EXPECT_LT((e.base_angvel_body - t.base_angvel_body - p.angvel_bias_radps).norm(), 1e-15);
-    EXPECT_LT((e.base_linvel_world - t.base_linvel_world - p.linvel_bias_mps).norm(), 1e-15);
+    const RobotSensors t = readingsAt(k), e = faulty(sf, k);
+    EXPECT_LT((e.imu.angular_rate_radps - t.imu.angular_rate_radps - p.gyro_bias_radps).norm(), 1e-15);
+    EXPECT_LT((e.imu.specific_force_mps2 - t.imu.specific_force_mps2 - p.accel_bias_mps2).norm(), 1e-14);
     EXPECT_NEAR(e.q[0] - t.q[0], 0.003, 1e-15);
     EXPECT_NEAR(e.qd[kArmJoint + 6] - t.qd[kArmJoint + 6], -0.01, 1e-15);
-    EXPECT_NEAR(e.base_quat.norm(), 1.0, 1e-15);
+    EXPECT_NEAR(e.tau_measured[11] - t.tau_measured[11], 4.0, 1e-13);
   }
 }
 
-TEST(Faults, AStuckEncoderHoldsItsValueForNTicksThenFollowsAgain) {
-  StateFaultParams p;
-  ASSERT_TRUE(sim::parseStateChannel("LF_KFE", p.stuck));
+TEST(Faults, AStuckJointHoldsItsEncoderAndTorqueForNTicksThenFollowsAgain) {
+  SensorFaultParams p;
+  ASSERT_TRUE(sim::parseSensorChannel("LF_KFE", p.stuck));
   p.stuck_start_s = 0.1;
   p.stuck_ticks = 20;
-  StateFaults sf(p);
-  const double held = truthAt(100).q[2];
+  SensorFaults sf(p);
+  const RobotSensors held = readingsAt(100);
   for (long k = 0; k < 200; ++k) {
-    const RobotState t = truthAt(k);
-    const RobotState& e = sf.estimate(t);
+    const RobotSensors t = readingsAt(k), e = faulty(sf, k);
     const bool stuck = k >= 100 && k < 120;
-    if (stuck) EXPECT_EQ(e.q[2], held) << k;
-    else EXPECT_EQ(e.q[2], t.q[2]) << k;
+    EXPECT_EQ(e.q[2], stuck ? held.q[2] : t.q[2]) << k;
+    EXPECT_EQ(e.qd[2], stuck ? held.qd[2] : t.qd[2]) << k;
+    EXPECT_EQ(e.tau_measured[2], stuck ? held.tau_measured[2] : t.tau_measured[2]) << k;
     EXPECT_EQ(e.q[1], t.q[1]);  // only the chosen channel
+    EXPECT_EQ(e.imu.angular_rate_radps, t.imu.angular_rate_radps);
   }
 }
 
-TEST(Faults, ADropoutReadsNaNForExactlyNTicks) {
-  for (const char* ch : {"all", "base_orientation", "base_angular_velocity", "base_linear_velocity", "J4"}) {
-    StateFaultParams p;
-    ASSERT_TRUE(sim::parseStateChannel(ch, p.dropout)) << ch;
+TEST(Faults, ADropoutReadsNaNOnItsChannelForExactlyNTicks) {
+  struct Case {
+    const char* channel;
+    bool gyro, accel, q_j4, tau_j4, tau_lf;  // which readings go NaN
+  };
+  const Case cases[] = {{"all", true, true, true, true, true},          {"imu", true, true, false, false, false},
+                        {"gyro", true, false, false, false, false},     {"accelerometer", false, true, false, false, false},
+                        {"torques", false, false, false, true, true},   {"J4", false, false, true, true, false}};
+  const int j4 = kArmJoint + 3;
+  for (const Case& c : cases) {
+    SensorFaultParams p;
+    ASSERT_TRUE(sim::parseSensorChannel(c.channel, p.dropout)) << c.channel;
+    EXPECT_EQ(sim::toString(p.dropout), c.channel);
     p.dropout_start_s = 0.05;
     p.dropout_ticks = 3;
-    StateFaults sf(p);
+    SensorFaults sf(p);
     int nan_ticks = 0;
     for (long k = 0; k < 100; ++k) {
-      const RobotState& e = sf.estimate(truthAt(k));
-      const bool finite = e.base_pos.allFinite() && e.base_quat.coeffs().allFinite() && e.q.allFinite() &&
-                          e.qd.allFinite() && e.base_linvel_world.allFinite() && e.base_angvel_body.allFinite();
-      if (!finite) {
-        EXPECT_GE(k, 50) << ch;
-        EXPECT_LT(k, 53) << ch;
-        ++nan_ticks;
-      }
+      const RobotSensors e = faulty(sf, k);
+      const bool on = k >= 50 && k < 53;
+      nan_ticks += !allFinite(e);
+      EXPECT_EQ(!e.imu.angular_rate_radps.allFinite(), on && c.gyro) << c.channel << " " << k;
+      EXPECT_EQ(!e.imu.specific_force_mps2.allFinite(), on && c.accel) << c.channel << " " << k;
+      EXPECT_EQ(std::isnan(e.q[j4]) && std::isnan(e.qd[j4]), on && c.q_j4) << c.channel << " " << k;
+      EXPECT_EQ(std::isnan(e.tau_measured[j4]), on && c.tau_j4) << c.channel << " " << k;
+      EXPECT_EQ(std::isnan(e.tau_measured[0]), on && c.tau_lf) << c.channel << " " << k;
       EXPECT_EQ(e.time_s, k * kDt);  // the computer's clock runs on
     }
-    EXPECT_EQ(nan_ticks, 3) << ch;
+    EXPECT_EQ(nan_ticks, 3) << c.channel;
   }
-  sim::StateChannel c;
-  EXPECT_FALSE(sim::parseStateChannel("knee", c));
+  sim::SensorChannel c;
+  EXPECT_FALSE(sim::parseSensorChannel("knee", c));
+  EXPECT_FALSE(sim::parseSensorChannel("base_orientation", c));  // no sensor measures it
 }
 
 TEST(Faults, TheDelayDelaysTheCommandByNTicks) {
@@ -312,8 +325,10 @@ TEST(Faults, BadValuesAreRejectedNamingTheKeyTheRangeAndTheValue) {
       {"faults.model.arm_payload_kg=-2", "key 'faults.model.arm_payload_kg': expected a number in [0, 4], got -2"},
       {"faults.model.com_offset_m=[0.5, 0, 0]", "key 'faults.model.com_offset_m': element 0: expected a number in"},
       {"faults.model.leg_mass_scale=nan", "faults.model.leg_mass_scale"},
-      {"faults.state.orientation_sigma_rad=1", "key 'faults.state.orientation_sigma_rad': expected a number in [0, 0.1]"},
-      {"faults.state.stuck_channel=knee", "key 'faults.state.stuck_channel': expected none, all, base_orientation"},
+      {"faults.state.gyro_sigma_radps=2", "key 'faults.state.gyro_sigma_radps': expected a number in [0, 1]"},
+      {"faults.state.accel_bias_mps2=[0, 3, 0]", "key 'faults.state.accel_bias_mps2': element 1: expected a number"},
+      {"faults.state.stuck_channel=knee", "key 'faults.state.stuck_channel': expected none, all, imu, gyro"},
+      {"faults.state.dropout_channel=base_orientation", "key 'faults.state.dropout_channel': expected none, all"},
       {"faults.state.dropout_ticks=-1", "key 'faults.state.dropout_ticks': expected an integer in 0..86400000, got -1"},
       {"faults.world.floor_friction=0.05", "key 'faults.world.floor_friction': expected 0 (the scene's) or a number"},
       {"faults.world.floor_friction=3", "key 'faults.world.floor_friction': expected a number in [0, 2], got 3"},
@@ -381,16 +396,16 @@ TEST(Faults, CameraExtraLatencyAndDropsAddToTheNominalOnes) {
 }
 
 TEST(Faults, TheInjectorsAllocateNothingPerTick) {
-  StateFaultParams sp;
+  SensorFaultParams sp;
   sp.noise = true;
-  sp.orientation_bias_rad = Eigen::Vector3d(0.01, 0, 0);
-  ASSERT_TRUE(sim::parseStateChannel("LF_KFE", sp.stuck));
+  sp.accel_bias_mps2 = Eigen::Vector3d(0.1, 0, 0);
+  ASSERT_TRUE(sim::parseSensorChannel("LF_KFE", sp.stuck));
   sp.stuck_start_s = 0.1;
   sp.stuck_ticks = 100;
-  ASSERT_TRUE(sim::parseStateChannel("all", sp.dropout));
+  ASSERT_TRUE(sim::parseSensorChannel("all", sp.dropout));
   sp.dropout_start_s = 0.5;
   sp.dropout_ticks = 10;
-  StateFaults sf(sp);
+  SensorFaults sf(sp);
   sim::ActuatorFaultParams ap;
   ap.delay_ticks = 5;
   ap.weak_actuator = 1;
@@ -404,8 +419,8 @@ TEST(Faults, TheInjectorsAllocateNothingPerTick) {
   cp.hole_radius_px = 3;
   sim::CameraSensor cam(cp);
   const sim::RgbdFrame f = test::flatFrame(1.0f);
-  std::vector<RobotState> truth;
-  for (long k = 0; k < 1000; ++k) truth.push_back(truthAt(k));
+  std::vector<RobotSensors> readings;
+  for (long k = 0; k < 1000; ++k) readings.push_back(readingsAt(k));
   // Warm-up: the camera's ring buffers get their images with the first frames.
   for (int k = 0; k < 10; ++k) cam.capture(f, k / 30.0);
   double sink = 0;
@@ -413,8 +428,8 @@ TEST(Faults, TheInjectorsAllocateNothingPerTick) {
   {
     AllocationScope scope;
     for (long k = 0; k < 1000; ++k) {
-      const RobotState& e = sf.estimate(truth[k]);
-      sink += e.q[0];
+      sf.apply(readings[k]);
+      sink += readings[k].q[0];
       sink += af.apply(k * kDt, ActuatorVector::Constant(1.0))[0];
       if (k % 33 == 0) cam.capture(f, 10 + k * kDt);
       if (const sim::CameraFrame* d = cam.deliver(10 + k * kDt)) sink += d->image.depth_m[0];

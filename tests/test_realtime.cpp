@@ -44,11 +44,11 @@ TEST(RealTime, FullLocomotionTickDoesNotAllocate) {
   test::Pipeline p("trot-in-place", {"camera.enabled=false"});
   long allocations = 0;
   for (int k = 0; k < 3000; ++k) {  // 3 s: stance, swings, touchdowns, QP warm and cold starts
-    const RobotState st = p.world.measure().state;
+    const RobotSensors readings = p.readSensors();
     ActuatorVector tau;
     {
       AllocationScope scope;
-      tau = p.control(st);
+      tau = p.control(readings);
       if (k > 0) allocations += scope.count();  // the first tick may size the event list
     }
     p.world.setCommand(tau);
@@ -63,11 +63,11 @@ TEST(RealTime, ArmImpedanceTickDoesNotAllocate) {
   test::Pipeline p("arm-track", {"camera.enabled=false"});
   long allocations = 0;
   for (int k = 0; k < 1500; ++k) {  // impedance Shelbow + Cartesian wrist while trotting
-    const RobotState st = p.world.measure().state;
+    const RobotSensors readings = p.readSensors();
     ActuatorVector tau;
     {
       AllocationScope scope;
-      tau = p.control(st);
+      tau = p.control(readings);
       if (k > 0) allocations += scope.count();
     }
     p.world.setCommand(tau);
@@ -91,11 +91,11 @@ TEST(RealTime, GaitStopAndSupervisorTripDoNotAllocate) {
     q.clear();
   };
   for (int k = 0; k < 2500; ++k) {
-    const RobotState st = p.world.measure().state;
+    const RobotSensors readings = p.readSensors();
     ActuatorVector tau;
     {
       AllocationScope scope;
-      tau = p.control(st);
+      tau = p.control(readings);
       if (k > 0) allocations += scope.count();
     }
     scan();
@@ -104,8 +104,8 @@ TEST(RealTime, GaitStopAndSupervisorTripDoNotAllocate) {
   }
   EXPECT_TRUE(stop_seen);
   EXPECT_FALSE(p.out().trotting);  // stopped at a four-feet window after the request
-  RobotState bad = p.world.measure().state;
-  bad.base_linvel_world.x() = std::nan("");
+  RobotSensors bad = p.readSensors();
+  bad.qd[kArmJoint] = std::nan("");
   {
     AllocationScope scope;
     const ActuatorVector& tau = p.control(bad);

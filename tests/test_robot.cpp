@@ -28,6 +28,8 @@ RobotParams standingParams() {
   p.wbc.kind = control::WholeBodyParams::Kind::Posture;
   p.wbc.posture.q_des = p.q_home;
   p.wbc.q_home = p.q_home;
+  // The trunk's motion below is given, not estimated: the robot runs on the base's reference (as on motion capture).
+  p.estimation.source = estimation::EstimationParams::Source::Truth;
   return p;
 }
 
@@ -37,8 +39,8 @@ RobotSensors standingSensors(const RobotParams& p, int k) {
   RobotSensors s;
   s.time_s = k * p.period_s;
   s.q = p.q_home;
-  s.truth_base_until_estimator.base_pos = Eigen::Vector3d(s.time_s, 0, 0.55);
-  s.truth_base_until_estimator.base_linvel_world = Eigen::Vector3d(1, 0, 0);
+  s.base_reference.base_pos = Eigen::Vector3d(s.time_s, 0, 0.55);
+  s.base_reference.base_linvel_world = Eigen::Vector3d(1, 0, 0);
   s.imu.specific_force_mps2 = Eigen::Vector3d(0, 0, 9.81);
   return s;
 }

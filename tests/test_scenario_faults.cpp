@@ -13,7 +13,7 @@
 
 #include "app/runner.h"
 #include "app/scenario.h"
-#include "sim/faults.h"
+#include "sim/sensor_faults.h"
 #include "support/pipeline.h"
 
 using namespace sag;
@@ -56,35 +56,40 @@ TEST(ScenarioFaults, TheFaultPathWithNothingToInjectIsTheNominalRunBitForBit) {
   EXPECT_EQ(a.summary["metrics"].dump(), b.summary["metrics"].dump());
 }
 
-TEST(ScenarioFaults, ANaNEstimateOfALegJointAnArmJointOrTheBaseDampsWithinOneTick) {
-  for (const char* channel : {"LF_KFE", "J4", "base_orientation", "all"}) {
+// An encoder's NaN (a leg joint, an arm joint, every sensor) reaches the state: the Supervisor damps within the
+// tick. A lost IMU or torque reading does not: the EKF coasts and the contacts hold, the robot keeps standing.
+TEST(ScenarioFaults, ANaNEncoderDampsWithinOneTickALostImuOrTorqueReadingIsRiddenThrough) {
+  for (const char* channel : {"LF_KFE", "J4", "all", "imu", "torques"}) {
+    const bool trips = std::string(channel) != "imu" && std::string(channel) != "torques";
     test::Pipeline p("stand", {"camera.enabled=false", std::string("faults.state.dropout_channel=") + channel,
                                "faults.state.dropout_start_s=0.5", "faults.state.dropout_ticks=3"});
-    sim::StateFaults faults(p.s.sim.faults.state);
+    sim::SensorFaults faults(p.s.sim.faults.state);
     const control::SupervisorParams& sp = p.s.robot.wbc.supervisor;
     bool checked = false;
     for (int k = 0; k < 600; ++k) {
-      const RobotState truth = p.world.measure().state;
-      const RobotState& est = faults.estimate(truth);
-      const ActuatorVector tau = p.control(est);
+      RobotSensors readings = p.readSensors();
+      faults.apply(readings);
+      const ActuatorVector tau = p.control(readings);
+      ASSERT_TRUE(tau.allFinite()) << channel << " at " << readings.time_s;
       const control::Supervisor& sup = p.robot.wbc().supervisor();
-      if (truth.time_s < 0.5 - 1e-9) {
-        ASSERT_FALSE(sup.tripped()) << channel << " at " << truth.time_s;
+      if (readings.time_s < 0.5 - 1e-9 || !trips) {
+        ASSERT_FALSE(sup.tripped()) << channel << " at " << readings.time_s;
       } else if (!checked) {  // the first tick of the dropout
         checked = true;
         EXPECT_TRUE(sup.tripped()) << channel;
         EXPECT_EQ(sup.reason(), control::SafetyReason::NonFiniteState) << channel;
-        EXPECT_NEAR(sup.tripTime(), truth.time_s, 1e-12) << channel;
-        EXPECT_TRUE(tau.allFinite()) << channel;
-        // Damping: -D qd of the estimate, 0 where the estimate is NaN.
+        EXPECT_NEAR(sup.tripTime(), readings.time_s, 1e-12) << channel;
+        // Damping: -D qd of the readings, 0 where they are NaN.
         for (int j = 0; j < kNumLegJoints; ++j) {
-          EXPECT_EQ(tau[j], std::isfinite(est.qd[j]) ? -sp.leg_damping * est.qd[j] : 0.0) << channel << " " << j;
+          const double qd = readings.qd[j];
+          EXPECT_EQ(tau[j], std::isfinite(qd) ? -sp.leg_damping * qd : 0.0) << channel << " " << j;
         }
       }
       p.world.setCommand(tau);
       p.world.step();
     }
-    EXPECT_TRUE(checked) << channel;
+    EXPECT_EQ(checked, trips) << channel;
+    if (!trips) EXPECT_GT(p.world.measure().state.base_pos.z(), 0.45) << channel;  // still standing
   }
 }
 
@@ -95,9 +100,7 @@ TEST(ScenarioFaults, TheSummarySaysTheRunWasDampedForANaNBurst) {
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.summary["metrics"]["supervisor"], "non-finite state estimate");
   EXPECT_EQ(r.summary["faults"]["state"]["dropout"]["ticks"], 5);
-  const auto& err = r.summary["faults"]["state"]["estimate_rms"];
-  EXPECT_EQ(err["nonfinite_ticks"], 5);
-  EXPECT_EQ(err["orientation_rad"].get<double>(), 0.0);  // no noise: the estimate is the truth elsewhere
+  EXPECT_EQ(r.summary["faults"]["state"]["dropout"]["channel"], "all");
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
 }
 

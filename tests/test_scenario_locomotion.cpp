@@ -131,7 +131,7 @@ TEST(ScenarioLocomotion, BaseHeightAndPitchCommandsAreTracked) {
 TEST(ScenarioLocomotion, ANaNInTheStateEstimateDegradesToDampingWithFiniteTorques) {
   test::Pipeline p("arm-track", {"camera.enabled=false"});
   p.run(1.0);  // trotting, arm in impedance mode
-  RobotState bad = p.world.measure().state;
+  RobotSensors bad = p.readSensors();
   bad.qd[kArmJoint + 2] = std::nan("");
   const ActuatorVector tau = p.control(bad);
   EXPECT_TRUE(tau.allFinite());

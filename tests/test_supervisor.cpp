@@ -42,29 +42,31 @@ int jointIndex(std::string_view name) {
 }  // namespace
 
 // The trip takes effect in the tick that sees the NaN: the command of that tick is already the damping torque,
-// for a NaN in a leg joint, in an arm joint and in the base's estimate.
+// for a NaN in a leg encoder, in an arm encoder, and (with estimation.source=truth, where the base comes from its
+// reference) in the base's reference.
 TEST(SupervisorTrip, ANaNInTheStateDampsEveryJointInTheSameTick) {
   struct Case {
     const char* what;
-    void (*poison)(RobotState&);
+    const char* source;
+    void (*poison)(RobotSensors&);
   };
   const Case cases[] = {
-      {"leg joint LF_KFE position", [](RobotState& s) { s.q[2] = std::nan(""); }},
-      {"arm joint J3 velocity", [](RobotState& s) { s.qd[kArmJoint + 2] = std::nan(""); }},
-      {"base orientation", [](RobotState& s) { s.base_quat.coeffs().setConstant(std::nan("")); }},
-      {"base linear velocity", [](RobotState& s) { s.base_linvel_world.y() = INFINITY; }},
+      {"leg joint LF_KFE position", "ekf", [](RobotSensors& s) { s.q[2] = std::nan(""); }},
+      {"arm joint J3 velocity", "ekf", [](RobotSensors& s) { s.qd[kArmJoint + 2] = std::nan(""); }},
+      {"base orientation", "truth", [](RobotSensors& s) { s.base_reference.base_quat.coeffs().setConstant(NAN); }},
+      {"base linear velocity", "truth", [](RobotSensors& s) { s.base_reference.base_linvel_world.y() = INFINITY; }},
   };
   for (const Case& c : cases) {
-    test::Pipeline p("trot-in-place", {"camera.enabled=false"});
+    test::Pipeline p("trot-in-place", {"camera.enabled=false", std::string("estimation.source=") + c.source});
     p.run(1.0);  // trotting
-    RobotState bad = p.world.measure().state;
-    const RobotState good = bad;
+    RobotSensors bad = p.readSensors();
+    const double t = bad.time_s;
     c.poison(bad);
     const ActuatorVector tau = p.control(bad);
     const Supervisor& sup = p.robot.wbc().supervisor();
     ASSERT_TRUE(sup.tripped()) << c.what;
     EXPECT_EQ(sup.reason(), SafetyReason::NonFiniteState) << c.what;
-    EXPECT_DOUBLE_EQ(sup.tripTime(), good.time_s) << c.what;
+    EXPECT_DOUBLE_EQ(sup.tripTime(), t) << c.what;
     // tau = -D qd on every joint whose velocity is finite, 0 elsewhere and on the gripper.
     const SupervisorParams sp = p.s.robot.wbc.supervisor;
     for (int j = 0; j < kNumLegJoints + kNumArmJoints; ++j) {

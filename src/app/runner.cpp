@@ -47,34 +47,6 @@ std::string defaultOutDir(const std::string& name) {
   return "runs/" + name + "-" + stamp;
 }
 
-// The estimate's error against the truth over the run (state faults on), RMS per quantity, for the summary; ticks
-// where the estimate is not finite (a dropout) are counted, not averaged.
-struct EstimateError {
-  double rot2 = 0, w2 = 0, v2 = 0, q2 = 0;
-  long n = 0, nonfinite = 0;
-  void add(const RobotState& truth, const RobotState& est) {
-    const Eigen::Quaterniond dq = truth.base_quat.conjugate() * est.base_quat;
-    const double rot = 2 * std::atan2(dq.vec().norm(), std::fabs(dq.w()));
-    const double w = (est.base_angvel_body - truth.base_angvel_body).norm();
-    const double v = (est.base_linvel_world - truth.base_linvel_world).norm();
-    const double q = (est.q - truth.q).head<kNumLegJoints + kNumArmJoints>().norm();
-    if (!std::isfinite(rot + w + v + q)) {
-      ++nonfinite;
-      return;
-    }
-    rot2 += rot * rot;
-    w2 += w * w;
-    v2 += v * v;
-    q2 += q * q;
-    ++n;
-  }
-  nlohmann::json json() const {
-    auto rms = [&](double s2) { return n > 0 ? std::sqrt(s2 / n) : 0.0; };
-    return {{"orientation_rad", rms(rot2)}, {"angvel_radps", rms(w2)}, {"linvel_mps", rms(v2)},
-            {"q_norm_rad", rms(q2)}, {"nonfinite_ticks", nonfinite}};
-  }
-};
-
 class Progress {
  public:
   Progress(const std::string& name, double duration, bool enabled)
@@ -154,7 +126,6 @@ struct Observers {
   }
   void onTick(Simulation& sim) {
     const TickRecord& rec = sim.record();
-    if (sim.estimated()) estimate.add(rec.state, sim.estimate());
     (sim.frameDelivered() ? t_detect : t_control).push_back(sim.controlUs() * (sim.frameDelivered() ? 1e-3 : 1.0));
     metrics.onTick(rec);
     experiments.onTick(rec);
@@ -171,7 +142,6 @@ struct Observers {
   EstimationMetrics estimation;
   std::unique_ptr<RunVideo> video;
   Progress progress;
-  EstimateError estimate;
   std::vector<double> t_control, t_physics, t_detect;
 };
 
@@ -372,7 +342,6 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
   j.estimation["imu"] = sim::toString(s.sim.imu.profile);  // what the robot's sensors were (sensors.*)
   j.estimation["joint_sensors"] = s.sim.joint_sensors.enabled;
   j.faults = faultsSummary(s.sim);
-  if (sim.estimated()) j.faults["state"]["estimate_rms"] = obs.estimate.json();
   for (size_t k = 0; k < s.sim.faults.kicks.size(); ++k) {  // the impulse each kick gave: the world's mass x dv
     j.faults["world"]["kicks"][k]["impulse_ns"] = world.robotMass() * s.sim.faults.kicks[k].delta_v_mps.norm();
   }

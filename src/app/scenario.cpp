@@ -197,6 +197,9 @@ void derive(Scenario& s, KeyStaging& k) {
   sim.people = std::move(k.people);
   sim.throws = throwSeries(k);
   r.q_home = r.wbc.q_home = r.wbc.posture.q_des = sim.q_init;
+  // The robot is registered once where it is set down: the world is its odometry frame.
+  r.estimation.start.xy_m = sim.base_position.head<2>();
+  r.estimation.start.yaw_rad = sim.base_yaw_rad;
   r.behaviour.script.max_yaw_rate = r.wbc.locomotion.limits.max_yaw_rate;
   r.wbc.locomotion.initial_height_m = r.behaviour.script.command.height;
   deriveArm(s, k);

@@ -15,6 +15,7 @@
 #include "robot/robot_params.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
+#include "sim/sensor_faults.h"
 #include "sim/imu_model.h"
 #include "sim/joint_sensors.h"
 #include "sim/object_mover.h"
@@ -26,7 +27,7 @@ namespace sag::app {
 
 // Injected faults (keys faults.*, sim/faults.h): all off by default.
 struct FaultSetup {
-  sim::StateFaultParams state;        // the estimate the controllers get
+  sim::SensorFaultParams state;       // faults on the sensors' readings (faults.state.*)
   sim::ActuatorFaultParams actuator;  // between the command and the motors
   sim::ModelMismatch model;           // the world's robot against the controller's model
   std::vector<sim::Kick> kicks;       // velocity kicks of the trunk

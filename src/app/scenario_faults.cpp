@@ -43,42 +43,30 @@ std::vector<sim::Kick> parseKicks(const Config& c, const std::string& key) {
 namespace {
 nlohmann::json vecJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-std::string channelName(const sim::StateChannel& ch) {
-  using K = sim::StateChannel::Kind;
-  switch (ch.kind) {
-    case K::None: return "none";
-    case K::All: return "all";
-    case K::BaseOrientation: return "base_orientation";
-    case K::BaseAngularVelocity: return "base_angular_velocity";
-    case K::BaseLinearVelocity: return "base_linear_velocity";
-    case K::Imu: return "imu";
-    case K::Joint: return std::string(kJointNames[ch.joint]);
-  }
-  return "none";
-}
 }  // namespace
 
 nlohmann::json faultsSummary(const SimSetup& sim) {
   const FaultSetup& f = sim.faults;
   nlohmann::json j = nlohmann::json::object();
-  const sim::StateFaultParams& st = f.state;
+  const sim::SensorFaultParams& st = f.state;
   if (st.active()) {
     nlohmann::json s = nlohmann::json::object();
     if (st.noise) {
-      s["noise"] = {{"orientation_sigma_rad", st.orientation_sigma_rad}, {"angvel_sigma_radps", st.angvel_sigma_radps},
-                    {"linvel_sigma_mps", st.linvel_sigma_mps}, {"q_sigma_rad", st.q_sigma_rad},
-                    {"qd_sigma_radps", st.qd_sigma_radps}};
+      s["noise"] = {{"gyro_sigma_radps", st.gyro_sigma_radps}, {"accel_sigma_mps2", st.accel_sigma_mps2},
+                    {"q_sigma_rad", st.q_sigma_rad}, {"qd_sigma_radps", st.qd_sigma_radps},
+                    {"tau_sigma_nm", st.tau_sigma_nm}};
     }
-    if (!st.orientation_bias_rad.isZero(0)) s["orientation_bias_rad"] = vecJson(st.orientation_bias_rad);
-    if (!st.angvel_bias_radps.isZero(0)) s["angvel_bias_radps"] = vecJson(st.angvel_bias_radps);
-    if (!st.linvel_bias_mps.isZero(0)) s["linvel_bias_mps"] = vecJson(st.linvel_bias_mps);
+    if (!st.gyro_bias_radps.isZero(0)) s["gyro_bias_radps"] = vecJson(st.gyro_bias_radps);
+    if (!st.accel_bias_mps2.isZero(0)) s["accel_bias_mps2"] = vecJson(st.accel_bias_mps2);
     if (st.q_bias_rad != 0) s["q_bias_rad"] = st.q_bias_rad;
     if (st.qd_bias_radps != 0) s["qd_bias_radps"] = st.qd_bias_radps;
-    if (st.stuck.kind != sim::StateChannel::Kind::None && st.stuck_ticks > 0) {
-      s["stuck"] = {{"channel", channelName(st.stuck)}, {"start_s", st.stuck_start_s}, {"ticks", st.stuck_ticks}};
+    if (st.tau_bias_nm != 0) s["tau_bias_nm"] = st.tau_bias_nm;
+    if (st.stuck.kind != sim::SensorChannel::Kind::None && st.stuck_ticks > 0) {
+      s["stuck"] = {{"channel", sim::toString(st.stuck)}, {"start_s", st.stuck_start_s}, {"ticks", st.stuck_ticks}};
     }
-    if (st.dropout.kind != sim::StateChannel::Kind::None && st.dropout_ticks > 0) {
-      s["dropout"] = {{"channel", channelName(st.dropout)}, {"start_s", st.dropout_start_s}, {"ticks", st.dropout_ticks}};
+    if (st.dropout.kind != sim::SensorChannel::Kind::None && st.dropout_ticks > 0) {
+      s["dropout"] = {{"channel", sim::toString(st.dropout)}, {"start_s", st.dropout_start_s},
+                      {"ticks", st.dropout_ticks}};
     }
     j["state"] = s;
   }

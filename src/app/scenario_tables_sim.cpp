@@ -72,41 +72,41 @@ const ConfigTable<sim::CameraSensorParams>& cameraSensorTable() {
 }
 
 template <class P>
-ConfigTable<P>& stateChannel(ConfigTable<P>& t, const std::string& key, sim::StateChannel P::*field) {
-  const std::string expected = "none, all, base_orientation, base_angular_velocity, base_linear_velocity, imu or a joint "
-                               "name (LF_HAA .. RH_KFE, J1 .. J7, finger_left, finger_right)";
+ConfigTable<P>& sensorChannel(ConfigTable<P>& t, const std::string& key, sim::SensorChannel P::*field) {
+  const std::string expected = "none, all, imu, gyro, accelerometer, torques or a joint name (LF_HAA .. RH_KFE, J1 .. "
+                               "J7, finger_left, finger_right)";
   return t.custom({key, "", expected, {}}, [key, field, expected](const Config& c, P& p) {
     const std::string name = c.getString(key);
-    if (!sim::parseStateChannel(name, p.*field)) {
+    if (!sim::parseSensorChannel(name, p.*field)) {
       throw InputError(c.origin(key) + ": key '" + key + "': expected " + expected + ", got '" + name + "'");
     }
   });
 }
 
-ConfigTable<sim::StateFaultParams> makeStateFaultTable() {
-  using F = sim::StateFaultParams;
+ConfigTable<sim::SensorFaultParams> makeStateFaultTable() {
+  using F = sim::SensorFaultParams;
   ConfigTable<F> t;
   t.flag("faults.state.noise", &F::noise)
-      .number("faults.state.orientation_sigma_rad", &F::orientation_sigma_rad, "rad", Range::closed(0, 0.1))
-      .number("faults.state.angvel_sigma_radps", &F::angvel_sigma_radps, "rad/s", Range::closed(0, 1))
-      .number("faults.state.linvel_sigma_mps", &F::linvel_sigma_mps, "m/s", Range::closed(0, 1))
+      .number("faults.state.gyro_sigma_radps", &F::gyro_sigma_radps, "rad/s", Range::closed(0, 1))
+      .number("faults.state.accel_sigma_mps2", &F::accel_sigma_mps2, "m/s^2", Range::closed(0, 10))
       .number("faults.state.q_sigma_rad", &F::q_sigma_rad, "rad", Range::closed(0, 0.1))
       .number("faults.state.qd_sigma_radps", &F::qd_sigma_radps, "rad/s", Range::closed(0, 1))
-      .number("faults.state.orientation_bias_rad", &F::orientation_bias_rad, "rad", Range::closed(-0.2, 0.2))
-      .number("faults.state.angvel_bias_radps", &F::angvel_bias_radps, "rad/s", Range::closed(-1, 1))
-      .number("faults.state.linvel_bias_mps", &F::linvel_bias_mps, "m/s", Range::closed(-1, 1))
+      .number("faults.state.tau_sigma_nm", &F::tau_sigma_nm, "N m", Range::closed(0, 100))
+      .number("faults.state.gyro_bias_radps", &F::gyro_bias_radps, "rad/s", Range::closed(-1, 1))
+      .number("faults.state.accel_bias_mps2", &F::accel_bias_mps2, "m/s^2", Range::closed(-2, 2))
       .number("faults.state.q_bias_rad", &F::q_bias_rad, "rad", Range::closed(-0.1, 0.1))
-      .number("faults.state.qd_bias_radps", &F::qd_bias_radps, "rad/s", Range::closed(-1, 1));
-  stateChannel(t, "faults.state.stuck_channel", &F::stuck)
+      .number("faults.state.qd_bias_radps", &F::qd_bias_radps, "rad/s", Range::closed(-1, 1))
+      .number("faults.state.tau_bias_nm", &F::tau_bias_nm, "N m", Range::closed(-100, 100));
+  sensorChannel(t, "faults.state.stuck_channel", &F::stuck)
       .number("faults.state.stuck_start_s", &F::stuck_start_s, "s", kTime)
       .integer("faults.state.stuck_ticks", &F::stuck_ticks, "ticks", 0, kMaxTicks);
-  stateChannel(t, "faults.state.dropout_channel", &F::dropout)
+  sensorChannel(t, "faults.state.dropout_channel", &F::dropout)
       .number("faults.state.dropout_start_s", &F::dropout_start_s, "s", kTime)
       .integer("faults.state.dropout_ticks", &F::dropout_ticks, "ticks", 0, kMaxTicks);
   return t;
 }
 
-const ConfigTable<sim::StateFaultParams>& stateFaultTable() {
+const ConfigTable<sim::SensorFaultParams>& stateFaultTable() {
   static const auto t = makeStateFaultTable();
   return t;
 }

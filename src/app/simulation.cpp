@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace sag::app {
 
@@ -63,9 +64,13 @@ Simulation::Simulation(const Scenario& s)
       world_(s.sim.scene_path),
       imu_(s.sim.imu, s.sim.seed + sim::ImuModel::kSeedOffset),
       joints_(s.sim.joint_sensors, s.sim.seed + sim::JointSensors::kSeedOffset),
-      state_faults_(s.sim.faults.state),
+      sensor_faults_(s.sim.faults.state),
       actuator_faults_(s.sim.faults.actuator) {
   setUpWorld(s, world_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  BaseReference& ref = sensors_.base_reference;
+  ref.base_pos = ref.base_linvel_world = ref.base_angvel_body = Eigen::Vector3d::Constant(nan);
+  ref.base_quat.coeffs().setConstant(nan);
   RobotParams rp = s.robot;
   rp.period_s = world_.timestep();  // the robot ticks once per physics step
   robot_ = std::make_unique<Robot>(rp);
@@ -87,13 +92,20 @@ void Simulation::applyTimedFaults(double t) {
   }
 }
 
-// What the robot's sensors read at this tick (the transitional base state: the truth, or the faults' estimate).
+// What the robot's sensors read at this tick, with the sensor faults on them.
 void Simulation::sense(const sim::Measurements& meas, const sim::CameraFrame* f) {
-  sensorsOf(*est_, sensors_);
+  const RobotState& st = meas.state;
+  sensors_.time_s = st.time_s;
+  sensors_.q = joints_.q();
+  sensors_.qd = joints_.qd();
   sensors_.imu = imu_.read(meas.imu_acc, meas.imu_gyro, world_.timestep());
-  if (state_faults_.active()) state_faults_.onImu(sensors_.imu);
   sensors_.tau_measured = joints_.tau();  // what the motors applied at the last step, as the sensors read it
-  sensors_.gripper = gripper_.status();  // the status register as of the last tick
+  sensors_.gripper = gripper_.status();   // the status register as of the last tick
+  // The base's reference only for estimation.source = truth; otherwise it stays NaN (nothing runs on it unseen).
+  if (s_.robot.estimation.source == estimation::EstimationParams::Source::Truth) {
+    baseReferenceOf(st, sensors_.base_reference);
+  }
+  if (sensor_faults_.active()) sensor_faults_.apply(sensors_);
   sensors_.frame = nullptr;
   if (f) {
     frame_in_ = {f->stamp_s, f->image.width, f->image.height, f->image.rgb.data(), f->image.depth_m.data()};
@@ -122,12 +134,7 @@ StepStatus Simulation::step() {
   const RobotState& st = meas_.state;
   const double t = st.time_s;
   applyTimedFaults(t);
-  // The joints as their encoders and torque sensors read them; the state faults act on that.
-  joints_.read(st.q, st.qd, world_.appliedCommand(), world_.timestep());
-  sensed_ = st;
-  sensed_.q = joints_.q();
-  sensed_.qd = joints_.qd();
-  est_ = state_faults_.active() ? &state_faults_.estimate(sensed_) : &sensed_;
+  joints_.read(st.q, st.qd, world_.appliedCommand(), world_.timestep());  // the encoders and torque sensors
   const sim::CameraFrame* f = frames_ ? frames_->deliver(t) : nullptr;
   frame_delivered_ = f != nullptr;
   if (f && keep_frames_) {

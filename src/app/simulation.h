@@ -14,6 +14,7 @@
 #include "robot/robot.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
+#include "sim/sensor_faults.h"
 #include "sim/imu_model.h"
 #include "sim/joint_sensors.h"
 #include "sim/gripper_driver.h"
@@ -49,10 +50,6 @@ class Simulation {
   double physicsUs() const { return physics_us_; }          // the world's step [us]
   long saturated() const { return saturated_; }             // torque entries the world clamped, so far
 
-  // The state the robot's computer got (the truth unless state faults are on).
-  const RobotState& estimate() const { return *est_; }
-  bool estimated() const { return state_faults_.active(); }
-
   const Scenario& scenario() const { return s_; }
   sim::World& world() { return world_; }
   const sim::World& world() const { return world_; }
@@ -70,9 +67,8 @@ class Simulation {
   std::unique_ptr<RobotModel> truth_model_;  // the truth's kinematics for the record
   sim::ImuModel imu_;            // the trunk IMU as it reads (noise, bias, walk, saturation)
   sim::JointSensors joints_;     // the encoders (counts, the drive's velocity) and the torque sensors
-  RobotState sensed_;            // the truth with the joints as their sensors read them
   bool imu_stepped_ = false, slipping_ = false;  // the IMU bias step and the slippery patch, once applied
-  sim::StateFaults state_faults_;
+  sim::SensorFaults sensor_faults_;
   sim::ActuatorFaults actuator_faults_;
   sim::GripperDriver gripper_;  // the 2F-85's own controller: the request into the motor's force
   ActuatorVector command_ = ActuatorVector::Zero();
@@ -81,7 +77,6 @@ class Simulation {
   sim::RgbdFrame last_frame_;
   int bottle_ = -1;
   sim::Measurements meas_;
-  const RobotState* est_ = &meas_.state;
   RobotSensors sensors_;
   CameraFrameIn frame_in_;
   TickRecord rec_;

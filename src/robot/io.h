@@ -28,10 +28,9 @@ struct CameraFrameIn {
   const float* depth_m = nullptr;  // z-depth [m], 0 = invalid
 };
 
-// TRANSITIONAL (issue 26 removes it): what the robot's computer still takes from the simulator until it has its
-// own state estimator: the base pose and twist (with the state faults applied when they are on). Nothing else of
-// the simulator crosses.
-struct TruthUntilEstimator {
+// An external reference of the base's state (motion capture, or a simulator's truth). The robot runs on it only
+// with estimation.source = truth, for comparison with its own estimator; with ekf (the default) it never reads it.
+struct BaseReference {
   Eigen::Vector3d base_pos = Eigen::Vector3d::Zero();              // trunk origin, world [m]
   Eigen::Quaterniond base_quat = Eigen::Quaterniond::Identity();   // world <- trunk
   Eigen::Vector3d base_linvel_world = Eigen::Vector3d::Zero();     // [m/s]
@@ -46,7 +45,7 @@ struct RobotSensors {
   ActuatorVector tau_measured = ActuatorVector::Zero();  // joint torques [N m] and the gripper's effort [N]
   GripperStatus gripper;                  // its status register (robot/model/robot_state.h)
   const CameraFrameIn* frame = nullptr;   // a frame delivered at this tick, or nullptr
-  TruthUntilEstimator truth_base_until_estimator;
+  BaseReference base_reference;          // estimation.source = truth only
 };
 
 struct RobotCommand {
@@ -56,28 +55,34 @@ struct RobotCommand {
   GripperRequest gripper;
 };
 
-// The RobotState the controllers run on, from the sensors (the feet's contacts: Robot::tick estimates them).
+// The RobotState's time, joints and gripper from the sensors (its base comes from the estimator, or from the
+// reference with estimation.source = truth; its feet's contacts from Robot::tick's contact estimator).
 inline void stateOf(const RobotSensors& s, RobotState& st) {
-  const TruthUntilEstimator& b = s.truth_base_until_estimator;
   st.time_s = s.time_s;
-  st.base_pos = b.base_pos;
-  st.base_quat = b.base_quat;
-  st.base_linvel_world = b.base_linvel_world;
-  st.base_angvel_body = b.base_angvel_body;
   st.q = s.q;
   st.qd = s.qd;
   st.gripper = s.gripper;
 }
 
-// The reverse, for callers that hold a RobotState (the simulation, tests): the base into the transitional field,
-// the joints into the encoders, the gripper's status.
-inline void sensorsOf(const RobotState& st, RobotSensors& s) {
-  TruthUntilEstimator& b = s.truth_base_until_estimator;
-  s.time_s = st.time_s;
+inline void baseOf(const BaseReference& b, RobotState& st) {
+  st.base_pos = b.base_pos;
+  st.base_quat = b.base_quat;
+  st.base_linvel_world = b.base_linvel_world;
+  st.base_angvel_body = b.base_angvel_body;
+}
+
+// The reverse, for callers that hold a RobotState (the simulation, tests).
+inline void baseReferenceOf(const RobotState& st, BaseReference& b) {
   b.base_pos = st.base_pos;
   b.base_quat = st.base_quat;
   b.base_linvel_world = st.base_linvel_world;
   b.base_angvel_body = st.base_angvel_body;
+}
+
+// The base into the reference, the joints into the encoders, the gripper's status.
+inline void sensorsOf(const RobotState& st, RobotSensors& s) {
+  s.time_s = st.time_s;
+  baseReferenceOf(st, s.base_reference);
   s.q = st.q;
   s.qd = st.qd;
   s.gripper = st.gripper;

@@ -34,8 +34,7 @@ std::unique_ptr<behavior::Behaviour> makeBehaviour(const RobotParams& p, const R
 Robot::Robot(const RobotParams& p)
     : p_(p),
       model_(std::make_unique<RobotModel>(p.model_file.empty() ? robotModelPath() : p.model_file)),
-      contacts_(p.estimation.contact),
-      base_est_(p.estimation.base) {
+      estimator_(p.estimation) {
   const RobotModel& model = *model_;
   vision::PerceptionParams& pp = p_.perception;
   pp.width = p_.camera.width;
@@ -61,22 +60,16 @@ Robot::~Robot() = default;
 const RobotCommand& Robot::tick(const RobotSensors& s) {
   stateOf(s, state_);
   const double t = state_.time_s;
-  // The EKF always runs (with estimation.source=truth in the shadow of the truth, for the report); with ekf the
-  // robot runs on it.
-  const bool ekf = p_.estimation.source == estimation::EstimationParams::Source::Ekf;
-  predictBase(s);
-  if (ekf) writeBase(base_est_.estimate());
-  model_->update(state_);
-  // No foot sensor: contact from the torques the legs applied (estimation/contact_estimator.h).
-  contacts_.update(*model_, state_.qd, s.tau_measured, p_.period_s);
-  for (int l = 0; l < kNumLegs; ++l) {
-    state_.foot_contact[l] = contacts_.contact(l);
-    state_.foot_force_n[l] = contacts_.force(l).norm();
+  // The estimator always runs (with estimation.source=truth in the shadow of the reference, for the report); with
+  // ekf the robot runs on it.
+  if (p_.estimation.source == estimation::EstimationParams::Source::Truth) baseOf(s.base_reference, state_);
+  if (!estimator_.started()) {  // the first tick: the pose the legs stand the robot at
+    model_->update(state_);
+    estimator_.align(*model_, s.imu, state_);
   }
-  // The legs' odometry corrects the prediction (the model keeps the predicted base for this tick: the correction
-  // of one tick is far below what the controllers resolve).
-  base_est_.update(*model_, state_.qd, contacts_);
-  if (ekf) writeBase(base_est_.estimate());
+  estimator_.predict(s.imu, p_.period_s, state_);
+  model_->update(state_);
+  estimator_.correct(s, *model_, p_.period_s, state_);
   keepPose(t);
   perception_->beginTick(t);
   reportFrameTiming(t, s.frame != nullptr);
@@ -91,32 +84,6 @@ const RobotCommand& Robot::tick(const RobotSensors& s) {
   cmd_.tau = wbc_->update(*model_, state_, *refs_, p_.period_s);
   cmd_.gripper = wbc_->gripperRequest();
   return cmd_;
-}
-
-// The odometry frame is the world when the robot first stands on its four feet (the simulator drops it a few
-// millimetres at t = 0; a robot's map frame is registered once): until its feet have carried it for
-// kSettleTicks, the estimate starts again from the transitional base state; from then on only the IMU and the
-// legs move it.
-void Robot::predictBase(const RobotSensors& s) {
-  constexpr int kSettleTicks = 50;
-  if (settled_ticks_ < kSettleTicks) {
-    bool all = true;
-    for (int l = 0; l < kNumLegs; ++l) all = all && contacts_.contact(l);
-    settled_ticks_ = all ? settled_ticks_ + 1 : 0;
-  }
-  if (settled_ticks_ < kSettleTicks) {
-    const TruthUntilEstimator& b = s.truth_base_until_estimator;
-    base_est_.reset(b.base_pos, b.base_quat, b.base_linvel_world);
-  } else {
-    base_est_.predict(s.imu, p_.period_s);
-  }
-}
-
-void Robot::writeBase(const estimation::BaseEstimate& e) {
-  state_.base_pos = e.pos;
-  state_.base_quat = e.quat;
-  state_.base_linvel_world = e.linvel_world;
-  state_.base_angvel_body = e.angvel_body;
 }
 
 void Robot::keepPose(double t) {
@@ -193,11 +160,11 @@ void Robot::report(RobotReport& r) const {
   r.wbc = wbc_->output();
   if (const locomotion::LocomotionController* loco = wbc_->locomotion()) r.grf = loco->telemetry().forces.F;
   for (int l = 0; l < kNumLegs; ++l) {
-    r.foot_contact[l] = contacts_.contact(l);
-    r.foot_force_est[l] = contacts_.force(l);
+    r.foot_contact[l] = estimator_.contacts().contact(l);
+    r.foot_force_est[l] = estimator_.contacts().force(l);
   }
   r.estimation_source = estimation::toString(p_.estimation.source);
-  r.base = base_est_.estimate();
+  r.base = estimator_.base().estimate();
   const control::Supervisor& sup = wbc_->supervisor();
   r.damping = sup.tripped();
   r.trip_reason = sup.reason();

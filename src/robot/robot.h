@@ -12,7 +12,7 @@
 #include "robot/behavior/sag_context.h"
 #include "robot/behavior/teleop.h"
 #include "robot/control/whole_body_controller.h"
-#include "robot/estimation/estimation.h"
+#include "robot/estimation/state_estimator.h"
 #include "robot/io.h"
 #include "robot/model/robot_model.h"
 #include "robot/robot_params.h"
@@ -83,8 +83,6 @@ class Robot {
     Eigen::Vector3d cam_pos, base_pos;
     Eigen::Matrix3d cam_rot, base_rot;
   };
-  void predictBase(const RobotSensors& s);
-  void writeBase(const estimation::BaseEstimate& e);
   void keepPose(double t);
   const PoseAt* poseAt(double stamp) const;
   void perceive(double t, const CameraFrameIn& f);
@@ -95,9 +93,7 @@ class Robot {
 
   RobotParams p_;
   std::unique_ptr<RobotModel> model_;
-  estimation::ContactEstimator contacts_;
-  estimation::BaseEstimator base_est_;
-  int settled_ticks_ = 0;  // ticks with all four feet in contact, before the odometry starts
+  estimation::StateEstimator estimator_;
   RobotState state_;
   RobotCommand cmd_;
   EventQueue events_;

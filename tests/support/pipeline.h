@@ -28,17 +28,20 @@ struct Pipeline {
 
   explicit Pipeline(const std::string& scenario, const std::vector<std::string>& sets = {})
       : s(app::loadScenario(scenario, sets)), sim(s), world(sim.world()), robot(sim.robot()), model(robot.model()) {}
-  // The robot's part of a tick (what runs on the robot) on a given state: the state as the sensors' readings in
-  // (with the torques the world applied at its last step, from which the robot tells its feet's contacts),
-  // torques out.
-  // The IMU reads the world's truth (an ideal IMU: these tests set the state, not the sensors' errors).
-  const ActuatorVector& control(const RobotState& st) {
-    sensorsOf(st, sensors_);
+  // What ideal sensors read of the world now: the truth's joints, the IMU, the torques the world applied at its
+  // last step, and the base's reference (the robot reads it only with estimation.source=truth). Tests change these
+  // readings, not the world.
+  RobotSensors readSensors() const {
+    RobotSensors r;
     const sim::Measurements m = world.measure();
-    sensors_.imu = {m.imu_acc, m.imu_gyro};
-    sensors_.tau_measured = world.appliedCommand();
-    return robot.tick(sensors_).tau;
+    sensorsOf(m.state, r);
+    r.imu = {m.imu_acc, m.imu_gyro};
+    r.tau_measured = world.appliedCommand();
+    return r;
   }
+  // The robot's part of a tick (what runs on the robot) on these readings: torques out.
+  const ActuatorVector& control(const RobotSensors& r) { return robot.tick(r).tau; }
+  const ActuatorVector& control() { return control(readSensors()); }
   const control::WholeBodyOutput& out() const { return robot.wbc().output(); }
   // One Simulation step; returns the torques the world applied (after clamping). After a fall the world steps
   // on (the runner would stop there; tests watch what follows).
@@ -49,9 +52,6 @@ struct Pipeline {
   void run(double seconds) {
     for (int k = 0; k < static_cast<int>(seconds / world.timestep()); ++k) tick();
   }
-
- private:
-  RobotSensors sensors_;
 };
 
 // Runs a scenario through the runner (no video, no progress) into a temporary folder; returns summary.json.

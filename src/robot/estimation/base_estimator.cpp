@@ -24,11 +24,13 @@ Eigen::Quaterniond expQuat(const Eigen::Vector3d& phi) {
 
 BaseEstimator::BaseEstimator(const BaseEstimatorParams& p) : p_(p) {}
 
-void BaseEstimator::reset(const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat, const Eigen::Vector3d& linvel) {
+void BaseEstimator::reset(const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat, const Eigen::Vector3d& linvel,
+                          const Eigen::Vector3d& angvel_body) {
   x_ = BaseEstimate{};
   x_.pos = pos;
   x_.quat = quat.normalized();
   x_.linvel_world = linvel;
+  x_.angvel_body = gyro_ = angvel_body;
   P_.setZero();
   anchored_.fill(false);
   stance_ticks_.fill(0);

@@ -59,8 +59,9 @@ class BaseEstimator {
   using Matrix15 = Eigen::Matrix<double, 15, 15>;
 
   explicit BaseEstimator(const BaseEstimatorParams& p = {});
-  // Starts the odometry frame at this pose (the world at the first tick), at rest.
-  void reset(const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat, const Eigen::Vector3d& linvel_world);
+  // Starts the odometry at this pose and twist (start_alignment.h: the pose the robot stands at).
+  void reset(const Eigen::Vector3d& pos, const Eigen::Quaterniond& quat, const Eigen::Vector3d& linvel_world,
+             const Eigen::Vector3d& angvel_body = Eigen::Vector3d::Zero());
   bool initialised() const { return initialised_; }
   // (IMU reading, tick period) => the predicted state.
   void predict(const ImuReading& imu, double dt);

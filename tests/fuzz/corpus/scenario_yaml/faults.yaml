@@ -1,7 +1,7 @@
 # Every fault on at once (sim/faults.h), at the issue's levels.
 faults:
-  state: {noise: true, orientation_bias_rad: [0.01, 0, 0], q_bias_rad: 0.001, stuck_channel: LF_KFE, stuck_start_s: 1,
-          stuck_ticks: 10, dropout_channel: base_orientation, dropout_start_s: 2, dropout_ticks: 3}
+  state: {noise: true, accel_bias_mps2: [0.1, 0, 0], q_bias_rad: 0.001, stuck_channel: LF_KFE, stuck_start_s: 1,
+          stuck_ticks: 10, dropout_channel: imu, dropout_start_s: 2, dropout_ticks: 3}
   model: {trunk_mass_scale: 1.1, trunk_inertia_scale: 0.9, com_offset_m: [0.02, 0, 0], arm_payload_kg: 2, leg_mass_scale: 0.9}
   actuator: {delay_ticks: 3, scale_joint: RF_HFE, scale: 0.5, limp_joint: J7, limp_start_s: 1}
   world:
