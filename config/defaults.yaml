@@ -195,19 +195,25 @@ command:                          # base commands, horizontal frame, rate-limite
   pitch_deg: 0.0                  # base pitch [deg], positive nose down, [-90, 90]
 
 estimation:                       # what the robot's computer infers from its own sensors
-  source: truth                   # the base state: ekf (its own estimator) or truth (the simulator's, for comparison)
+  source: ekf                     # the base state: ekf (its own estimator) or truth (the simulator's, for comparison)
   ekf:                            # error-state EKF: IMU prediction, leg-odometry update (robot/estimation/base_estimator.h)
     gyro_noise: 0.001             # gyro white noise density [rad/s/sqrt(Hz)], (0, 1]
     accel_noise: 0.02             # accelerometer white noise density [m/s^2/sqrt(Hz)], (0, 10]
     gyro_bias_walk: 0.00001       # gyro bias random walk [rad/s^2/sqrt(Hz)], (0, 1]
     accel_bias_walk: 0.0001       # accelerometer bias random walk [m/s^3/sqrt(Hz)], (0, 10]
-    leg_velocity_sigma: 0.05      # one stance foot's base-velocity measurement, per axis [m/s], (0, 10]
+    leg_velocity_sigma: 0.125     # one stance foot's base-velocity measurement, per axis [m/s], (0, 10]: 0.05 of
+                                  #   noise, x 2.5 because the drive's 50 Hz filter correlates it over 2 tau = 6.4
+                                  #   ticks (at 0.05 the stiff velocity arm went unstable on the EKF)
     slip_gate: 16.27              # chi-square (3 dof, 0.1%) beyond which a stance foot is taken as slipping, (0, 1e6]
+    slip_sigma: 0.05              # ... measured against this noise of a still foot's velocity, per axis [m/s], (0, 10]
     position_walk: 0.01           # process noise on the position [m/sqrt(s)], (0, 10] (the legs' errors are not
                                   #   white: it keeps the height anchors below their weight)
     flat_ground: true             # the feet stand on one flat floor: each stance foot anchors the height at the
                                   #   floor's (false: at its touchdown height; the height then ratchets ~1 mm/s)
     anchor_delay_ticks: 30        # a stance foot anchors the height this long after its touchdown [ticks], 0..1000
+    velocity_delay_ticks: 40      # a stance foot measures the base velocity this long after its touchdown [ticks],
+                                  #   0..1000: a foot lands moving and slides ~3.8 mm in its first 30-45 ms (trot-
+                                  #   in-place, MuJoCo's contact); taken as still, the odometry drifted 2.5 mm/s
     init_gyro_bias_sigma: 1.0e-5  # the gyro bias at the start [rad/s], (0, 1] (KVH 1775: 2.4e-7; BMI088: 9.7e-6)
     init_accel_bias_sigma: 0.01   # the accelerometer bias at the start [m/s^2], (0, 10] (KVH: 4.9e-4; BMI088: 0.02)
     foot_height_sigma: 0.005      # a stance foot's height above its touchdown anchor, per tick [m], (0, 1]

@@ -123,9 +123,10 @@ TEST(Estimator, WalkingOnItsOwnEstimateTheOdometryHoldsAndTheYawDoesNotDrift) {
 
 // Faults on the sensors reach the estimator. A gyro bias step of 0.005 rad/s (0.29 deg/s) on the roll axis at
 // 5 s: the EKF, whose roll is observed through gravity and the legs' velocities, holds the attitude within
-// 0.5 deg RMS (measured 0.33) and the odometry within 1.5% (0.94%). One foot on a slippery patch (friction 0.05
-// from 3 s): the gate drops its slipping stance updates, twice as many as the nominal walk's and more (measured
-// 3128 against 1291), and the odometry holds within 1.5% (1.09%).
+// 0.5 deg RMS (measured 0.34) and the odometry within 1.5% (0.75%). One foot on a slippery patch (friction 0.05
+// from 3 s): the gate drops its slipping stance updates, more than twice the nominal walk's (measured 53 against
+// 0: the touchdown's slide is not measured, estimation.ekf.velocity_delay_ticks), and the odometry holds within
+// 1.5% (1.33%).
 TEST(Estimator, AGyroBiasStepAndASlippingFootAreAbsorbedByTheEkf) {
   const std::vector<std::string> base = {"camera.enabled=false", "estimation.source=ekf"};
   auto with = [&](std::vector<std::string> extra) {

@@ -310,10 +310,12 @@ const ConfigTable<estimation::EstimationParams>& estimationTable() {
       .number("estimation.ekf.accel_bias_walk", base(&BP::accel_bias_walk), "m/s^3/sqrt(Hz)", Range::leftOpen(0, 10))
       .number("estimation.ekf.leg_velocity_sigma", base(&BP::leg_velocity_sigma), "m/s", Range::leftOpen(0, 10))
       .number("estimation.ekf.slip_gate", base(&BP::slip_gate), "chi-square", Range::leftOpen(0, 1e6))
+      .number("estimation.ekf.slip_sigma", base(&BP::slip_sigma), "m/s", Range::leftOpen(0, 10))
       .number("estimation.ekf.position_walk", base(&BP::position_walk), "m/sqrt(s)", Range::leftOpen(0, 10))
       .number("estimation.ekf.foot_height_sigma", base(&BP::foot_height_sigma), "m", Range::leftOpen(0, 1))
       .flag("estimation.ekf.flat_ground", base(&BP::flat_ground))
       .integer("estimation.ekf.anchor_delay_ticks", base(&BP::anchor_delay_ticks), "ticks", 0, 1000)
+      .integer("estimation.ekf.velocity_delay_ticks", base(&BP::velocity_delay_ticks), "ticks", 0, 1000)
       .number("estimation.ekf.init_gyro_bias_sigma", base(&BP::init_gyro_bias_sigma), "rad/s", Range::leftOpen(0, 1))
       .number("estimation.ekf.init_accel_bias_sigma", base(&BP::init_accel_bias_sigma), "m/s^2",
               Range::leftOpen(0, 10));

@@ -78,8 +78,14 @@ void BaseEstimator::update(const RobotModel& model, const JointVector& qd, const
   if (!initialised_ || !qd.allFinite()) return;
   const Eigen::Vector3d w_world = x_.quat.toRotationMatrix() * x_.angvel_body;
   const Eigen::Matrix3d Rm = Eigen::Matrix3d::Identity() * p_.leg_velocity_sigma * p_.leg_velocity_sigma;
+  const Eigen::Matrix3d Rgate = Eigen::Matrix3d::Identity() * p_.slip_sigma * p_.slip_sigma;
   for (int l = 0; l < kNumLegs; ++l) {
     if (!feet.contact(l)) continue;
+    // A foot lands moving and slides a few millimetres while its load builds up: not yet a still contact.
+    if (stance_ticks_[l] < p_.velocity_delay_ticks) {
+      ++stance_ticks_[l];
+      continue;
+    }
     const auto qd_l = qd.segment<3>(kLegJoint + 3 * l);
     const Eigen::Vector3d r = model.footPosition(l) - model.basePosition();
     const Eigen::Vector3d v_rel = model.footJacobian(l).middleCols<3>(kLegDof + 3 * l) * qd_l;
@@ -88,7 +94,9 @@ void BaseEstimator::update(const RobotModel& model, const JointVector& qd, const
     const Eigen::Vector3d v_roll = w_foot.cross(Eigen::Vector3d(0, 0, model.footRadius(l)));
     const Eigen::Vector3d z = v_roll - w_world.cross(r) - v_rel;  // the base velocity this stance foot implies
     const Eigen::Vector3d y = z - x_.linvel_world;
-    const Eigen::Matrix3d S = P_.block<3, 3>(kV, kV) + Rm;
+    // The gate tests against one tick's noise (slip_sigma), not against the update's weight of a correlated
+    // measurement (leg_velocity_sigma): a foot sliding at a few cm/s is caught either way.
+    const Eigen::Matrix3d S = P_.block<3, 3>(kV, kV) + Rgate;
     const Eigen::LLT<Eigen::Matrix3d> llt(S);
     if (llt.info() != Eigen::Success || !y.allFinite()) continue;
     if (y.dot(llt.solve(y)) > p_.slip_gate) {  // a slipping foot (or a false contact): not this tick
@@ -158,6 +166,9 @@ void BaseEstimator::apply(const Eigen::Matrix<double, M, 15>& H, const Eigen::Ma
   // (I - K H) P (I - K H)^T + K R K^T expanded into rank-M terms: the same for any K, at 15 x M x 15 per product.
   const Eigen::Matrix<double, 15, M> KS = K * S;
   P_ += KS * K.transpose() - K * PHt.transpose() - PHt * K.transpose();
+  // The expanded form is symmetric only up to rounding, which a million updates add up into a covariance that is
+  // no longer positive definite (measured: the gains blew up after 56 s of trotting): keep it symmetric.
+  P_ = (0.5 * (P_ + P_.transpose())).eval();
 }
 
 void BaseEstimator::correct(const Vector15& dx) {

@@ -33,11 +33,13 @@ struct BaseEstimatorParams {
   double gyro_bias_walk = 1e-5;     // [rad/s^2/sqrt(Hz)]
   double accel_bias_walk = 1e-4;    // [m/s^3/sqrt(Hz)]
   double position_walk = 0.01;      // [m/sqrt(s)]
-  double leg_velocity_sigma = 0.05; // one stance foot's velocity measurement, per axis [m/s]
+  double leg_velocity_sigma = 0.125; // one stance foot's velocity measurement, per axis [m/s]
   double foot_height_sigma = 0.005;
   bool flat_ground = true;          // the feet stand on one flat floor (the scenes' floor)
-  int anchor_delay_ticks = 30;      // the anchor is taken this long after the touchdown [ticks] // a stance foot's height above its touchdown, per tick [m]
-  double slip_gate = 16.27;         // chi-square, 3 dof, 0.1%: beyond, the foot is taken as slipping
+  int anchor_delay_ticks = 30;      // the anchor is taken this long after the touchdown [ticks]
+  int velocity_delay_ticks = 40;    // a stance foot measures the velocity from this long after its touchdown [ticks]
+  double slip_gate = 16.27;         // chi-square, 3 dof, 0.1%: beyond, the foot is taken as slipping ...
+  double slip_sigma = 0.05;         // ... against one tick's noise of a still foot's velocity, per axis [m/s]
   // Initial uncertainty.
   double init_attitude_sigma_rad = 0.01, init_velocity_sigma = 0.05, init_gyro_bias_sigma = 1e-5,
          init_accel_bias_sigma = 0.01;
