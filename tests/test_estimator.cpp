@@ -86,9 +86,10 @@ TEST(BaseEstimator, ANaNImuSampleCoasts) {
 // KVH 1775-like IMU, 17-bit encoders with the drive's 50 Hz velocity filter, torque sensors with noise and
 // offsets): the issue's figures for leg-IMU odometry (quadruped proprioceptive odometry reports 0.1-2% of the
 // distance): position within 1.5% of the distance walked, velocity RMS within 0.05 m/s, attitude RMS within
-// 0.5 deg. Measured: 0.65%, 0.016 m/s, 0.04 deg, a yaw drift of 0.002 deg. And the robot walked as it always did
-// (truth drives it). The contact estimate is on at 25 foot-ticks where the simulator has no contact, the same
-// count in walk, turn and trot-in-place: the drop onto the floor at t = 0, which all runs share.
+// 0.5 deg. Measured: 0.30%, 0.005 m/s, 0.01 deg, a yaw drift of 0.0015 deg. And the robot walked as it always did
+// (the reference drives it). The contact estimate is on at 25 foot-ticks where the simulator has no contact, the
+// same count in walk, turn and trot-in-place: the drop onto the floor at t = 0 (spawned 8 mm above), which all
+// runs share.
 TEST(Estimator, WalkingTheShadowEkfKeepsItsPositionWithin1p5PercentOfTheDistance) {
   bool ok = false;
   const nlohmann::json j = test::runSummary("walk", {"camera.enabled=false", "estimation.source=truth"}, &ok);
@@ -104,9 +105,8 @@ TEST(Estimator, WalkingTheShadowEkfKeepsItsPositionWithin1p5PercentOfTheDistance
   EXPECT_EQ(e["imu"], "tactical");
 }
 
-// Walking on the EKF (the robot runs on it): the figures hold, and the yaw drifts by nothing but the gyro's error
-// (the legs' updates do not move it: measured 0.001 deg in 20 s) and the height by millimetres (the feet anchor
-// it on the floor: measured 6 mm).
+// Walking on the EKF (the robot runs on it, the default): the figures hold (measured 0.35%, 0.010 m/s, 0.013 deg),
+// and the yaw drifts by nothing but the gyro's error (the legs' updates do not move it: 0.0015 deg in 20 s).
 TEST(Estimator, WalkingOnItsOwnEstimateTheOdometryHoldsAndTheYawDoesNotDrift) {
   bool ok = false;
   const nlohmann::json j = test::runSummary("walk", {"camera.enabled=false", "estimation.source=ekf"}, &ok);
@@ -147,18 +147,18 @@ TEST(Estimator, AGyroBiasStepAndASlippingFootAreAbsorbedByTheEkf) {
   EXPECT_GT(slip["estimation"]["slip_rejections"].get<long>(), 2 * nominal["estimation"]["slip_rejections"].get<long>());
 }
 
-// The robot trotting in place on its own estimate for 20 s: it keeps standing and its height (the truth's)
-// within 2 cm of the command. The estimate's position error grows by ~2.5 mm/s here (the feet creep ~2.5 mm
-// forward per loaded stance in MuJoCo's contact, which the legs' odometry takes for the base moving back): the
-// issue's 5 cm in 120 s is not met (the note of issue 26 says so); the bound is today's figure.
-TEST(Estimator, TrottingInPlaceOnItsOwnEstimateTheRobotKeepsItsHeight) {
+// The issue's figure: trotting in place on its own estimate for 120 s, the estimate ends within 5 cm of the truth
+// and its yaw within 1 deg (measured: 5.0 mm, 8e-5 deg; before the touchdown's slide was left out of the
+// odometry, 2.5 mm/s of drift), and the robot keeps its height (the truth's) within 2 cm of the command.
+TEST(Estimator, TrottingInPlace120sOnItsOwnEstimateItEndsWithin5cmAnd1Degree) {
   bool ok = false;
-  const nlohmann::json j = test::runSummary("trot-in-place", {"camera.enabled=false", "estimation.source=ekf"}, &ok);
+  const nlohmann::json j = test::runSummary("trot-in-place", {"camera.enabled=false", "scenario.duration_s=120"}, &ok);
   EXPECT_TRUE(ok) << j["checks"].dump();
   EXPECT_EQ(j["estimation"]["source"], "ekf");
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_LT(j["metrics"]["base_height_max_error_m"].get<double>(), 0.02);
-  EXPECT_LT(j["estimation"]["position_error_end_m"].get<double>(), 0.10);
+  EXPECT_LT(j["estimation"]["position_error_end_m"].get<double>(), 0.05);
+  EXPECT_LT(std::fabs(j["estimation"]["yaw_drift_deg"].get<double>()), 1.0);
   EXPECT_LT(j["estimation"]["attitude_rms_deg"].get<double>(), 0.5);
 }
 
@@ -178,5 +178,23 @@ TEST(Estimator, ALostOrFrozenImuIsRiddenThroughOnTheEkf) {
     EXPECT_EQ(j["metrics"]["supervisor"], "none") << kind;
     EXPECT_LT(j["estimation"]["position_error_end_m"].get<double>(), 0.05) << kind;
     EXPECT_LT(j["estimation"]["attitude_rms_deg"].get<double>(), 0.5) << kind;
+  }
+}
+
+// The issue's pushes on the robot's own estimate: trotting in place, 300 N from the front and from the back and
+// 400 N from the side for 0.2 s (60 and 80 N s: a 0.4-0.6 m/s kick of the 140 kg robot); it recovers each, and
+// the estimate stays within centimetres of the truth through it.
+TEST(Estimator, OnItsOwnEstimateTheTrottingRobotRecoversFrom300NFrontAndBackAnd400NSidePushes) {
+  for (const char* force : {"[300.0, 0.0, 0.0]", "[-300.0, 0.0, 0.0]", "[0.0, 400.0, 0.0]"}) {
+    bool ok = false;
+    const nlohmann::json j = test::runSummary(
+        "push", {"camera.enabled=false",
+                 std::string("pushes=[{body: trunk, force: ") + force + ", start_s: 4.0, duration_s: 0.2}]"},
+        &ok);
+    EXPECT_TRUE(ok) << force << " " << j["checks"].dump();
+    EXPECT_EQ(j["estimation"]["source"], "ekf");
+    EXPECT_FALSE(j["fell"].get<bool>()) << force;
+    EXPECT_LT(j["estimation"]["position_error_max_m"].get<double>(), 0.05) << force;
+    EXPECT_LT(j["estimation"]["attitude_rms_deg"].get<double>(), 0.5) << force;
   }
 }
