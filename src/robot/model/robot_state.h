@@ -47,9 +47,11 @@ struct RobotState {
   Eigen::Vector3d base_angvel_body = Eigen::Vector3d::Zero();   // [rad/s]
   JointVector q = JointVector::Zero();   // kJointNames order [rad, m]
   JointVector qd = JointVector::Zero();  // [rad/s, m/s]
-  // Foot contact sensors (kLegNames order): true when the foot carries load.
+  // Foot contact (kLegNames order): true when the foot carries load. HyQReal has no foot sensor: in the robot's
+  // state this is its contact estimator's (estimation/contact_estimator.h); in the simulation's record, the truth.
   std::array<bool, kNumLegs> foot_contact{};
-  // Foot load cells: the magnitude of the contact force on each foot [N] (the supervisor's foot_force monitor).
+  // The magnitude of the ground-reaction force on each foot [N] (the supervisor's foot_force monitor): in the
+  // robot's state estimated from the leg's joint torques, in the record the simulator's contact force.
   std::array<double, kNumLegs> foot_force_n{};
   GripperStatus gripper;  // the gripper's status register
 };
