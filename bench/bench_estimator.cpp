@@ -47,6 +47,7 @@ struct RecordedTick {
   ImuReading imu;
   JointVector q, qd;
   ActuatorVector tau_measured;
+  estimation::ContactPrior prior{};  // the gait's, as the robot fused it
   double time_s = 0;
   Eigen::Vector3d robot_est_pos = Eigen::Vector3d::Zero();
 };
@@ -85,6 +86,7 @@ const Recording& recording() {
       t.time_s = m.state.time_s;
       const app::StepStatus status = sim.step();
       t.robot_est_pos = sim.report().base.pos;
+      t.prior = sim.report().contact_prior;
       r.ticks.push_back(t);
       if (status != app::StepStatus::Running) {
         char why[96];
@@ -124,7 +126,7 @@ class Replay {
     const auto t1 = Clock::now();
     model_.update(state_);
     const auto t2 = Clock::now();
-    estimator_.correct(sensors_, model_, dt_, state_);
+    estimator_.correct(sensors_, model_, dt_, in.prior, state_);
     const auto t3 = Clock::now();
     benchmark::DoNotOptimize(estimator_.base().estimate().pos.data());
     t.predict_s = seconds(t0, t1);

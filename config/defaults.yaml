@@ -220,6 +220,12 @@ estimation:                       # what the robot's computer infers from its ow
   contact:                        # foot contact from the joint torques (HyQReal has no foot sensor)
     on_n: 50.0                    # contact from this estimated normal force [N], (0, 10000]
     off_n: 25.0                   # until it drops below this [N], (0, 10000], <= on_n
+    force_scale_n: 6.0            # the force's logistic likelihood: a prior p moves both thresholds by
+                                  #   force_scale_n ln(p / (1 - p)) [N], (0, 1000] (estimation/contact_prior.h)
+    prior:                        # the gait's schedule as P(contact) (Bledt et al. 2018); 0.5 everywhere: none
+      stance: 0.9                 # in the scheduled stance and standing, (0, 1): thresholds 13 N lower
+      swing: 0.1                  # in mid-swing, (0, 1): 13 N higher
+      transition_s: 0.03          # even odds at the scheduled liftoff and touchdown, within this [s], (0, 1]
 
 sensors:                          # what the robot's sensors read of the simulator's truth (docs/sensors.md)
   imu: tactical                   # the trunk IMU at 1 kHz (sim/imu_model.h): tactical (KVH 1775, HyQReal's: ARW

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "robot/estimation/contact_estimator.h"
+#include "robot/estimation/contact_prior.h"
 #include "support/pipeline.h"
 
 using namespace sag;
@@ -62,8 +63,68 @@ TEST(ContactEstimator, ASingularLegGivesNoForceAndNoContact) {
   estimation::ContactEstimator c;
   ActuatorVector tau = ActuatorVector::Zero();
   tau[kLegJoint + 1] = 100;
-  c.update(model, st.qd, tau, 1e-3);
+  c.update(model, st.qd, tau, 1e-3, estimation::evenOdds());
   EXPECT_TRUE(c.force(0).allFinite());
   EXPECT_EQ(c.force(0).norm(), 0.0);
   EXPECT_FALSE(c.contact(0));
+}
+
+// The gait's prior (contact_prior.h): likely in stance and standing, unlikely in mid-swing, even at the swing's
+// two ends and in a late search.
+TEST(ContactPrior, FollowsTheSchedule) {
+  const estimation::ContactPriorParams p;
+  locomotion::GaitState g;
+  for (double v : estimation::contactPrior(g, p)) EXPECT_EQ(v, p.stance);  // standing
+  g.trotting = true;
+  g.swing_duration_s = 0.3;
+  g.mode = {locomotion::LegMode::Stance, locomotion::LegMode::Swing, locomotion::LegMode::Swing,
+            locomotion::LegMode::LateSearch};
+  g.swing_progress = {0, 1e-9, 0.5, 1};
+  g.swing_time_left = {0, 0.3, 0.15, 0};
+  const estimation::ContactPrior c = estimation::contactPrior(g, p);
+  EXPECT_EQ(c[0], p.stance);
+  EXPECT_NEAR(c[1], 0.5, 1e-6);                   // just lifted off
+  EXPECT_NEAR(c[2], p.swing, 1e-5);               // mid-swing: 5 transition widths from either end
+  EXPECT_EQ(c[3], 0.5);
+  g.swing_time_left[2] = p.transition_s;          // one width before the scheduled touchdown
+  EXPECT_NEAR(estimation::contactPrior(g, p)[2], p.swing + (0.5 - p.swing) * std::exp(-0.5), 1e-12);
+}
+
+namespace {
+
+struct ContactTicks {
+  long ticks = 0, missed = 0, wrong = 0;
+};
+
+// Trotting in place from 1 s to 6 s: the robot's contacts against the simulator's (a foot pressed by 5 N or more).
+ContactTicks trottingContacts(const std::vector<std::string>& sets) {
+  std::vector<std::string> all = {"camera.enabled=false"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  test::Pipeline p("trot-in-place", all);
+  ContactTicks c;
+  for (int k = 0; k < 6000; ++k) {
+    p.tick();
+    if (p.world.time() < 1.0) continue;
+    for (int l = 0; l < kNumLegs; ++l) {
+      const bool truth = p.sim.record().state.foot_contact[l], est = p.sim.report().foot_contact[l];
+      ++c.ticks;
+      c.missed += truth && !est;
+      c.wrong += truth != est;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+// Fusing the schedule: a stance foot is kept while its load ramps out before the liftoff (the thresholds 13 N
+// lower), so a quarter fewer ticks are missed than on the force alone (measured: 74 against 114 of 20 000), and
+// none are added in the swing (the thresholds 13 N higher there).
+TEST(ContactEstimator, TheGaitsPriorMissesFewerStanceTicksThanTheForceAlone) {
+  const ContactTicks fused = trottingContacts({});
+  const ContactTicks force = trottingContacts({"estimation.contact.prior.stance=0.5",
+                                               "estimation.contact.prior.swing=0.5"});
+  EXPECT_LT(fused.missed, 0.75 * force.missed) << fused.missed << " vs " << force.missed;
+  EXPECT_LT(fused.wrong, force.wrong) << fused.wrong << " vs " << force.wrong;
+  EXPECT_LT(fused.wrong, 0.03 * fused.ticks);
 }

@@ -304,6 +304,14 @@ const ConfigTable<estimation::EstimationParams>& estimationTable() {
               std::vector<std::pair<std::string, EP::Source>>{{"ekf", EP::Source::Ekf}, {"truth", EP::Source::Truth}})
       .number("estimation.contact.on_n", [](EP& p) -> auto& { return p.contact.on_n; }, "N", Range::leftOpen(0, 1e4))
       .number("estimation.contact.off_n", [](EP& p) -> auto& { return p.contact.off_n; }, "N", Range::leftOpen(0, 1e4))
+      .number("estimation.contact.force_scale_n", [](EP& p) -> auto& { return p.contact.force_scale_n; }, "N",
+              Range::leftOpen(0, 1e3))
+      .number("estimation.contact.prior.stance", [](EP& p) -> auto& { return p.contact.prior.stance; }, "",
+              Range::open(0, 1))
+      .number("estimation.contact.prior.swing", [](EP& p) -> auto& { return p.contact.prior.swing; }, "",
+              Range::open(0, 1))
+      .number("estimation.contact.prior.transition_s", [](EP& p) -> auto& { return p.contact.prior.transition_s; },
+              "s", Range::leftOpen(0, 1))
       .number("estimation.ekf.gyro_noise", base(&BP::gyro_noise), "rad/s/sqrt(Hz)", Range::leftOpen(0, 1))
       .number("estimation.ekf.accel_noise", base(&BP::accel_noise), "m/s^2/sqrt(Hz)", Range::leftOpen(0, 10))
       .number("estimation.ekf.gyro_bias_walk", base(&BP::gyro_bias_walk), "rad/s^2/sqrt(Hz)", Range::leftOpen(0, 1))

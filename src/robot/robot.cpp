@@ -69,7 +69,11 @@ const RobotCommand& Robot::tick(const RobotSensors& s) {
   }
   estimator_.predict(s.imu, p_.period_s, state_);
   model_->update(state_);
-  estimator_.correct(s, *model_, p_.period_s, state_);
+  // The schedule's prior from the gait of the last tick (this tick's gait runs on this tick's contacts).
+  const locomotion::LocomotionController* loco = wbc_->locomotion();
+  const estimation::ContactPriorParams& cp = p_.estimation.contact.prior;
+  contact_prior_ = loco ? estimation::contactPrior(loco->gait(), cp) : estimation::standingPrior(cp);
+  estimator_.correct(s, *model_, p_.period_s, contact_prior_, state_);
   keepPose(t);
   perception_->beginTick(t);
   reportFrameTiming(t, s.frame != nullptr);
@@ -163,6 +167,7 @@ void Robot::report(RobotReport& r) const {
     r.foot_contact[l] = estimator_.contacts().contact(l);
     r.foot_force_est[l] = estimator_.contacts().force(l);
   }
+  r.contact_prior = contact_prior_;
   r.estimation_source = estimation::toString(p_.estimation.source);
   r.base = estimator_.base().estimate();
   const control::Supervisor& sup = wbc_->supervisor();

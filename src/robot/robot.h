@@ -32,6 +32,7 @@ struct RobotReport {
   // force estimated from the joint torques, ON the foot, world [N].
   std::array<bool, kNumLegs> foot_contact{};
   std::array<Eigen::Vector3d, kNumLegs> foot_force_est{};
+  estimation::ContactPrior contact_prior{};  // the gait's P(contact) the estimate fused (contact_prior.h)
   // Where the base state the robot ran on came from ("ekf" or "truth"), and the EKF's estimate (odometry frame;
   // with truth it runs in the shadow, for comparison).
   const char* estimation_source = "";
@@ -94,6 +95,7 @@ class Robot {
   RobotParams p_;
   std::unique_ptr<RobotModel> model_;
   estimation::StateEstimator estimator_;
+  estimation::ContactPrior contact_prior_ = estimation::evenOdds();  // the gait's, for this tick's contacts
   RobotState state_;
   RobotCommand cmd_;
   EventQueue events_;

@@ -1,11 +1,12 @@
 #include "robot/estimation/contact_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sag::estimation {
 
 void ContactEstimator::update(const RobotModel& model, const JointVector& qd, const ActuatorVector& tau_measured,
-                              double dt) {
+                              double dt, const ContactPrior& prior) {
   const VectorU& h = model.h();
   const bool rates = !first_ && dt > 0 && qd.allFinite() && qd_prev_.allFinite();
   for (int l = 0; l < kNumLegs; ++l) {
@@ -19,7 +20,8 @@ void ContactEstimator::update(const RobotModel& model, const JointVector& qd, co
     Eigen::FullPivLU<Eigen::Matrix3d> lu(J.transpose());
     f_[l] = lu.rank() == 3 ? Eigen::Vector3d(lu.solve(rhs)) : Eigen::Vector3d::Zero();
     if (!f_[l].allFinite()) f_[l].setZero();
-    const double fz = f_[l].z();
+    const double p = std::clamp(prior[l], 1e-6, 1.0 - 1e-6);
+    const double fz = f_[l].z() + p_.force_scale_n * std::log(p / (1.0 - p));
     contact_[l] = contact_[l] ? fz > p_.off_n : fz > p_.on_n;
   }
   qd_prev_ = qd;

@@ -22,9 +22,10 @@ void StateEstimator::predict(const ImuReading& imu, double dt, RobotState& st) {
   writeBase(st);
 }
 
-void StateEstimator::correct(const RobotSensors& s, const RobotModel& model, double dt, RobotState& st) {
-  // No foot sensor: contact from the torques the legs applied (contact_estimator.h).
-  contacts_.update(model, st.qd, s.tau_measured, dt);
+void StateEstimator::correct(const RobotSensors& s, const RobotModel& model, double dt, const ContactPrior& prior,
+                             RobotState& st) {
+  // No foot sensor: contact from the torques the legs applied and the gait's schedule (contact_estimator.h).
+  contacts_.update(model, st.qd, s.tau_measured, dt, prior);
   for (int l = 0; l < kNumLegs; ++l) {
     st.foot_contact[l] = contacts_.contact(l);
     st.foot_force_n[l] = contacts_.force(l).norm();

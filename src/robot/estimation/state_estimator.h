@@ -1,7 +1,8 @@
 // The robot's state estimation in its tick's order, for Robot::tick (and bench_estimator, which times it):
 //   align (the first tick: the pose the legs stand the robot at, start_alignment.h)
 //   predict (the IMU, once the robot has stood still on its four feet: settled()) => RobotModel::update =>
-//   correct (the feet's contacts from the joint torques; the legs' odometry update, or, not yet settled, the
+//   correct (the feet's contacts from the joint torques and the gait's prior of the last tick; the legs' odometry
+//   update, or, not yet settled, the
 //   alignment again: a robot is set down, the simulator drops it a few millimetres at t = 0).
 // With estimation.source = truth the estimate runs in the shadow (the state's base is the caller's).
 #pragma once
@@ -21,7 +22,7 @@ class StateEstimator {
   // From the model updated with this tick's joints (the feet in the trunk frame do not depend on the base's pose).
   void align(const RobotModel& model, const ImuReading& imu, RobotState& st);
   void predict(const ImuReading& imu, double dt, RobotState& st);
-  void correct(const RobotSensors& s, const RobotModel& model, double dt, RobotState& st);
+  void correct(const RobotSensors& s, const RobotModel& model, double dt, const ContactPrior& prior, RobotState& st);
   const ContactEstimator& contacts() const { return contacts_; }
   const BaseEstimator& base() const { return base_; }
 
