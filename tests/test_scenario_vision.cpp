@@ -39,27 +39,32 @@ TEST(ScenarioVision, TheJointSpaceLawAlsoCentres) {
 
 // The ablation's seven-joint servos (issue 10): the IBVS twist through all seven arm joints, in joint
 // impedance (full_arm_ibvs) or in the stiff velocity-controlled arm, centres the static bottle as the
-// wrist-only law does (within the same 1.5 s, to below 0.01). The stiff velocity arm runs on the base's reference:
-// on the robot's EKF it goes unstable standing here within 0.3 s of the servo's start (the joint velocity limit,
-// then the following hold; tilt 13 deg), which is open (issue 26's note); in the disturbance run it passes.
+// wrist-only law does (within the same 1.5 s, to below 0.01), on the robot's EKF. The stiff arm also with the
+// bottle 2 and 5 cm further aside: with its damping on the drives' 50 Hz-filtered velocity its wrist rang there
+// (J5 beyond its velocity limit, then the following hold; 5 of 10 placements at 1 cm steps failed, on the EKF or
+// the reference alike); its loops now damp on the encoders' difference, as a drive's own loop does.
 TEST(ScenarioVision, FullArmServosCentreLikeTheWristOnlyLaw) {
-  for (const char* mode : {"full_arm_ibvs", "velocity"}) {
-    std::vector<std::string> sets = {std::string("arm.mode=") + mode};
-    if (std::string(mode) == "velocity") sets.push_back("estimation.source=truth");
-    const auto j = run("visual-servo", sets);
-    ASSERT_FALSE(j["metrics"]["time_to_center_s"].is_null()) << mode;
-    EXPECT_LE(j["metrics"]["time_to_center_s"].get<double>(), 1.5) << mode;
-    EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.01) << mode;
-    EXPECT_TRUE(j["success"].get<bool>()) << mode;
+  struct Case {
+    const char* mode;
+    double y;
+  };
+  for (const Case c : {Case{"full_arm_ibvs", -0.30}, Case{"velocity", -0.30}, Case{"velocity", -0.32},
+                       Case{"velocity", -0.35}}) {
+    const std::string xy = "2.0," + std::to_string(c.y);
+    const auto j = run("visual-servo", {std::string("arm.mode=") + c.mode, "objects.stool_position=[" + xy + "]",
+                                        "objects.bottle_position=[" + xy + ",0.60]"});
+    ASSERT_FALSE(j["metrics"]["time_to_center_s"].is_null()) << c.mode << " " << c.y;
+    EXPECT_LE(j["metrics"]["time_to_center_s"].get<double>(), 1.5) << c.mode << " " << c.y;
+    EXPECT_LT(j["metrics"]["feature_err_final"].get<double>(), 0.01) << c.mode << " " << c.y;
+    EXPECT_TRUE(j["success"].get<bool>()) << c.mode << " " << c.y;
   }
 }
 
 // Issue 24: the bottle half in view at the start, cut by the image's right border (the stool 0.2 m right of the
 // default) or by its top one (3 m ahead), is taken at first sight and centred as fast as one in full view
 // (within 1.5 s, to below 0.01); before, every frame was "cut" and the run ended with in_view_fraction 0.
-// Taken and centred: within the 1.5 s of the wrist law on the base's reference. On the robot's EKF the first decay
-// bottoms out at 0.012 at 2 m (3 mm of the start's position error), above the 0.01 of "centred", and the
-// Shelbow's settling holds the error below 0.03 for 1.5 s more: centred at 3.0 s (measured), within 3.5 s.
+// On the robot's EKF and on the base's reference alike. (Until the EKF's start tracked a trunk still settling on
+// its legs, the EKF's robot was still moving at the servo's start, and centred only at 3.0 s at 2 m.)
 TEST(ScenarioVision, ABottleHalfInViewAtTheStartIsTakenAndCentred) {
   for (const char* source : {"truth", "ekf"}) {
     for (const char* xy : {"2.0,-0.5", "3.0,-0.3"}) {
@@ -67,13 +72,12 @@ TEST(ScenarioVision, ABottleHalfInViewAtTheStartIsTakenAndCentred) {
                                           std::string("objects.bottle_position=[") + xy + ",0.60]",
                                           std::string("estimation.source=") + source});
       const auto& m = j["metrics"];
-      const bool ekf = std::string(source) == "ekf";
       EXPECT_EQ(m["target_selection"]["frames_partial"].get<long>(), 0) << xy << " " << source;
       EXPECT_DOUBLE_EQ(m["in_view_fraction"].get<double>(), 1.0) << xy << " " << source;
       ASSERT_FALSE(m["time_to_center_s"].is_null()) << xy << " " << source;
-      EXPECT_LE(m["time_to_center_s"].get<double>(), ekf ? 3.5 : 1.5) << xy << " " << source;
+      EXPECT_LE(m["time_to_center_s"].get<double>(), 1.5) << xy << " " << source;
       EXPECT_LT(m["feature_err_final"].get<double>(), 0.01) << xy << " " << source;
-      if (!ekf) EXPECT_TRUE(j["success"].get<bool>()) << xy;
+      EXPECT_TRUE(j["success"].get<bool>()) << xy << " " << source;
     }
   }
 }

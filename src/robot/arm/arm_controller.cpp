@@ -68,11 +68,17 @@ void ArmController::update(const RobotModel& model, const RobotState& s, const A
 void ArmController::velocityBaseline(const RobotModel& model, const RobotState& s, const ArmReference& ref,
                                      double dt, ActuatorVector& tau) {
   const auto q = s.q.segment<kNumArmJoints>(kArmJoint);
-  const auto qd = s.qd.segment<kNumArmJoints>(kArmJoint);
   if (!servo_init_) {
     q_servo_ = q;
+    q_prev_ = q;
     servo_init_ = true;
   }
+  // The stiff loops are the drives' own (an industrial arm's velocity mode runs them in the drive, on the raw
+  // encoder): their damping on the encoders' difference over the tick, not on the bus's 50 Hz-filtered velocity,
+  // whose 3.2 ms lag makes the 15 N m s/rad on the light wrist joints ring (J5 at 44 rad/s beyond its limit in
+  // `visual-servo`, half the bottle placements within +-5 cm).
+  const Eigen::Matrix<double, kNumArmJoints, 1> qd = (q - q_prev_) / dt;
+  q_prev_ = q;
   if (ref.full_arm) {  // the IBVS integrates q^d itself (eq. 10 over J1-J7); the stiff loops servo it
     q_servo_ = ref.q_arm;
     tau.segment<kNumArmJoints>(kArmJoint) = p_.velocity.kp.cwiseProduct(q_servo_ - q) +

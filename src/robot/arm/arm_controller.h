@@ -78,6 +78,7 @@ class ArmController {
   GripperRequest gripper_req_;
   ArmTelemetry tel_;
   Eigen::Matrix<double, kNumArmJoints, 1> q_servo_ = Eigen::Matrix<double, kNumArmJoints, 1>::Zero();
+  Eigen::Matrix<double, kNumArmJoints, 1> q_prev_ = Eigen::Matrix<double, kNumArmJoints, 1>::Zero();  // last tick's
   bool servo_init_ = false;
 };
 

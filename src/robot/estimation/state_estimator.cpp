@@ -1,5 +1,7 @@
 #include "robot/estimation/state_estimator.h"
 
+#include <cmath>
+
 namespace sag::estimation {
 
 StateEstimator::StateEstimator(const EstimationParams& p)
@@ -11,8 +13,11 @@ void StateEstimator::align(const RobotModel& model, const ImuReading& imu, Robot
   for (int l = 0; l < kNumLegs; ++l) feet[l] = R.transpose() * (model.footPosition(l) - model.basePosition());
   const BasePose pose = poseOnFeet(feet, model.footRadius(0), p_.start);
   const Eigen::Vector3d w = imu.angular_rate_radps.allFinite() ? imu.angular_rate_radps : Eigen::Vector3d::Zero();
-  // At rest: the legs' velocity is no measure while the robot is set down (its feet move in the air).
-  base_.reset(pose.pos, pose.quat, Eigen::Vector3d::Zero(), w);
+  // At rest while the robot is set down (its feet move in the air, then sink into the floor at the landing); the
+  // legs' velocity once it has stood planted (the odometry's first tick).
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  if (planted_ticks_ >= kStillTicks) planted(model, st, imu, &v);
+  base_.reset(pose.pos, pose.quat, v, w);
   writeBase(st);
 }
 
@@ -31,7 +36,7 @@ void StateEstimator::correct(const RobotSensors& s, const RobotModel& model, dou
     st.foot_force_n[l] = contacts_.force(l).norm();
   }
   if (!odometry_) {
-    odometry_ = settled(model, st);
+    odometry_ = settled(model, st, s.imu);
     align(model, s.imu, st);
     return;
   }
@@ -41,28 +46,42 @@ void StateEstimator::correct(const RobotSensors& s, const RobotModel& model, dou
   writeBase(st);
 }
 
-// The odometry starts once the robot has stood still on its four feet for kStillTicks; at the latest after
+// The odometry starts once the robot has stood planted on its four feet for kStillTicks; at the latest after
 // kStandTicks on four feet, or when a foot lifts after kStillTicks on four (the gait started: the alignment no
 // longer holds).
-bool StateEstimator::settled(const RobotModel& model, const RobotState& st) {
+bool StateEstimator::settled(const RobotModel& model, const RobotState& st, const ImuReading& imu) {
   bool four = true;
   for (int l = 0; l < kNumLegs; ++l) four = four && st.foot_contact[l];
   if (!four) return stand_ticks_ >= kStillTicks;
   ++stand_ticks_;
-  still_ticks_ = standingStill(model, st) ? still_ticks_ + 1 : 0;
-  return still_ticks_ >= kStillTicks || stand_ticks_ >= kStandTicks;
+  planted_ticks_ = planted(model, st, imu, nullptr) ? planted_ticks_ + 1 : 0;
+  return planted_ticks_ >= kStillTicks || stand_ticks_ >= kStandTicks;
 }
 
-// Standing on four feet: each foot in contact and still relative to the trunk. A robot being dropped or set down
-// is not: its feet move in the air.
-bool StateEstimator::standingStill(const RobotModel& model, const RobotState& st) const {
-  constexpr double kFootSpeed = 0.03;  // [m/s]: the encoders' noise through the legs is ~0.01
+// Planted on four feet: each in contact, their velocities relative to the trunk within kFootSpread of their mean
+// (the trunk moves as one body over feet that stay put; a leg in the air or a foot sliding breaks it), and the
+// accelerometer reading the floor's support (within kSupport of g: not falling, not in the landing's impact).
+// v_base: the trunk's velocity over the planted feet, world [m/s].
+bool StateEstimator::planted(const RobotModel& model, const RobotState& st, const ImuReading& imu,
+                             Eigen::Vector3d* v_base) const {
+  constexpr double kFootSpread = 0.03;  // [m/s]: the encoders' noise through the legs is ~0.01
+  constexpr double kSupport = 1.0;      // [m/s^2]
+  const double f = imu.specific_force_mps2.norm();
+  if (!(std::fabs(f - 9.81) < kSupport)) return false;
+  const Eigen::Vector3d w_world = model.baseRotation() * st.base_angvel_body;
+  std::array<Eigen::Vector3d, kNumLegs> v;  // each foot's: the trunk's velocity if that foot stays put
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int l = 0; l < kNumLegs; ++l) {
     if (!st.foot_contact[l]) return false;
     const auto qd_l = st.qd.segment<3>(kLegJoint + 3 * l);
-    const Eigen::Vector3d v = model.footJacobian(l).middleCols<3>(kLegDof + 3 * l) * qd_l;
-    if (!(v.norm() < kFootSpeed)) return false;
+    const Eigen::Vector3d r = model.footPosition(l) - model.basePosition();
+    v[l] = -(model.footJacobian(l).middleCols<3>(kLegDof + 3 * l) * qd_l) - w_world.cross(r);
+    mean += v[l] / kNumLegs;
   }
+  for (const auto& vl : v) {
+    if (!((vl - mean).norm() < kFootSpread)) return false;
+  }
+  if (v_base) *v_base = mean;
   return true;
 }
 

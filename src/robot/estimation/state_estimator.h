@@ -1,6 +1,6 @@
 // The robot's state estimation in its tick's order, for Robot::tick (and bench_estimator, which times it):
 //   align (the first tick: the pose the legs stand the robot at, start_alignment.h)
-//   predict (the IMU, once the robot has stood still on its four feet: settled()) => RobotModel::update =>
+//   predict (the IMU, once the robot has stood planted on its four feet: settled()) => RobotModel::update =>
 //   correct (the feet's contacts from the joint torques and the gait's prior of the last tick; the legs' odometry
 //   update, or, not yet settled, the
 //   alignment again: a robot is set down, the simulator drops it a few millimetres at t = 0).
@@ -27,15 +27,15 @@ class StateEstimator {
   const BaseEstimator& base() const { return base_; }
 
  private:
-  bool settled(const RobotModel& model, const RobotState& st);
-  bool standingStill(const RobotModel& model, const RobotState& st) const;
+  bool settled(const RobotModel& model, const RobotState& st, const ImuReading& imu);
+  bool planted(const RobotModel& model, const RobotState& st, const ImuReading& imu, Eigen::Vector3d* v_base) const;
   void writeBase(RobotState& st) const;
   EstimationParams p_;
   bool ekf_;
   ContactEstimator contacts_;
   BaseEstimator base_;
   bool odometry_ = false;  // the IMU and the legs move the estimate (false: the alignment, at the start)
-  int stand_ticks_ = 0, still_ticks_ = 0;  // ticks on four feet, and of those standing still in a row
+  int stand_ticks_ = 0, planted_ticks_ = 0;  // ticks on four feet, and of those planted in a row
 };
 
 }  // namespace sag::estimation
