@@ -61,7 +61,7 @@ target_link_libraries(sag_robot PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
   nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${OpenCV_LIBS})
 
 # Simulation: the MuJoCo world, sensors, renderer, scripted actors.
-file(GLOB SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
+file(GLOB_RECURSE SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
 # EGL and OSMesa are dlopen()ed by the renderer (see renderer.cpp: MuJoCo binds GL functions once per
 # process); these targets bring their headers, and --as-needed drops the unused link entries.

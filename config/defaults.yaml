@@ -33,6 +33,20 @@ objects:
   moves: []                         # the bottle carried by an invisible mocap hand welded to it (physics, not
                                     # teleporting): [{start_s: 12, duration_s: 3, to: [x, y, z], lift_m: 0.15}]
                                     # (lift_m [0, 10])
+  target: bottle                    # what the robot grasps in a generated room (scene.generate): bottle, can or
+                                    #   box (the arena's own target is the bottle)
+  target_size_m: [0.066, 0.066, 0.20]  # bottle, can: diameter, diameter, height; box: x, y, z [m], each
+                                    #   [0.03, 0.30] (a 330 ml can: [0.066, 0.066, 0.115])
+  target_rgba: [0.05, 0.20, 0.85, 1.0]  # its colour, each [0, 1] (the colour detector's band is vision.hsv_*)
+  target_mass_kg: 0.40              # [kg], [0.05, 1.5]
+
+scene:                              # a generated room (docs/rooms.md): drawn from the run's seed at set-up
+  generate: false                   # true: the room replaces the arena's stool and bottle, with obstacles,
+                                    #   clutter, a distractor and light as its category says
+  category: any                     # any (from the seed), open, obstacle, clutter, lying, distractor or light
+  distance_m: [1.5, 3.5]            # the target from the robot's start, horizontal [m], each [1, 5] (obstacle:
+                                    #   from 3 m, so that one fits between)
+  start_clearance_m: 1.0            # nothing stands within this of the robot's start [m], [0.8, 3]
 
 posture:                          # stand controller gains (per joint group)
   leg_kp: [400.0, 400.0, 400.0]   # HAA, HFE, KFE [N m/rad]
@@ -324,7 +338,8 @@ log:
 
 success:                          # criteria checked at the end of the run
   checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist,
-                                  #         centred, in_view, grasped, behaviour
+                                  #         centred, in_view, grasped, behaviour, no_collision (the trunk, legs
+                                  #         or arm never touched furniture, an obstacle, a wall or a person)
   min_lift_m: 0.10                # grasped: the object this far above its start, both pads on it, for the last
   hold_s: 2.0                     #   hold_s seconds of the run [m, s]
   pad_contact_n: 1.0              # grasped: a pad touches the object above this normal force (the simulator's

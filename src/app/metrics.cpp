@@ -282,7 +282,8 @@ bool RunMetrics::passes(Check c, double t_end, const nlohmann::json& m) const {
     case Check::Grasped: return !std::isnan(held_since_) && t_end - held_since_ >= crit.hold_s - 1e-6;
     case Check::InView: return servo_frames_ > 0 && servo_frames_seen_ == servo_frames_ && feat_max_ <= crit.max_feature_err;
     case Check::Behaviour:
-    case Check::Recentred: return false;
+    case Check::Recentred:
+    case Check::NoCollision: return false;
   }
   return false;
 }

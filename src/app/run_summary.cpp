@@ -117,7 +117,8 @@ void to_json(json& j, const RunSummary& s) {
   j = {{"scenario", s.scenario},       {"scenario_file", s.scenario_file}, {"seed", s.seed},
        {"sim_time_s", s.sim_time_s},   {"wall_time_s", s.wall_time_s},     {"completed", s.completed},
        {"interrupted", s.interrupted}, {"success", s.success},             {"faults", s.faults},
-       {"estimation", s.estimation}};
+       {"estimation", s.estimation}, {"contacts", s.contacts}};
+  if (!s.scene.empty()) j["scene"] = s.scene;
   if (s.error) {
     j["error"] = *s.error;
     return;
@@ -167,6 +168,8 @@ void from_json(const json& j, RunSummary& s) {
   get(j, "mujoco_reset", s.mujoco_reset);
   get(j, "faults", s.faults);
   get(j, "estimation", s.estimation);
+  get(j, "contacts", s.contacts);
+  get(j, "scene", s.scene);
   if (j.contains("behaviour") && j["behaviour"].is_object()) {
     RunSummary::Behaviour b;
     get(j["behaviour"], "tree", b.tree);

@@ -43,6 +43,10 @@ struct RunSummary {
   // The robot's estimate against the truth (app/estimation_metrics.h): source, position, yaw, velocity,
   // attitude and contact errors.
   nlohmann::json estimation = nlohmann::json::object();
+  // The robot against furniture, obstacles, people and clutter (app/contact_metrics.h), and the generated room
+  // (scene.generate: its name, category, variant, target, support, light; empty otherwise).
+  nlohmann::json contacts = nlohmann::json::object();
+  nlohmann::json scene = nlohmann::json::object();
   struct Behaviour {
     std::string tree, result, failure;
   };

@@ -13,6 +13,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "app/contact_metrics.h"
 #include "app/estimation_metrics.h"
 #include "app/experiment_metrics.h"
 #include "app/interrupt.h"
@@ -118,6 +119,7 @@ struct Observers {
   Observers(const Scenario& s, const RunOptions& o, const fs::path& out, const mjModel* m)
       : events(out / "events.jsonl"), log((out / "log.csv").string()), metrics(s),
         experiments(experimentParams(s)),
+        contacts(m),
         progress(s.name, s.sim.duration_s, o.progress) {
     if (o.video && s.outputs.video_enabled) video = std::make_unique<RunVideo>(s, m, (out / "video.mp4").string());
     const size_t n_ticks = static_cast<size_t>(std::lround(s.sim.duration_s * 1000)) + 2;
@@ -130,6 +132,7 @@ struct Observers {
     metrics.onTick(rec);
     experiments.onTick(rec);
     estimation.onTick(rec);
+    contacts.onTick(rec);
     if (rec.robot.perception.new_frame) {
       metrics.onFrame(rec);
       experiments.onFrame(rec);
@@ -140,6 +143,7 @@ struct Observers {
   RunMetrics metrics;
   ExperimentMetrics experiments;
   EstimationMetrics estimation;
+  ContactMetrics contacts;
   std::unique_ptr<RunVideo> video;
   Progress progress;
   std::vector<double> t_control, t_physics, t_detect;
@@ -328,6 +332,7 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
   j.metrics["max_base_tilt_deg"] = j.metrics["max_tilt_deg"];
   if (const sim::People* people = world.people()) summarizePeople(*people, j.checks, j);
   if (j.checks.count("behaviour")) j.checks["behaviour"] = rep.succeeded;
+  if (j.checks.count("no_collision")) j.checks["no_collision"] = !obs.contacts.collided();
   j.metrics["torque_saturations"] = sim.saturated();
   if (rec.robot.wbc.has_qp) j.metrics["command_clamped_ticks"] = rec.robot.wbc.clamped_commands;
   j.metrics["supervisor"] = std::string(control::toString(rep.trip_reason));
@@ -339,6 +344,8 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
   j.success = j.completed && !rep.damping && warn.total == 0 && all_checks;
 
   j.estimation = obs.estimation.summary();
+  j.contacts = obs.contacts.summary();
+  if (s.sim.room.enabled) j.scene = roomSummary(s.sim.room_scene);
   j.estimation["imu"] = sim::toString(s.sim.imu.profile);  // what the robot's sensors were (sensors.*)
   j.estimation["joint_sensors"] = s.sim.joint_sensors.enabled;
   j.faults = faultsSummary(s.sim);

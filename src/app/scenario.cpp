@@ -277,6 +277,7 @@ Scenario loadScenarioFromText(const std::string& text, const std::string& source
   bindSimTables(s.config, s, staged);
   bindRobotTables(s.config, s, staged);
   derive(s, staged);
+  deriveRoom(s.config, s);
   validate(s.config, s, staged);
   return s;
 }

@@ -20,6 +20,7 @@
 #include "sim/joint_sensors.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
+#include "sim/room/room_scene.h"
 #include "sim/video_writer.h"
 #include "sim/world.h"
 
@@ -51,6 +52,13 @@ struct SimSetup {
   JointVector q_init = JointVector::Zero();
   Eigen::Vector2d stool_xy = Eigen::Vector2d::Zero();
   Eigen::Vector3d bottle_position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond bottle_rot = Eigen::Quaterniond::Identity();  // world <- the bottle (a room's lying target)
+  // A generated room (keys scene.*, objects.target*; sim/room/): drawn from the seed at load; scene_path is then
+  // the room's MJCF, stool_xy, bottle_position and bottle_rot its support and target.
+  sim::RoomParams room;
+  std::string room_category = "any";  // scene.category
+  sim::RoomScene room_scene;          // the room drawn (room.enabled)
+  std::string target_kind = "bottle";
   // A second blue object (models/scene_arena.xml body "distractor", a blue crate): off, it waits outside the
   // room behind the back wall, where the camera can never see it (kDistractorParked).
   static inline const Eigen::Vector3d kDistractorParked{-6.6, 0.0, 0.125};
@@ -93,10 +101,10 @@ struct OutputSetup {
 
 // The success checks a scenario may ask for (success.checks), parsed once.
 enum class Check { Height, Tilt, Drift, Speed, Heading, Recovered, Stiffness, Wrist, Centred, InView, Grasped,
-                   Behaviour, Recentred };
+                   Behaviour, Recentred, NoCollision };
 inline constexpr const char* kCheckNames[] = {"height",    "tilt",  "drift",   "speed",   "heading",
                                               "recovered", "stiffness", "wrist", "centred", "in_view",
-                                              "grasped",   "behaviour", "recentred"};
+                                              "grasped",   "behaviour", "recentred", "no_collision"};
 inline const char* toString(Check c) { return kCheckNames[static_cast<int>(c)]; }
 
 struct Criteria {
@@ -157,5 +165,9 @@ Scenario loadScenario(const std::string& name_or_path, const std::vector<std::st
 // The same from the scenario YAML `text`; `source` is its path (named in the errors; its stem is the name).
 Scenario loadScenarioFromText(const std::string& text, const std::string& source, const std::vector<std::string>& sets,
                               const Config& defaults);
+
+// A generated room for summary.json's "scene" block: its name, category, variant, target, support, obstacles and
+// other objects by kind, person, light (scenario_room.cpp).
+nlohmann::json roomSummary(const sim::RoomScene& room);
 
 }  // namespace sag::app

@@ -42,4 +42,8 @@ std::vector<sim::PersonScript> parsePeople(const Config& c, const std::string& k
                                            double distance_m);
 std::vector<Check> parseChecks(const Config& c, const std::string& key);
 
+// A generated room (scene.generate, scenario_room.cpp): drawn, written as the scene's MJCF, its support, target and
+// person set; the error names the key. After scene_path is made absolute.
+void deriveRoom(const Config& c, Scenario& s);
+
 }  // namespace sag::app

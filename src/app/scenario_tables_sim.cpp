@@ -41,6 +41,21 @@ const ConfigTable<SimSetup>& simTable() {
       .number("objects.stool_position", &S::stool_xy, "m", kPosition)
       .number("objects.bottle_position", &S::bottle_position, "m", kPosition)
       .number("objects.stool2_position", &S::stool2_xy, "m", kPosition)
+      .flag("scene.generate", [](S& s) -> auto& { return s.room.enabled; })
+      .choice("scene.category", &S::room_category,
+              std::vector<std::pair<std::string, std::string>>{{"any", "any"}, {"open", "open"}, {"obstacle", "obstacle"},
+                                                               {"clutter", "clutter"}, {"lying", "lying"},
+                                                               {"distractor", "distractor"}, {"light", "light"}})
+      .number("scene.distance_m", [](S& s) -> auto& { return s.room.distance_m; }, "m", Range::closed(1.0, 5.0))
+      .number("scene.start_clearance_m", [](S& s) -> auto& { return s.room.start_clearance_m; }, "m",
+              Range::closed(0.8, 3.0))
+      .choice("objects.target", &S::target_kind,
+              std::vector<std::pair<std::string, std::string>>{{"bottle", "bottle"}, {"can", "can"}, {"box", "box"}})
+      .number("objects.target_size_m", [](S& s) -> auto& { return s.room.target.size_m; }, "m",
+              Range::closed(0.03, 0.30))
+      .number("objects.target_rgba", [](S& s) -> auto& { return s.room.target.rgba; }, "", Range::closed(0, 1))
+      .number("objects.target_mass_kg", [](S& s) -> auto& { return s.room.target.mass_kg; }, "kg",
+              Range::closed(0.05, 1.5))
       .flag("objects.distractor_enabled", &S::distractor_enabled)
       .number("objects.distractor_position", &S::distractor_position, "m", kPosition)
       .custom({"objects.moves", "", "a list of {start_s, duration_s, to: [x, y, z], lift_m}", {}},

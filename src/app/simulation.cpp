@@ -22,7 +22,7 @@ void setUpWorld(const Scenario& s, sim::World& world) {
   for (const auto& k : faults.kicks) world.addKick(k);
   world.setStaticBodyPosition("stool", Eigen::Vector3d(sim.stool_xy.x(), sim.stool_xy.y(), 0.0));
   world.setStaticBodyPosition("stool2", Eigen::Vector3d(sim.stool2_xy.x(), sim.stool2_xy.y(), 0.0));
-  world.setFreeBodyPosition("bottle", sim.bottle_position);
+  world.setFreeBodyPose("bottle", sim.bottle_position, sim.bottle_rot);
   // The distractor exists in models/scene_arena.xml; another scene needs it only when it is enabled.
   if (sim.distractor_enabled || mj_name2id(world.model(), mjOBJ_BODY, "distractor") >= 0) {
     world.setStaticBodyPosition("distractor", sim.distractor_position);
@@ -121,6 +121,7 @@ void Simulation::recordTick(const sim::Measurements& meas) {
   rec_.state.gripper = gripper_.status();  // the gripper's own controller's truth
   rec_.foot_force = meas.foot_force;
   rec_.pad_force_n = meas.pad_force_n;
+  rec_.contacts = meas.robot_contacts;
   rec_.applied = world_.appliedCommand();
   truth_model_->update(st);
   deriveFromModel(*truth_model_, rec_);

@@ -11,6 +11,7 @@
 #include "robot/control/whole_body_controller.h"
 #include "robot/model/robot_model.h"
 #include "robot/vision/perception.h"
+#include "sim/robot_contacts.h"
 
 namespace sag::app {
 
@@ -44,6 +45,7 @@ struct TickRecord {
   // Evaluation only, from the simulator (never seen by the controllers): the target object's true position.
   Eigen::Vector3d object_truth_world = Eigen::Vector3d::Zero();
   PeopleRecord people;
+  sim::RobotContacts contacts;  // the robot against the room this step (truth, for the metrics)
 };
 
 // Fills the model-derived fields (model updated with the state of the tick).

@@ -56,6 +56,7 @@ World::World(const std::string& scene_xml) : file_(scene_xml) {
     pad_geom_[k] = mj_name2id(m_, mjOBJ_GEOM, name.c_str());
     if (pad_geom_[k] < 0) throw InputError(scene_xml + ": the model has no gripper pad geom '" + name + "'");
   }
+  contact_classes_ = std::make_unique<ContactClasses>(m_, base_body_, m_->geom_bodyid[pad_geom_[0]]);
   imu_acc_adr_ = sensorAdr(m_, "imu_acc", scene_xml);
   imu_gyro_adr_ = sensorAdr(m_, "imu_gyro", scene_xml);
   mj_forward(m_, d_);
@@ -322,6 +323,7 @@ Measurements World::measure() const {
       out.foot_force[l] += first ? Eigen::Vector3d(-f) : f;
     }
   }
+  out.robot_contacts = contact_classes_->count(d_);
   for (int l = 0; l < kNumLegs; ++l) {
     out.foot_contact[l] = out.foot_force[l].z() > kContactThresholdN;
     s.foot_contact[l] = out.foot_contact[l];

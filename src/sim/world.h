@@ -18,6 +18,7 @@
 #include "sim/faults.h"
 #include "sim/object_mover.h"
 #include "sim/people.h"
+#include "sim/robot_contacts.h"
 
 namespace sag::sim {
 
@@ -30,6 +31,7 @@ struct Measurements {
   std::array<Eigen::Vector3d, kNumLegs> foot_force;     // contact force ON the foot, world [N]
   std::array<bool, kNumLegs> foot_contact{};
   std::array<double, kNumGripperJoints> pad_force_n{};  // normal contact force on each gripper pad [N]
+  RobotContacts robot_contacts;  // the robot against furniture, obstacles, people and clutter (robot_contacts.h)
 };
 
 // An external force for a time window (pushes), world frame, applied at a body's COM or at a site.
@@ -130,6 +132,7 @@ class World {
   std::array<double, kNumActuators> limit_{};
   std::array<int, kNumLegs> foot_geom_{};
   std::array<int, kNumGripperJoints> pad_geom_{};
+  std::unique_ptr<ContactClasses> contact_classes_;
   int imu_acc_adr_ = -1, imu_gyro_adr_ = -1;
   std::vector<Push> pushes_;
   std::unique_ptr<ObjectMover> mover_;  // made by the first addObjectMove()
