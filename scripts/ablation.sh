@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The campaigns behind docs/results.md (campaigns) (issue 10): the arm ablation on `disturbance` and `throw`
 # (20 seeds x 3 arms each, the same seeds under each arm) and `sag-bottle` over 50 seeds. Each prints its
-# table (campaign.md) and leaves every trial's run folder under OUT (default runs/). About 3 h of CPU on
-# this 2-core machine: run it where cores are free, or spread it with --shard (docs/campaigns.md).
+# table (campaign.md) and leaves every trial's run folder under OUT (default runs/). About 12 min on this
+# 2-core machine (measured at commit 36b3833); spread it with --shard (docs/campaigns.md).
 #   bash scripts/ablation.sh [OUT] [JOBS]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -123,10 +123,10 @@ TEST(Estimator, WalkingOnItsOwnEstimateTheOdometryHoldsAndTheYawDoesNotDrift) {
 
 // Faults on the sensors reach the estimator. A gyro bias step of 0.005 rad/s (0.29 deg/s) on the roll axis at
 // 5 s: the EKF, whose roll is observed through gravity and the legs' velocities, holds the attitude within
-// 0.5 deg RMS (measured 0.34) and the odometry within 1.5% (0.75%). One foot on a slippery patch (friction 0.05
-// from 3 s): the gate drops its slipping stance updates, more than twice the nominal walk's (measured 53 against
+// 0.5 deg RMS (measured 0.34) and the odometry within 1.5% (0.72%). One foot on a slippery patch (friction 0.05
+// from 3 s): the gate drops its slipping stance updates, more than twice the nominal walk's (measured 54 against
 // 0: the touchdown's slide is not measured, estimation.ekf.velocity_delay_ticks), and the odometry holds within
-// 1.5% (1.33%).
+// 1.5% (1.23%).
 TEST(Estimator, AGyroBiasStepAndASlippingFootAreAbsorbedByTheEkf) {
   const std::vector<std::string> base = {"camera.enabled=false", "estimation.source=ekf"};
   auto with = [&](std::vector<std::string> extra) {
@@ -148,7 +148,7 @@ TEST(Estimator, AGyroBiasStepAndASlippingFootAreAbsorbedByTheEkf) {
 }
 
 // The figure: trotting in place on its own estimate for 120 s, the estimate ends within 5 cm of the truth
-// and its yaw within 1 deg (measured: 5.0 mm, 8e-5 deg; before the touchdown's slide was left out of the
+// and its yaw within 1 deg (measured: 7.5 mm, 3e-4 deg; before the touchdown's slide was left out of the
 // odometry, 2.5 mm/s of drift), and the robot keeps its height (the truth's) within 2 cm of the command.
 TEST(Estimator, TrottingInPlace120sOnItsOwnEstimateItEndsWithin5cmAnd1Degree) {
   bool ok = false;
