@@ -1,0 +1,78 @@
+#include "robot/navigation/obstacle_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sag::navigation {
+
+ObstacleMap::ObstacleMap(const ObstacleMapParams& p)
+    : p_(p), n_(static_cast<int>(std::ceil(2 * p.half_size_m / p.cell_m))), evidence_(static_cast<size_t>(n_ * n_), 0) {}
+
+void ObstacleMap::reset() { std::fill(evidence_.begin(), evidence_.end(), 0); }
+
+bool ObstacleMap::cellOf(const Eigen::Vector2d& xy, int& ix, int& iy) const {
+  if (!xy.allFinite()) return false;
+  ix = static_cast<int>(std::floor((xy.x() + p_.half_size_m) / p_.cell_m));
+  iy = static_cast<int>(std::floor((xy.y() + p_.half_size_m) / p_.cell_m));
+  return ix >= 0 && iy >= 0 && ix < n_ && iy < n_;
+}
+
+Eigen::Vector2d ObstacleMap::centre(int ix, int iy) const {
+  return Eigen::Vector2d((ix + 0.5) * p_.cell_m - p_.half_size_m, (iy + 0.5) * p_.cell_m - p_.half_size_m);
+}
+
+bool ObstacleMap::occupiedAt(const Eigen::Vector2d& xy) const {
+  int ix, iy;
+  return !cellOf(xy, ix, iy) || occupied(ix, iy);
+}
+
+int ObstacleMap::occupiedCount() const {
+  return static_cast<int>(std::count_if(evidence_.begin(), evidence_.end(),
+                                        [this](std::int8_t e) { return e >= p_.occupied_from; }));
+}
+
+void ObstacleMap::bump(int ix, int iy, int delta) {
+  std::int8_t& e = evidence_[static_cast<size_t>(iy * n_ + ix)];
+  e = static_cast<std::int8_t>(std::clamp(e + delta, 0, p_.max_evidence));
+}
+
+void ObstacleMap::addPoint(const Eigen::Vector3d& camera, const Eigen::Vector3d& point) {
+  if (!camera.allFinite() || !point.allFinite()) return;
+  const Eigen::Vector3d ray = point - camera;
+  const double range = ray.norm();
+  if (range > p_.max_range_m || range < 1e-6) return;
+  const bool obstacle = point.z() > p_.floor_m && point.z() < p_.max_height_m;
+  if (point.z() >= p_.max_height_m) return;  // above anything the base hits: no evidence either way
+  // The cells the ray passes over, in half-cell steps, low enough to be seen free (not the point's own cell).
+  int end_x, end_y;
+  const bool end_in = cellOf(point.head<2>(), end_x, end_y);
+  const double horizontal = ray.head<2>().norm();
+  const int steps = static_cast<int>(std::ceil(horizontal / (0.5 * p_.cell_m)));
+  int last_x = -1, last_y = -1;
+  for (int k = 0; k < steps; ++k) {
+    const double s = static_cast<double>(k) / steps;
+    const Eigen::Vector3d q = camera + s * ray;
+    int ix, iy;
+    if (q.z() > p_.clear_below_m || !cellOf(q.head<2>(), ix, iy)) continue;
+    if ((ix == last_x && iy == last_y) || (end_in && ix == end_x && iy == end_y)) continue;
+    bump(ix, iy, -p_.miss);
+    last_x = ix;
+    last_y = iy;
+  }
+  if (end_in) bump(end_x, end_y, obstacle ? p_.hit : -p_.miss);
+}
+
+void ObstacleMap::addDepth(const float* depth_m, int width, int height, const Eigen::Matrix3d& K,
+                           const Eigen::Vector3d& cam_pos, const Eigen::Matrix3d& cam_rot, int stride) {
+  const double fx = K(0, 0), fy = K(1, 1), cx = K(0, 2), cy = K(1, 2);
+  for (int v = stride / 2; v < height; v += stride) {
+    for (int u = stride / 2; u < width; u += stride) {
+      const double z = depth_m[static_cast<size_t>(v) * static_cast<size_t>(width) + static_cast<size_t>(u)];
+      if (!(z > 0) || !std::isfinite(z)) continue;
+      const Eigen::Vector3d optical((u - cx) / fx * z, (v - cy) / fy * z, z);
+      addPoint(cam_pos, cam_pos + cam_rot * optical);
+    }
+  }
+}
+
+}  // namespace sag::navigation
