@@ -198,6 +198,10 @@ sag:                              # the SAG nodes' tuning (paper, Sec. III); the
     grasp_height_m: 0.07          # TCP above the object centre at the grasp [m], [-1, 1]
     pregrasp_back_m: 0.10         # pre-grasp: backed off along the tool axis [m], [0, 1]
     lift_m: 0.15                  # lift height [m], (0, 2]
+    object_width_m: 0.066         # gripped: the gripper stopped on an object while closing, its opening within
+    width_tol_m: 0.015            #   object_width_m +- width_tol_m [m], each (0, 0.085] (the 66 mm bottle reads
+                                  #   57 mm: the pads press into the soft contact); a generated room sets the width
+                                  #   from objects.target_size_m
 
 command:                          # base commands, horizontal frame, rate-limited
   start_s: 1.5                    # velocity commands apply from here [s]

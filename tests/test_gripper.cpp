@@ -5,6 +5,7 @@
 #include "app/scenario.h"
 #include "app/simulation.h"
 #include "robot/arm/gripper.h"
+#include "robot/behavior/sag_context.h"
 #include "robot/locomotion/posture_controller.h"
 #include "robot/model/robot_model.h"
 #include "sim/gripper_driver.h"
@@ -146,4 +147,24 @@ TEST(GripperDriver, AnObjectThatSlipsOutEndsAtTheRequestedPosition) {
   EXPECT_DOUBLE_EQ(d.status().effort_n, -100.0);
   for (int k = 0; k < 30; ++k) d.update(close, 0.0, 0.0, 1e-3);  // closed on nothing
   EXPECT_EQ(d.status().motion, GripperStatus::Motion::AtRequestedPosition);
+}
+
+// The SAG's "gripped" (ObjectInGripper): the gripper's status says it stopped on an object while closing AND its
+// opening is the target's width, within the tolerance (the 66 mm bottle reads 57 mm); stopped on something thin
+// (a stool's edge at 20 mm) or closed on nothing is not a grasp.
+TEST(Gripper, GrippedIsStoppedOnAnObjectAtTheTargetsWidth) {
+  behavior::SagContext c;
+  RobotState st;
+  c.state = &st;
+  st.gripper.motion = GripperStatus::Motion::StoppedOnObjectClosing;
+  st.gripper.opening_m = 0.057;
+  EXPECT_TRUE(c.objectGripped());
+  st.gripper.opening_m = 0.020;
+  EXPECT_FALSE(c.objectGripped());
+  st.gripper.opening_m = 0.057;
+  st.gripper.motion = GripperStatus::Motion::AtRequestedPosition;
+  EXPECT_FALSE(c.objectGripped());
+  st.gripper.motion = GripperStatus::Motion::StoppedOnObjectClosing;
+  c.p.grasp.object_width_m = 0.115;  // a box's side: the bottle's reading is no longer the target's
+  EXPECT_FALSE(c.objectGripped());
 }

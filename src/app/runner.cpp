@@ -363,6 +363,16 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
     j.metrics["object_losses"] = st.object_losses;
     j.metrics["grasp_attempts"] = st.grasp_attempts;
     j.metrics["search_turns"] = st.search_turns;
+    // What decided the grasp (the robot's computer: its gripper's status) and what checks it (the harness).
+    const behavior::GraspParams& g = s.robot.behaviour.tree.sag.grasp;
+    j.metrics["grasp_decision"] = {
+        {"by", "the gripper's status: stopped on an object while closing, the opening within object_width_m +- "
+               "width_tol_m (sag.grasp.*)"},
+        {"opening_m", num(st.grasp_opening_m)},
+        {"object_width_m", g.object_width_m},
+        {"width_tol_m", g.width_tol_m},
+        {"checked_by", "the simulator: both pads on the object above success.pad_contact_n and lifted "
+                       "success.min_lift_m for success.hold_s (the grasped check)"}};
     if (!j.success && j.fall_reason.empty()) j.fall_reason = rep.failure;
   }
   j.mujoco_warnings = warn.total;

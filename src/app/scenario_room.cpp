@@ -48,6 +48,7 @@ void deriveRoom(const Config& c, Scenario& s) {
   // The robot's perception knows the target it looks for (its size at its depth).
   s.robot.perception.object_radius_m = room.target.radius();
   s.robot.perception.object_height_m = room.target.size_m.z();
+  s.robot.behaviour.tree.sag.grasp.object_width_m = std::min(room.target.size_m.x(), room.target.size_m.y());
 }
 
 nlohmann::json roomSummary(const sim::RoomScene& r) {

@@ -95,7 +95,10 @@ class ObjectInGripper : public ConditionNode {
  protected:
   Status tick() override {
     const bool ok = c_.objectGripped();
-    if (ok && std::isnan(c_.stats.time_to_grasp_s)) c_.stats.time_to_grasp_s = c_.t;
+    if (ok && std::isnan(c_.stats.time_to_grasp_s)) {
+      c_.stats.time_to_grasp_s = c_.t;
+      c_.stats.grasp_opening_m = c_.state->gripper.opening_m;
+    }
     return ok ? Status::Success : Status::Failure;
   }
 

@@ -48,7 +48,8 @@ struct SagParams {
 struct SagStats {
   static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   double time_to_detect_s = kNone;  // first confirmed detection
-  double time_to_grasp_s = kNone;   // first time both pads held the object after a close
+  double time_to_grasp_s = kNone;   // first time the gripper's status said gripped (objectGripped())
+  double grasp_opening_m = kNone;   // the gripper's opening then [m]
   int object_losses = 0;
   int grasp_attempts = 0;
   int search_turns = 0;
@@ -74,7 +75,10 @@ struct SagContext {
   // The object's last sighting in the horizontal frame of now (NaN if never seen).
   Eigen::Vector3d objectHf() const { return model->toHorizontal(perception->object_world); }
   // The gripper stopped on something while closing (its status register's gOBJ 2; ObjectInGripper).
-  bool objectGripped() const { return state->gripper.motion == GripperStatus::Motion::StoppedOnObjectClosing; }
+  bool objectGripped() const {
+    return state->gripper.motion == GripperStatus::Motion::StoppedOnObjectClosing &&
+           std::fabs(state->gripper.opening_m - p.grasp.object_width_m) <= p.grasp.width_tol_m;
+  }
   bool objectSeenWithin(double s) const { return perception->everSeen() && t - perception->last_seen_s <= s; }
   // The arm's measured pose now, HF (where a motion starts from).
   ArmPose measuredArmPose() const {

@@ -145,6 +145,10 @@ struct GraspParams {
   double lift_m = 0.15;             // lift: the grasp pose raised by this [m]
   double carry_wrist_x_m = 0.70;    // carry: the wrist over the trunk's front (Gen3 "retract" wrist + 0.05 m)
   double carry_raise_m = 0.05;      // and this much above the lift pose [m]
+  // Gripped: the gripper stopped on an object while closing, its opening within object_width_m +- width_tol_m
+  // (the 66 mm bottle reads 57 mm: the pads press into MuJoCo's soft contact).
+  double object_width_m = 0.066;    // [m]
+  double width_tol_m = 0.015;       // [m]
 };
 
 // The grasp pose from the object centre (HF): the TCP at the object (grasp_height above its centre), the tool
