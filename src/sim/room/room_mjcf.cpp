@@ -88,7 +88,7 @@ void writeBody(tinyxml2::XMLDocument& doc, XMLElement* world, const RoomBody& b)
   XMLElement* e = doc.NewElement("body");
   e->SetAttribute("name", b.name.c_str());
   e->SetAttribute("pos", vec(b.pos).c_str());
-  e->SetAttribute("quat", quatOf(b.yaw, b.lying).c_str());
+  e->SetAttribute("quat", quatOf(b.yaw, false).c_str());
   if (b.free) e->InsertEndChild(doc.NewElement("freejoint"));
   addGeoms(doc, e, b.name, b.geoms, b.free ? b.mass_kg : 0);
   world->InsertEndChild(e);

@@ -54,7 +54,6 @@ struct RoomBody {
   std::string name, role, kind;  // kind: "box", "chair", "wall", "stool", "table", "can", "cup"
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   double yaw = 0;                // about z [rad]
-  bool lying = false;            // turned 90 deg about its x axis (a lying cylinder's axis along its y)
   bool free = false;
   double mass_kg = 0;
   double footprint_m = 0;        // radius of a circle about pos that holds it, horizontal [m]
