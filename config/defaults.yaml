@@ -185,6 +185,11 @@ sag:                              # the SAG nodes' tuning (paper, Sec. III); the
   lean_s: 1.0                     # Grasp: time for the pitch of eq. 11 [s], [0, 86400]
   descend_s: 1.5                  # Grasp: pre-grasp to grasp [s], (0, 86400]
   close_s: 1.0                    # Grasp: gripper closing time [s], (0, 86400]
+  path:                           # Approach, beyond the paper: the walk round obstacles (FollowPath, issue 27)
+    lookahead_m: 0.6              # the base heads for the path's point this far on [m], (0, 5]
+    max_vy_mps: 0.2               # lateral speed bound on the path (the velocity scaled down) [m/s], (0, 5]
+    view_offset_deg: 45.0         # the heading turns towards the object, at most this far from the walk's
+                                  #   direction; the wrist's servo turns the camera the rest [deg], [0, 180]
   search:                         # Sec. III-A, horizontal frame
     wrist_radius_m: 0.40          # wrist circle about the arm base (J1 axis) [m], (0, 2]
     wrist_height_m: 0.40          # its height [m], [-2, 2]
@@ -211,6 +216,27 @@ command:                          # base commands, horizontal frame, rate-limite
   yaw_delta_deg: 0.0              # turn task: change the heading by this much (0: off) [deg], [-3600, 3600]
   height_m: 0.49                  # trunk origin above the ground [m], (0, 2]
   pitch_deg: 0.0                  # base pitch [deg], positive nose down, [-90, 90]
+
+navigation:                       # the robot's obstacle map and path round obstacles (docs/rooms.md, issue 27)
+  enabled: true                   # false: the Approach walks straight at the object, as the paper's
+  standoff_m: 1.8                 # the path ends at a free place this near the object, the rest is the paper's
+                                  #   straight walk [m], (0, 10]
+  footprint_radius_m: 0.80        # a circle that holds the trunk and the legs (1.33 x 0.70 m and the swing) [m],
+                                  #   (0, 5]
+  margin_m: 0.10                  # kept from obstacles beyond the footprint [m], [0, 5]
+  escape_m: 1.0                   # a start inside a margin may leave it along this much of the path [m], [0, 10]
+  replan_period_s: 0.5            # the path is replanned this often (and when the object moved) [s], (0, 86400]
+  frame_every: 3                  # every n-th camera frame feeds the map (10 Hz at 30 fps), 1..1000
+  pixel_stride: 8                 # every n-th pixel of its depth, both ways [px], 1..64
+  self_half_m: [0.85, 0.55]       # the robot's own trunk and legs: points above this box about the trunk (its x,
+                                  #   y half-extents) are not obstacles [m], [0, 5]
+  map:                            # a 2-D grid in the odometry frame (robot/navigation/obstacle_map.h)
+    cell_m: 0.05                  # [m], (0, 1]
+    half_size_m: 6.0              # it spans this far about the odometry origin [m], (0, 50]
+    floor_m: 0.05                 # points higher than this above the floor are obstacles ... [m], [0, 5]
+    max_height_m: 1.0             # ... up to this (above: nothing the trunk or the legs hit) [m], (0, 5]
+    clear_below_m: 0.25           # a ray lower than this over a cell sees it free [m], [0, 5]
+    max_range_m: 4.0              # points farther from the camera are not used [m], (0, 100]
 
 estimation:                       # what the robot's computer infers from its own sensors
   source: ekf                     # the base state: ekf (its own estimator) or truth (the simulator's, for comparison)

@@ -4,7 +4,7 @@
 # tree and its gains are sag-bottle's.
 scenario:
   description: "SAG in a generated room: the target, obstacles, clutter and light drawn from the seed"
-  duration_s: 120.0
+  duration_s: 180.0
   controller: locomotion
 scene:
   generate: true

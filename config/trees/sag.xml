@@ -37,7 +37,9 @@
   </BehaviorTree>
 
   <!-- Sec. III-A: the arm's search path, then a half turn of the base and again. Ends as soon as a detection
-       is confirmed; an object seen before is looked for where it was last seen first. -->
+       is confirmed; an object seen before is looked for where it was last seen first. Beyond the paper (issue 27):
+       when both halves were scanned in vain, the robot walks to where it sees most of what its map has not seen
+       (behind a wall or a tall box) and scans again there, up to twice. -->
   <BehaviorTree ID="Search">
     <Fallback name="FindObject">
       <ObjectConfirmed frames="{confirm_frames}"/>
@@ -47,7 +49,7 @@
       </ReactiveFallback>
       <ReactiveFallback name="FullSearch">
         <ObjectConfirmed frames="{confirm_frames}"/>
-        <RetryUntilSuccessful name="Turns" num_attempts="3">
+        <RetryUntilSuccessful name="Turns" num_attempts="2">
           <Sequence name="ScanThenTurn">
             <ArmToSearchHome/>
             <WristCircle name="ToA" to="A"/>
@@ -60,18 +62,43 @@
           </Sequence>
         </RetryUntilSuccessful>
       </ReactiveFallback>
+      <ReactiveFallback name="Explore">
+        <ObjectConfirmed frames="{confirm_frames}"/>
+        <RetryUntilSuccessful name="Vantages" num_attempts="2">
+          <Sequence name="WalkThenScan">
+            <WalkToVantage timeout_s="60"/>
+            <WristCircle name="ToA" to="A"/>
+            <EndEffectorScan name="ScanA" side="A"/>
+            <WristCircle name="ToB" to="B"/>
+            <EndEffectorScan name="ScanB" side="B"/>
+            <WristCircle name="ToFront" to="front"/>
+            <AlwaysFailure name="LookElsewhere"/>
+          </Sequence>
+        </RetryUntilSuccessful>
+      </ReactiveFallback>
     </Fallback>
   </BehaviorTree>
 
   <!-- Sec. III-B: align with the object while the wrist servoes (the wrist to the crossing of the search circle
-       with the line to the object, then the base turning to face it), then walk to stop_depth_m. -->
+       with the line to the object, then the base turning to face it), then walk to stop_depth_m. Beyond the paper
+       (issue 27): when the way is blocked, FollowPath first walks the robot's own path round what stands in it
+       (the object may be hidden behind it meanwhile), then the walk goes on straight, as the paper's; on an open
+       floor FollowPath ends at once. An object the map says is behind an obstacle is waited for, occluded_s. -->
   <BehaviorTree ID="Approach">
     <Sequence name="ApproachSeen">
       <WaitForObject timeout_s="3"/>
-      <ReactiveSequence name="ApproachWhileInSight">
-        <ObjectInSight lost_after_s="{lost_after_s}"/>
-        <Sequence name="AlignAndWalk">
+      <ReactiveSequence name="AlignWhileInSight">
+        <ObjectInSight lost_after_s="{lost_after_s}" occluded_s="6"/>
+        <Sequence name="Align">
           <WristToCrossing timeout_s="60"/>
+          <TurnToObject crossing="{crossing}" timeout_s="60"/>
+        </Sequence>
+      </ReactiveSequence>
+      <FollowPath timeout_s="90" lost_s="8"/>
+      <WaitForObject name="SeenAfterPath" timeout_s="3"/>
+      <ReactiveSequence name="ApproachWhileInSight">
+        <ObjectInSight lost_after_s="{lost_after_s}" occluded_s="6"/>
+        <Sequence name="FaceAndWalk">
           <TurnToObject crossing="{crossing}" timeout_s="60"/>
           <WalkToObject crossing="{crossing}" stop_depth_m="{stop_depth_m}" timeout_s="60"/>
         </Sequence>

@@ -18,6 +18,7 @@
 #include "app/experiment_metrics.h"
 #include "app/interrupt.h"
 #include "app/metrics.h"
+#include "app/navigation_map.h"
 #include "app/plots.h"
 #include "app/run_log.h"
 #include "app/run_summary.h"
@@ -133,6 +134,7 @@ struct Observers {
     experiments.onTick(rec);
     estimation.onTick(rec);
     contacts.onTick(rec);
+    nav_trace.onTick(rec);
     if (rec.robot.perception.new_frame) {
       metrics.onFrame(rec);
       experiments.onFrame(rec);
@@ -144,6 +146,7 @@ struct Observers {
   ExperimentMetrics experiments;
   EstimationMetrics estimation;
   ContactMetrics contacts;
+  NavigationTrace nav_trace;
   std::unique_ptr<RunVideo> video;
   Progress progress;
   std::vector<double> t_control, t_physics, t_detect;
@@ -363,6 +366,14 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
     j.metrics["object_losses"] = st.object_losses;
     j.metrics["grasp_attempts"] = st.grasp_attempts;
     j.metrics["search_turns"] = st.search_turns;
+    if (s.robot.navigation.enabled) {
+      j.metrics["navigation"] = {{"path_walks", st.path_walks},
+                                 {"path_planned_m", st.path_planned_m},
+                                 {"vantage_walks", st.vantage_walks},
+                                 {"occlusion_waits", st.occlusion_waits},
+                                 {"plans", rep.plans},
+                                 {"last_plan", rep.plans > 0 ? navigation::toString(rep.plan_status) : "none"}};
+    }
     // What decided the grasp (the robot's computer: its gripper's status) and what checks it (the harness).
     const behavior::GraspParams& g = s.robot.behaviour.tree.sag.grasp;
     j.metrics["grasp_decision"] = {
@@ -436,6 +447,13 @@ RunResult runIn(Simulation& sim, const RunOptions& o, RunResult result, RunEnd& 
   po.with_people = !s.sim.people.empty();
   po.with_push = j.metrics.contains("pushes");
   if (o.plots) j.plots = writePlots(out.string(), po, &plot_error);
+  if (o.plots && po.with_tree && s.robot.navigation.enabled) {
+    const sim::RoomScene* room = s.sim.room.enabled ? &s.sim.room_scene : nullptr;
+    if (writeNavigationMap((out / "navigation_map.png").string(), sim.robot().navigator(), obs.nav_trace,
+                           sim.record().robot.perception.object_world, room, &plot_error)) {
+      j.plots.push_back("navigation_map.png");
+    }
+  }
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
   writeSummary(out.string(), j);
   result.success = j.success;

@@ -235,6 +235,12 @@ void validate(const Config& c, const Scenario& s, const KeyStaging& k) {
   if (r.estimation.contact.off_n > r.estimation.contact.on_n) {
     invalid(c, "estimation.contact.off_n", "key 'estimation.contact.off_n': expected <= estimation.contact.on_n");
   }
+  const navigation::ObstacleMapParams& m = r.navigation.map;
+  if (2 * m.half_size_m / m.cell_m > 2000) {  // the map and the planner's buffers: 4 million cells at most
+    invalid(c, "navigation.map.cell_m",
+            "keys 'navigation.map.half_size_m'/'cell_m': expected at most 2000 cells per side, got " +
+                std::to_string(static_cast<long>(2 * m.half_size_m / m.cell_m)));
+  }
   if (r.wbc.locomotion.trunk.f_max <= r.wbc.locomotion.trunk.f_min) {
     invalid(c, "locomotion.trunk.f_max_n", "key 'locomotion.trunk.f_max_n': expected > f_min_n");
   }

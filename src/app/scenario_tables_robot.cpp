@@ -268,7 +268,35 @@ const ConfigTable<behavior::SagParams>& sagTable() {
       .number("sag.settle_s", &SP::settle_s, "s", kTime)
       .number("sag.lean_s", &SP::lean_s, "s", kTime)
       .number("sag.descend_s", &SP::descend_s, "s", kDuration)
-      .number("sag.close_s", &SP::close_s, "s", kDuration);
+      .number("sag.close_s", &SP::close_s, "s", kDuration)
+      .number("sag.path.lookahead_m", &SP::path_lookahead_m, "m", Range::leftOpen(0, 5))
+      .number("sag.path.max_vy_mps", &SP::path_max_vy_mps, "m/s", Range::leftOpen(0, 5))
+      .degrees("sag.path.view_offset_deg", &SP::path_view_offset_rad, Range::closed(0, 180));
+  return t;
+}
+
+const ConfigTable<navigation::NavigationParams>& navigationTable() {
+  using NP = navigation::NavigationParams;
+  auto plan = [](double navigation::GridPlannerParams::*m) { return [m](NP& p) -> auto& { return p.planner.*m; }; };
+  auto map = [](double navigation::ObstacleMapParams::*m) { return [m](NP& p) -> auto& { return p.map.*m; }; };
+  using GP = navigation::GridPlannerParams;
+  using MP = navigation::ObstacleMapParams;
+  static const auto t = ConfigTable<NP>()
+      .flag("navigation.enabled", &NP::enabled)
+      .number("navigation.standoff_m", plan(&GP::goal_tolerance_m), "m", Range::leftOpen(0, 10))
+      .number("navigation.footprint_radius_m", plan(&GP::footprint_radius_m), "m", Range::leftOpen(0, 5))
+      .number("navigation.margin_m", plan(&GP::margin_m), "m", Range::closed(0, 5))
+      .number("navigation.escape_m", plan(&GP::escape_m), "m", Range::closed(0, 10))
+      .number("navigation.replan_period_s", &NP::replan_period_s, "s", kDuration)
+      .integer("navigation.frame_every", &NP::frame_every, "frames", 1, 1000)
+      .integer("navigation.pixel_stride", &NP::pixel_stride, "px", 1, 64)
+      .number("navigation.self_half_m", &NP::self_half_m, "m", Range::closed(0, 5))
+      .number("navigation.map.cell_m", map(&MP::cell_m), "m", Range::leftOpen(0, 1))
+      .number("navigation.map.half_size_m", map(&MP::half_size_m), "m", Range::leftOpen(0, 50))
+      .number("navigation.map.floor_m", map(&MP::floor_m), "m", Range::closed(0, 5))
+      .number("navigation.map.max_height_m", map(&MP::max_height_m), "m", Range::leftOpen(0, 5))
+      .number("navigation.map.clear_below_m", map(&MP::clear_below_m), "m", Range::closed(0, 5))
+      .number("navigation.map.max_range_m", map(&MP::max_range_m), "m", Range::leftOpen(0, 100));
   return t;
 }
 
@@ -356,6 +384,7 @@ void visitRobotTables(Scenario& s, KeyStaging& staged, F&& f) {
   f(sagTable(), r.behaviour.tree.sag);
   f(searchTable(), r.behaviour.tree.sag.search);
   f(graspTable(), r.behaviour.tree.sag.grasp);
+  f(navigationTable(), r.navigation);
 }
 }  // namespace
 

@@ -21,10 +21,12 @@ arm::ArmReference homeOf(const RobotParams& p, const RobotModel& model) {
   return home;
 }
 
-std::unique_ptr<behavior::Behaviour> makeBehaviour(const RobotParams& p, const RobotModel& model, EventQueue& events) {
+std::unique_ptr<behavior::Behaviour> makeBehaviour(const RobotParams& p, const RobotModel& model, EventQueue& events,
+                                                   navigation::Navigator& nav) {
   const arm::ArmReference home = homeOf(p, model);
   if (p.behaviour.kind == BehaviourParams::Kind::Tree) {
-    return std::make_unique<behavior::TreeBehaviour>(p.behaviour.tree, home, p.behaviour.script.command, events);
+    return std::make_unique<behavior::TreeBehaviour>(p.behaviour.tree, home, p.behaviour.script.command, events,
+                                                     &nav);
   }
   return std::make_unique<behavior::ScriptBehaviour>(p.behaviour.script, home, events);
 }
@@ -34,7 +36,8 @@ std::unique_ptr<behavior::Behaviour> makeBehaviour(const RobotParams& p, const R
 Robot::Robot(const RobotParams& p)
     : p_(p),
       model_(std::make_unique<RobotModel>(p.model_file.empty() ? robotModelPath() : p.model_file)),
-      estimator_(p.estimation) {
+      estimator_(p.estimation),
+      navigator_(p.navigation) {
   const RobotModel& model = *model_;
   vision::PerceptionParams& pp = p_.perception;
   pp.width = p_.camera.width;
@@ -46,7 +49,8 @@ Robot::Robot(const RobotParams& p)
     pp.self_mask = vision::gripperSelfMask(model.mjmodel(), cam_id, pp.K, p_.camera.min_depth_m);
   }
   perception_ = std::make_unique<vision::Perception>(pp);
-  behaviour_ = makeBehaviour(p_, model, events_);
+  K_ << pp.K.fx, 0, pp.K.cx, 0, pp.K.fy, pp.K.cy, 0, 0, 1;
+  behaviour_ = makeBehaviour(p_, model, events_, navigator_);
   p_.wbc.K = pp.K;
   wbc_ = std::make_unique<control::WholeBodyController>(p_.wbc, model, events_);
   teleop_refs_.arm = homeOf(p_, model);
@@ -127,6 +131,8 @@ void Robot::perceive(double t, const CameraFrameIn& f) {
   const vision::CameraImage img{f.stamp_s, f.rgb, f.depth_m, pose->cam_pos, pose->cam_rot, pose->base_pos,
                                 pose->base_rot};
   const vision::PerceptionOut& out = perception_->onFrame(img);
+  navigator_.onDepth(f.depth_m, f.width, f.height, K_, pose->cam_pos, pose->cam_rot, pose->base_pos,
+                     pose->base_rot);
   reportSelection(t, out);
   wbc_->onPerception(out, *model_, t);
 }
@@ -181,6 +187,9 @@ void Robot::report(RobotReport& r) const {
   r.failure = behaviour_->failure();
   if (r.tree) r.sag = static_cast<const behavior::TreeBehaviour&>(*behaviour_).stats();
   r.frames_unplaced = frames_unplaced_;
+  r.plan_status = navigator_.status();
+  r.path = navigator_.path();
+  r.plans = navigator_.plans();
 }
 
 }  // namespace sag

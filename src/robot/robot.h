@@ -15,6 +15,7 @@
 #include "robot/estimation/state_estimator.h"
 #include "robot/io.h"
 #include "robot/model/robot_model.h"
+#include "robot/navigation/navigator.h"
 #include "robot/robot_params.h"
 #include "robot/vision/perception.h"
 
@@ -48,6 +49,10 @@ struct RobotReport {
   const char* failure = "";          // why it failed ("" otherwise)
   behavior::SagStats sag;
   long frames_unplaced = 0;          // frames older than camera.max_latency_s: not processed, so far
+  // Navigation: the last plan's status and path (odometry frame), plans so far, the map's obstacle cells.
+  navigation::PlanStatus plan_status = navigation::PlanStatus::NoPath;
+  navigation::Path path;
+  long plans = 0;
 };
 
 class Robot {
@@ -76,6 +81,7 @@ class Robot {
   const RobotParams& params() const { return p_; }
   // For diagnostics and benchmarks (the trunk QP's data, the supervisor's limits); observers read report().
   const control::WholeBodyController& wbc() const { return *wbc_; }
+  const navigation::Navigator& navigator() const { return navigator_; }
 
  private:
   // The robot's camera and base poses at each tick of the last camera.max_latency_s (a fixed ring).
@@ -95,6 +101,8 @@ class Robot {
   RobotParams p_;
   std::unique_ptr<RobotModel> model_;
   estimation::StateEstimator estimator_;
+  navigation::Navigator navigator_;  // the obstacle map from the frames' depth, the Approach's path
+  Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();  // the camera's intrinsics, for the map's back-projection
   estimation::ContactPrior contact_prior_ = estimation::evenOdds();  // the gait's, for this tick's contacts
   RobotState state_;
   RobotCommand cmd_;

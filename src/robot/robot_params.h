@@ -11,6 +11,7 @@
 #include "robot/behavior/tree_behaviour.h"
 #include "robot/estimation/estimation.h"
 #include "robot/control/whole_body_controller.h"
+#include "robot/navigation/navigator.h"
 #include "robot/vision/perception.h"
 
 namespace sag {
@@ -42,6 +43,7 @@ struct RobotParams {
   vision::PerceptionParams perception;
   control::WholeBodyParams wbc;  // K is filled by the Robot
   BehaviourParams behaviour;
+  navigation::NavigationParams navigation;  // the obstacle map and the Approach's path round obstacles
 };
 
 }  // namespace sag

@@ -10,6 +10,7 @@
 #include "common/math.h"
 #include "robot/behavior/sag_motion.h"
 #include "robot/behavior/sag_nodes.h"
+#include "robot/navigation/navigator.h"
 
 namespace sag::behavior {
 
@@ -104,5 +105,26 @@ class ServoedWalk : public SagAction {
   Eigen::Vector3d wrist_ = Eigen::Vector3d::Zero();
   double timeout_s_ = 60, t_prev_ = -1;
 };
+
+// One step along the navigator's last path into the base's references (FollowPath, WalkToVantage): towards its
+// look-ahead point, the heading towards look_at_world within sag.path.view_offset_deg of the walk's direction, or
+// along the walk when look_at_world is not finite.
+inline void walkPathStep(SagContext& c, const Eigen::Vector3d& look_at_world) {
+  const Eigen::Vector2d base = c.model->basePosition().head<2>();
+  const Eigen::Vector2d ahead = navigation::lookAhead(c.nav->path(), base, c.p.path_lookahead_m);
+  const Eigen::Vector2d ahead_hf = c.model->toHorizontal(Eigen::Vector3d(ahead.x(), ahead.y(), 0)).head<2>();
+  const bool look = look_at_world.allFinite();
+  PathWalkParams w;
+  w.speed_mps = c.p.approach_speed_mps;
+  w.max_vy_mps = c.p.path_max_vy_mps;
+  w.max_view_offset_rad = look ? c.p.path_view_offset_rad : 0.0;
+  w.heading_gain = c.p.heading_gain;
+  w.max_yaw_rate = c.p.turn_rate_radps;
+  const PathWalkCommand cmd =
+      pathWalkCommand(w, ahead_hf, look ? Eigen::Vector2d(c.model->toHorizontal(look_at_world).head<2>()) : ahead_hf);
+  c.refs.base.vx = cmd.vx;
+  c.refs.base.vy = cmd.vy;
+  c.refs.base.yaw_rate = cmd.yaw_rate;
+}
 
 }  // namespace sag::behavior

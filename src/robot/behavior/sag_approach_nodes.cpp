@@ -67,6 +67,75 @@ class TurnToObject : public ServoedWalk {
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
 };
 
+// Approach, beyond the paper (issue 27): round what stands between the base and the object. The robot's map
+// (navigation/navigator.h) gives a path to a free place within the stand-off of the object; the base walks it
+// (pathWalkCommand) while the wrist servoes on the object, replanning a few times a second, until the straight
+// line on to the stand-off is clear: from there WalkToObject walks straight at the object as the paper's does.
+// With the line clear from the start (an open floor, the paper's scene) it ends at once. The object may be hidden
+// by what the path goes round: the walk goes on towards where it was last seen for lost_s. No path: failure, with
+// the planner's reason.
+class FollowPath : public ServoedWalk {
+ public:
+  FollowPath(const std::string& name, const NodeConfig& config, SagContext* ctx)
+      : ServoedWalk(name, config, ctx, kApproach) {}
+  static PortsList providedPorts() {
+    return {InputPort<double>("timeout_s", 90.0, "fail when not past the obstacles by then [s]"),
+            InputPort<double>("lost_s", 8.0, "fail when the object is not seen for this long [s]")};
+  }
+
+ protected:
+  Status start() override {
+    beginServo(true);
+    walked_ = false;
+    return run();
+  }
+  Status run() override {
+    navigation::Navigator* nav = c_.nav;
+    if (!nav || !nav->params().enabled) return done();
+    if (timedOut("Approach (the path round obstacles)")) return Status::Failure;
+    const double step = dt();
+    double lost_s = 8.0;
+    getInput("lost_s", lost_s);
+    if (!c_.objectSeenWithin(lost_s)) return fail("Approach: the object not seen for %.0f s on the path", lost_s);
+    const Eigen::Vector2d base = c_.model->basePosition().head<2>(), goal = c_.perception->object_world.head<2>();
+    const Eigen::Vector2d to = goal - base;
+    const double standoff = nav->params().planner.goal_tolerance_m;
+    if (to.norm() <= standoff + 0.05) return done();
+    const navigation::PlanStatus status = nav->plan(c_.t, base, goal);
+    if (nav->lineClear(base, goal - to * (standoff / to.norm()))) return done();
+    if (status != navigation::PlanStatus::Found) {
+      return fail("Approach: no path to the object (%s)", navigation::toString(status));
+    }
+    const Eigen::Vector3d o = c_.objectHf();
+    wristTowards(approachWristTarget(c_.p.search, o, c_.side).pos_hf, step, c_.p.wrist_speed_mps);
+    walkPathStep(c_, c_.perception->object_world);
+    if (!walked_) {
+      ++c_.stats.path_walks;
+      c_.stats.path_planned_m += nav->path().length_m;
+      char detail[Event::kTextSize];
+      std::snprintf(detail, sizeof(detail), "%.1f m through %d points", nav->path().length_m, nav->path().count);
+      c_.events->push(c_.t, "path_walk", detail);
+    }
+    walked_ = true;
+    return Status::Running;
+  }
+
+ private:
+  Status done() {
+    still();
+    if (walked_) c_.events->push(c_.t, "path_clear", "the way on to the object is clear");
+    return Status::Success;
+  }
+  template <class... A>
+  Status fail(const char* format, A... a) {
+    std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), format, a...);
+    c_.events->push(c_.t, "no_path", c_.stats.failure);
+    still();
+    return Status::Failure;
+  }
+  bool walked_ = false;
+};
+
 // Approach, step 3: the Shelbow point held at the crossing, the base walks until the camera depth reads
 // stop_depth_m, the heading still following the object.
 class WalkToObject : public ServoedWalk {
@@ -167,6 +236,7 @@ class WalkIntoReach : public ServoedWalk {
 void registerApproachNodes(Factory& f, SagContext* ctx) {
   f.registerNodeType<WristToCrossing>("WristToCrossing", ctx);
   f.registerNodeType<TurnToObject>("TurnToObject", ctx);
+  f.registerNodeType<FollowPath>("FollowPath", ctx);
   f.registerNodeType<WalkToObject>("WalkToObject", ctx);
   f.registerNodeType<WalkIntoReach>("WalkIntoReach", ctx);
 }

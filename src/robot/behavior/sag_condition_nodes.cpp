@@ -36,14 +36,27 @@ class ObjectInSight : public ConditionNode {
   ObjectInSight(const std::string& name, const NodeConfig& config, SagContext* ctx)
       : ConditionNode(name, config), c_(*ctx) {}
   static PortsList providedPorts() {
-    return {InputPort<double>("lost_after_s", 1.0, "not seen for longer than this: lost [s]")};
+    return {InputPort<double>("lost_after_s", 1.0, "not seen for longer than this: lost [s]"),
+            InputPort<double>("occluded_s", 0.0,
+                              "... or, while the robot's map has an obstacle between the camera and where the object "
+                              "was last seen, for longer than this [s]")};
   }
 
  protected:
   Status tick() override {
-    double lost_after = c_.p.lost_after_s;
+    double lost_after = c_.p.lost_after_s, occluded_s = 0;
     getInput("lost_after_s", lost_after);
-    const bool ok = c_.objectSeenWithin(lost_after);
+    getInput("occluded_s", occluded_s);
+    bool ok = c_.objectSeenWithin(lost_after);
+    if (!ok && occluded_s > lost_after && c_.objectSeenWithin(occluded_s) && occluded()) {
+      if (!occluded_) {
+        ++c_.stats.occlusion_waits;
+        c_.events->push(c_.t, "object_occluded", "behind an obstacle of the map: waiting");
+      }
+      occluded_ = ok = true;
+    } else {
+      occluded_ = false;
+    }
     if (!ok && was_ok_) {
       ++c_.stats.object_losses;
       c_.events->push(c_.t, "object_lost_reaction");
@@ -53,8 +66,18 @@ class ObjectInSight : public ConditionNode {
   }
 
  private:
+  // An obstacle of the map on the horizontal line from the camera to the last sighting, short of the object's own
+  // support (kSupportM).
+  bool occluded() const {
+    if (!c_.nav) return false;
+    const Eigen::Vector2d cam = c_.model->cameraPosition().head<2>(), obj = c_.perception->object_world.head<2>();
+    const double d = (obj - cam).norm();
+    if (!(d > kSupportM)) return false;
+    return c_.nav->blocksView(cam, cam + (obj - cam) * ((d - kSupportM) / d));
+  }
+  static constexpr double kSupportM = 0.4;  // [m]
   SagContext& c_;
-  bool was_ok_ = false;
+  bool was_ok_ = false, occluded_ = false;
 };
 
 // Fails, for good, once the object has been seen lying on its side (knocked over: perception's lying_streak)

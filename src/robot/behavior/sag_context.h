@@ -12,6 +12,10 @@
 #include "robot/model/robot_model.h"
 #include "robot/vision/perception.h"
 
+namespace sag::navigation {
+class Navigator;
+}
+
 namespace sag::behavior {
 
 // Tuning of the SAG phases (config/defaults.yaml, `sag.*`); what varies per node is a port in the tree XML.
@@ -32,6 +36,10 @@ struct SagParams {
   double wrist_speed_mps = 0.04;    // the Shelbow reference's speed while the wrist servoes [m/s]
   double approach_gain = 0.6;       // forward speed per metre of remaining depth [1/s]
   double stop_depth_m = 0.7;        // Approach ends at this camera depth [m]
+  // The walk round obstacles (FollowPath, beyond the paper):
+  double path_lookahead_m = 0.6;    // the base heads for the path's point this far on [m]
+  double path_max_vy_mps = 0.2;     // lateral speed bound [m/s]
+  double path_view_offset_rad = 0.8;  // the heading at most this far from the walk's direction [rad]
   double walk_stop_m = 1.5;         // Grasp: the servoed walk ends with the object this far ahead [m]
   double grasp_distance_m = 0.90;   // Grasp: the base places the object this far ahead of the trunk [m]
   double grasp_speed_mps = 0.15;    // Grasp: walking speed bound [m/s]
@@ -53,6 +61,12 @@ struct SagStats {
   int object_losses = 0;
   int grasp_attempts = 0;
   int search_turns = 0;
+  // Beyond the paper (issue 27): walks round obstacles (FollowPath) and their planned length, walks to a vantage
+  // (WalkToVantage), waits for an object behind an obstacle (ObjectInSight's occluded_s).
+  int path_walks = 0;
+  double path_planned_m = 0;
+  int vantage_walks = 0;
+  int occlusion_waits = 0;
   char failure[Event::kTextSize] = "";  // why the tree failed, if it did
 };
 
@@ -71,6 +85,7 @@ struct SagContext {
   arm::ArmReference home;      // the initial arm reference (the default posture after a lift)
   SagStats stats;
   EventQueue* events = nullptr;
+  navigation::Navigator* nav = nullptr;  // the robot's obstacle map and path (nullptr: the paper's straight walk)
 
   // The object's last sighting in the horizontal frame of now (NaN if never seen).
   Eigen::Vector3d objectHf() const { return model->toHorizontal(perception->object_world); }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/math.h"
+
 namespace sag::behavior {
 
 namespace {
@@ -169,6 +171,23 @@ ApproachCommand approachCommand(const ApproachParams& p, const Eigen::Vector3d& 
     c.vx = std::clamp(p.k_forward * (d - p.stop_distance_m), 0.0, p.max_forward_m_s);
   }
   c.arrived = std::fabs(d - p.stop_distance_m) <= p.arrive_tolerance_m && std::fabs(e) <= p.max_walk_heading_error_rad;
+  return c;
+}
+
+PathWalkCommand pathWalkCommand(const PathWalkParams& p, const Eigen::Vector2d& lookahead_hf,
+                                const Eigen::Vector2d& object_hf) {
+  PathWalkCommand c;
+  const double n = lookahead_hf.norm();
+  if (!(n > 1e-6) || !object_hf.allFinite()) return c;
+  const double walk = std::atan2(lookahead_hf.y(), lookahead_hf.x());
+  const double view = std::atan2(object_hf.y(), object_hf.x());
+  const double off = std::clamp(wrapAngle(view - walk), -p.max_view_offset_rad, p.max_view_offset_rad);
+  c.heading_error = wrapAngle(walk + off);
+  c.yaw_rate = std::clamp(p.heading_gain * c.heading_error, -p.max_yaw_rate, p.max_yaw_rate);
+  Eigen::Vector2d v = lookahead_hf * (p.speed_mps / n);
+  if (std::fabs(v.y()) > p.max_vy_mps) v *= p.max_vy_mps / std::fabs(v.y());
+  c.vx = v.x();
+  c.vy = v.y();
   return c;
 }
 

@@ -126,6 +126,26 @@ struct ApproachCommand {
 // vx = clamp(k (d - d_stop), 0, v_max) while the heading error is small; yaw_rate = clamp(k_yaw e_psi).
 ApproachCommand approachCommand(const ApproachParams& p, const Eigen::Vector3d& object_hf);
 
+// Beyond the paper (issue 27): the walk along a path round obstacles while the wrist keeps the object in view.
+// The base moves towards the path's look-ahead point; its heading turns towards the object, but at most
+// max_view_offset from the direction of the walk (the rest of the way to the object the wrist's servo turns the
+// camera), so that it walks forward or obliquely rather than sideways; the lateral speed is bounded by
+// scaling the whole velocity down.
+struct PathWalkParams {
+  double speed_mps = 0.3;               // along the path [m/s]
+  double max_vy_mps = 0.2;              // lateral, horizontal frame [m/s]
+  double max_view_offset_rad = 0.8;     // the heading's largest angle from the walk's direction [rad]
+  double heading_gain = 1.5;            // [1/s]
+  double max_yaw_rate = 0.5;            // [rad/s]
+};
+struct PathWalkCommand {
+  double vx = 0, vy = 0, yaw_rate = 0;  // horizontal frame [m/s], [rad/s]
+  double heading_error = 0;             // of the heading wanted [rad]
+};
+// (the look-ahead point and the object, horizontal frame) => the base's command.
+PathWalkCommand pathWalkCommand(const PathWalkParams& p, const Eigen::Vector2d& lookahead_hf,
+                                const Eigen::Vector2d& object_hf);
+
 // ---- Grasp (Sec. III-C) --------------------------------------------------------------------------------------
 
 // Eq. 11: theta_b^d = atan(z_so / x_so), the object relative to the shoulder along the base x and z axes

@@ -137,6 +137,82 @@ class TurnBase : public SagAction {
   AngleUnwrapper yaw_;
 };
 
+// Search, beyond the paper (issue 27): the scans found nothing, so the base walks to the place that sees most of
+// the search region its map has not seen (behind a wall or a tall box; navigation/vantage.h), on a path round the
+// obstacles, heading where it walks, the arm at the search home. FAILURE when no place is worth the walk or none
+// can be reached (the Search then fails as before). The region is a disc about where the first walk began.
+class WalkToVantage : public SagAction {
+ public:
+  WalkToVantage(const std::string& name, const NodeConfig& config, SagContext* ctx)
+      : SagAction(name, config, ctx, kSearch) {}
+  static PortsList providedPorts() { return {InputPort<double>("timeout_s", 60.0, "fail when not there by then [s]")}; }
+
+ protected:
+  Status start() override {
+    navigation::Navigator* nav = c_.nav;
+    if (!nav || !nav->params().enabled) return fail("Search: no map to choose where to look from");
+    const Eigen::Vector2d base = c_.model->basePosition().head<2>();
+    if (!origin_set_) origin_ = base, origin_set_ = true;
+    if (visited_count_ < kMaxVisited) visited_[visited_count_++] = base;
+    nav->beginVantages(base, origin_, visited_.data(), visited_count_);
+    choosing_ = true;
+    c_.refs.trot = true;
+    return run();
+  }
+  // The candidates scored one per tick (each half a millisecond), then the best reachable of the first three.
+  Status choose() {
+    still();
+    if (!c_.nav->stepVantages(vantages_)) return Status::Running;
+    choosing_ = false;
+    const Eigen::Vector2d base = c_.model->basePosition().head<2>();
+    for (int k = 0; k < std::min(vantages_.count, 3); ++k) {
+      if (c_.nav->plan(c_.t, base, vantages_.best[k].xy, kArriveM, true) != navigation::PlanStatus::Found) continue;
+      goal_ = vantages_.best[k].xy;
+      char detail[Event::kTextSize];
+      std::snprintf(detail, sizeof(detail), "to (%.2f, %.2f) m, %.1f m away: %d unseen cells in view", goal_.x(),
+                    goal_.y(), c_.nav->path().length_m, vantages_.best[k].unseen);
+      c_.events->push(c_.t, "vantage", detail);
+      ++c_.stats.vantage_walks;
+      return Status::Running;
+    }
+    return fail("Search: nowhere left to look from (%d places worth it, none reachable)", vantages_.count);
+  }
+  Status run() override {
+    double timeout = 60;
+    getInput("timeout_s", timeout);
+    if (elapsed() > timeout) return fail("Search: the walk to a vantage not done within %.0f s", timeout);
+    arm(searchCirclePose(c_.p.search, 0, 0));
+    c_.wrist_phi = 0;
+    if (choosing_) return choose();
+    const Eigen::Vector2d base = c_.model->basePosition().head<2>();
+    if ((goal_ - base).norm() <= kArriveM + 0.05) {
+      still();
+      return Status::Success;
+    }
+    const navigation::PlanStatus status = c_.nav->plan(c_.t, base, goal_, kArriveM);
+    if (status != navigation::PlanStatus::Found) {
+      return fail("Search: no path to the vantage (%s)", navigation::toString(status));
+    }
+    walkPathStep(c_, Eigen::Vector3d::Constant(NAN));
+    return Status::Running;
+  }
+
+ private:
+  template <class... A>
+  Status fail(const char* format, A... a) {
+    std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), format, a...);
+    still();
+    return Status::Failure;
+  }
+  static constexpr double kArriveM = 0.25;  // [m]
+  static constexpr int kMaxVisited = 16;
+  navigation::Vantages vantages_;
+  std::array<Eigen::Vector2d, kMaxVisited> visited_{};
+  int visited_count_ = 0;
+  bool origin_set_ = false, choosing_ = false;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero(), goal_ = Eigen::Vector2d::Zero();
+};
+
 // Local search: the camera to the direction the object was last seen in, then a sweep about it.
 // FAILURE when never seen, or when the sweep ends without the object (the tree then runs the full Search).
 class LookAtLastSeen : public SagAction {
@@ -195,6 +271,7 @@ void registerSearchNodes(Factory& f, SagContext* ctx) {
   f.registerNodeType<WristCircle>("WristCircle", ctx);
   f.registerNodeType<EndEffectorScan>("EndEffectorScan", ctx);
   f.registerNodeType<TurnBase>("TurnBase", ctx);
+  f.registerNodeType<WalkToVantage>("WalkToVantage", ctx);
   f.registerNodeType<LookAtLastSeen>("LookAtLastSeen", ctx);
 }
 

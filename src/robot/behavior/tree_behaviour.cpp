@@ -56,10 +56,11 @@ void setSagTunings(Tree& t, const SagParams& p, const std::string& source) {
 }
 
 TreeBehaviour::TreeBehaviour(const TreeParams& p, const arm::ArmReference& home,
-                             const locomotion::BaseCommand& base0, EventQueue& events)
+                             const locomotion::BaseCommand& base0, EventQueue& events, navigation::Navigator* nav)
     : p_(p), factory_(), tree_(loadTree(factory_, &ctx_, p)) {
   ctx_.p = p.sag;  // the nodes read it only when ticked
   ctx_.events = &events;
+  ctx_.nav = nav;
   ctx_.home = home;
   ctx_.refs.arm = home;
   ctx_.refs.base = base0;

@@ -23,9 +23,10 @@ struct TreeParams {
 
 class TreeBehaviour : public Behaviour {
  public:
-  // Loads and validates the tree (throws InputError naming the file, line and node).
+  // Loads and validates the tree (throws InputError naming the file, line and node). nav: the robot's map and
+  // path for FollowPath (nullptr: FollowPath ends at once, the paper's straight walk); it must outlive the tree.
   TreeBehaviour(const TreeParams& p, const arm::ArmReference& home, const locomotion::BaseCommand& base0,
-                EventQueue& events);
+                EventQueue& events, navigation::Navigator* nav = nullptr);
   // (state, perception, t) => (references of the running SAG node)
   const References& tick(const RobotModel& model, const RobotState& st, const vision::PerceptionOut& p,
                          double t) override;

@@ -10,7 +10,7 @@ const char* toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::Found: return "found";
     case PlanStatus::NoPath: return "no path";
-    case PlanStatus::StartBlocked: return "the start is inside an obstacle's margin";
+    case PlanStatus::StartBlocked: return "the start is inside an obstacle's margin, with no way out";
     case PlanStatus::OutsideMap: return "the start or the goal is outside the map";
     case PlanStatus::Budget: return "the search's budget ran out";
   }
@@ -36,33 +36,39 @@ GridPlanner::GridPlanner(const ObstacleMap& map, const GridPlannerParams& p) : p
       if (dx * dx + dy * dy <= r * r) disc_.push_back({dx, dy});
     }
   }
+  clearance_.assign(cells, 0);
 }
 
 void GridPlanner::grow(const ObstacleMap& map) {
   std::fill(blocked_.begin(), blocked_.end(), 0);
+  std::fill(clearance_.begin(), clearance_.end(), 0xFFFF);
   for (int iy = 0; iy < n_; ++iy) {
     for (int ix = 0; ix < n_; ++ix) {
       if (!map.occupied(ix, iy)) continue;
       for (const auto& d : disc_) {
         const int x = ix + d[0], y = iy + d[1];
-        if (x >= 0 && y >= 0 && x < n_ && y < n_) blocked_[static_cast<size_t>(y * n_ + x)] = 1;
+        if (x < 0 || y < 0 || x >= n_ || y >= n_) continue;
+        const size_t i = static_cast<size_t>(y * n_ + x);
+        blocked_[i] = 1;
+        clearance_[i] = std::min<std::uint16_t>(clearance_[i], static_cast<std::uint16_t>(d[0] * d[0] + d[1] * d[1]));
       }
     }
   }
 }
 
 PlanStatus GridPlanner::plan(const ObstacleMap& map, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
-                             Path& out) {
+                             Path& out, double goal_tolerance_m) {
   out.count = 0;
   out.length_m = 0;
   int sx, sy, gx, gy;
   if (map.cells() != n_ || !map.cellOf(start, sx, sy) || !map.cellOf(goal, gx, gy)) return PlanStatus::OutsideMap;
   grow(map);
-  if (blocked(sx, sy)) return PlanStatus::StartBlocked;
+  if (map.occupied(sx, sy)) return PlanStatus::StartBlocked;
   std::fill(closed_.begin(), closed_.end(), 0);
   std::fill(g_.begin(), g_.end(), kInf);
   heap_.clear();
-  const double cell = map.params().cell_m, tol = p_.goal_tolerance_m / cell;
+  const double cell = map.params().cell_m, tol = (goal_tolerance_m < 0 ? p_.goal_tolerance_m : goal_tolerance_m) / cell;
+  const float escape = static_cast<float>(p_.escape_m / cell);
   auto h = [&](int x, int y) { return static_cast<float>(std::max(0.0, std::hypot(x - gx, y - gy) - tol)); };
   const int s = sy * n_ + sx;
   g_[static_cast<size_t>(s)] = 0;
@@ -89,8 +95,15 @@ PlanStatus GridPlanner::plan(const ObstacleMap& map, const Eigen::Vector2d& star
       const int x = cx + kDx[k], y = cy + kDy[k];
       if (x < 0 || y < 0 || x >= n_ || y >= n_) continue;
       const int nb = y * n_ + x;
-      if (blocked_[static_cast<size_t>(nb)] || closed_[static_cast<size_t>(nb)]) continue;
+      if (closed_[static_cast<size_t>(nb)]) continue;
       const float g = g_[static_cast<size_t>(c)] + kCost[k];
+      // Into a margin only on the way out of the one the start is in (a path in a margin is one from the start),
+      // each step farther from the nearest obstacle than the last.
+      if (blocked_[static_cast<size_t>(nb)] &&
+          (!blocked_[static_cast<size_t>(c)] || g > escape ||
+           clearance_[static_cast<size_t>(nb)] <= clearance_[static_cast<size_t>(c)])) {
+        continue;
+      }
       if (g >= g_[static_cast<size_t>(nb)]) continue;
       g_[static_cast<size_t>(nb)] = g;
       parent_[static_cast<size_t>(nb)] = c;
@@ -98,18 +111,22 @@ PlanStatus GridPlanner::plan(const ObstacleMap& map, const Eigen::Vector2d& star
       std::push_heap(heap_.begin(), heap_.end(), later);
     }
   }
-  return PlanStatus::NoPath;
+  return blocked(sx, sy) ? PlanStatus::StartBlocked : PlanStatus::NoPath;
 }
 
-// A segment the footprint's centre may follow: no grown obstacle under it (checked every half cell).
-bool GridPlanner::clear(const ObstacleMap& map, int a, int b) const {
-  const Eigen::Vector2d p = map.centre(a % n_, a / n_), q = map.centre(b % n_, b / n_);
-  const int steps = static_cast<int>(std::ceil((q - p).norm() / (0.5 * map.params().cell_m)));
+bool GridPlanner::lineClear(const ObstacleMap& map, const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  int ix, iy;
+  if (map.cells() != n_ || !map.cellOf(a, ix, iy) || !map.cellOf(b, ix, iy)) return false;
+  const int steps = static_cast<int>(std::ceil((b - a).norm() / (0.5 * map.params().cell_m)));
   for (int k = 1; k < steps; ++k) {
-    int ix, iy;
-    if (!map.cellOf(p + (q - p) * (static_cast<double>(k) / steps), ix, iy) || blocked(ix, iy)) return false;
+    if (!map.cellOf(a + (b - a) * (static_cast<double>(k) / steps), ix, iy) || blocked(ix, iy)) return false;
   }
   return true;
+}
+
+// A segment between two cells' centres the footprint's centre may follow.
+bool GridPlanner::clear(const ObstacleMap& map, int a, int b) const {
+  return lineClear(map, map.centre(a % n_, a / n_), map.centre(b % n_, b / n_));
 }
 
 // The grid's cells from the start to the end, then pulled taut: from each kept cell, on to the farthest one in a
