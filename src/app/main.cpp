@@ -7,6 +7,7 @@
 //   sag campaign SCENARIO --trials N [--jobs J] [--seed S] [--randomize KEY=LO:HI ...] [--set ...]
 //                [--compare KEY=V1,V2,...] [--shard I/K] [--resume] --out DIR
 //   sag campaign-merge DIR1 DIR2 ... --out DIR
+//   sag benchmark NAME [--jobs J] [--scenes N] [--shard I/K] [--resume] [--set ...] --out DIR
 // Exit codes (app/interrupt.h, docs/cli.md): 0 the run completed and met its success criteria; 1 it completed (or fell,
 // or the supervisor tripped) and failed them; 2 bad input (command line, unknown scenario, malformed YAML, unknown
 // key, a value out of its range, a model that fails to load, ...), nothing ran; 3 an internal error (an exception
@@ -22,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/benchmark.h"
 #include "app/campaign.h"
 #include "app/interrupt.h"
 #include "app/runner.h"
@@ -283,6 +285,41 @@ struct CampaignCommand {
   }
 };
 
+struct BenchmarkCommand {
+  CLI::App* app = nullptr;
+  sag::app::BenchmarkOptions bo;
+  void add(CLI::App& root) {
+    app = root.add_subcommand("benchmark", "Run a benchmark's scenes (config/benchmarks/), one campaign per "
+                                           "category, and report per category and overall");
+    app->add_option("BENCHMARK", bo.benchmark, "Benchmark name (config/benchmarks/) or YAML path")->required();
+    app->add_option("--jobs", bo.jobs, "Scenes at a time (default: the number of cores)");
+    app->add_option("--scenes", bo.scenes, "Only the first N scenes of each category (a short version)");
+    app->add_option("--set", bo.sets, "Override a key in every scene: --set key=value (repeatable)");
+    app->add_option("--shard", bo.shard, "I/K: run only the scenes with index % K == I of each category");
+    app->add_flag("--resume", bo.resume, "Keep the finished scenes of an earlier run in --out, run the others");
+    app->add_option("--out", bo.out_dir, "Benchmark folder (<category>/, benchmark.json, benchmark.md, failures.png)")
+        ->required();
+  }
+  int exec(const std::string& command_line) {
+    if (app->count("--jobs") && bo.jobs < 1) {
+      throw sag::InputError("--jobs: expected an integer >= 1, got " + std::to_string(bo.jobs));
+    }
+    if (app->count("--scenes") && bo.scenes < 1) {
+      throw sag::InputError("--scenes: expected an integer >= 1, got " + std::to_string(bo.scenes));
+    }
+    bo.command_line = command_line;
+    const sag::app::StopSignals stop;
+    const auto j = sag::app::runBenchmark(bo);
+    if (const int sig = sag::app::stopSignal()) return sag::app::exitCodeForSignal(sig);
+    const auto& all = j["overall"];
+    std::printf("%s: %d of %d scenes grasped (%.1f%%, 95%% CI %.1f-%.1f%%) -> %s/benchmark.json, benchmark.md\n",
+                j["benchmark"].get<std::string>().c_str(), all["grasped"].get<int>(), all["scenes"].get<int>(),
+                100 * all["success_rate"].get<double>(), 100 * all["success_rate_ci95"][0].get<double>(),
+                100 * all["success_rate_ci95"][1].get<double>(), bo.out_dir.c_str());
+    return 0;
+  }
+};
+
 struct MergeCommand {
   CLI::App* app = nullptr;
   std::vector<std::string> dirs;
@@ -313,12 +350,14 @@ int main(int argc, char** argv) {
   ViewCommand view;
   TreeCommand tree;
   CampaignCommand campaign;
+  BenchmarkCommand benchmark;
   MergeCommand merge;
   run.add(app);
   render.add(app);
   view.add(app);
   tree.add(app);
   campaign.add(app);
+  benchmark.add(app);
   merge.add(app);
 
   std::string command_line;
@@ -347,6 +386,7 @@ int main(int argc, char** argv) {
     if (*view.app) return view.exec();
     if (*tree.app) return tree.exec();
     if (*campaign.app) return campaign.exec(command_line);
+    if (*benchmark.app) return benchmark.exec(command_line);
     if (*merge.app) return merge.exec(command_line);
     if (*render.app) return render.exec();
   } catch (const std::exception& e) {

@@ -147,6 +147,7 @@ void to_json(json& j, const RunSummary& s) {
   if (s.render_bound_efficiency) j["render_bound_efficiency"] = *s.render_bound_efficiency;
   j["video"] = s.video;
   if (s.contact_sheet) j["contact_sheet"] = *s.contact_sheet;
+  if (s.failure_frame) j["failure_frame"] = *s.failure_frame;
   j["plots"] = s.plots;
   j["camera_frames"] = framesJson(s.camera_frames);
 }
@@ -197,6 +198,7 @@ void from_json(const json& j, RunSummary& s) {
   get(j, "render_bound_efficiency", s.render_bound_efficiency);
   get(j, "video", s.video);
   get(j, "contact_sheet", s.contact_sheet);
+  get(j, "failure_frame", s.failure_frame);
   get(j, "plots", s.plots);
   if (j.contains("camera_frames")) framesFrom(j["camera_frames"], s.camera_frames);
   get(j, "error", s.error);

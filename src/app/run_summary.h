@@ -73,6 +73,7 @@ struct RunSummary {
   std::optional<double> render_bound_efficiency;
   std::string video = "disabled";
   std::optional<std::string> contact_sheet;
+  std::optional<std::string> failure_frame;  // failure_frame.png: a failed run's last moment (app/failure_frame.h)
   std::vector<std::string> plots;
   struct CameraFrames {
     long captured = 0, delivered = 0, dropped = 0, overwritten = 0, in_flight = 0;

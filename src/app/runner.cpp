@@ -16,6 +16,7 @@
 #include "app/contact_metrics.h"
 #include "app/estimation_metrics.h"
 #include "app/experiment_metrics.h"
+#include "app/failure_frame.h"
 #include "app/interrupt.h"
 #include "app/metrics.h"
 #include "app/navigation_map.h"
@@ -348,6 +349,7 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
 
   j.estimation = obs.estimation.summary();
   j.contacts = obs.contacts.summary();
+  j.metrics["robot_obstacle_contacts"] = j.contacts["robot_obstacle"];  // per trial, for campaigns' statistics
   if (s.sim.room.enabled) j.scene = roomSummary(s.sim.room_scene);
   j.estimation["imu"] = sim::toString(s.sim.imu.profile);  // what the robot's sensors were (sensors.*)
   j.estimation["joint_sensors"] = s.sim.joint_sensors.enabled;
@@ -455,6 +457,19 @@ RunResult runIn(Simulation& sim, const RunOptions& o, RunResult result, RunEnd& 
     }
   }
   if (!plot_error.empty()) std::fprintf(stderr, "warning: no plots: %s\n", plot_error.c_str());
+  if (!j.success && !end.stopped_by) {
+    std::string why = j.fall_reason;
+    for (const auto& [check, ok] : j.checks) {
+      if (!ok) why += std::string(why.empty() ? "" : "; ") + "check " + check + " failed";
+    }
+    std::string frame_error;
+    if (writeFailureFrame((out / "failure_frame.png").string(), s, sim.world().model(), sim.world().data(),
+                          sim.record(), why, &frame_error)) {
+      j.failure_frame = "failure_frame.png";
+    } else {
+      std::fprintf(stderr, "warning: no failure frame: %s\n", frame_error.c_str());
+    }
+  }
   writeSummary(out.string(), j);
   result.success = j.success;
   result.signal = end.stopped_by;
