@@ -96,7 +96,9 @@ class FollowPath : public ServoedWalk {
     const double step = dt();
     double lost_s = 8.0;
     getInput("lost_s", lost_s);
-    if (!c_.objectSeenWithin(lost_s)) return fail("Approach: the object not seen for %.0f s on the path", lost_s);
+    if (!c_.objectSeenWithin(lost_s)) {
+      return fail("object_lost_on_path", "Approach: the object not seen for %.0f s on the path", lost_s);
+    }
     const Eigen::Vector2d base = c_.model->basePosition().head<2>(), goal = c_.perception->object_world.head<2>();
     const Eigen::Vector2d to = goal - base;
     const double standoff = nav->params().planner.goal_tolerance_m;
@@ -104,7 +106,7 @@ class FollowPath : public ServoedWalk {
     const navigation::PlanStatus status = nav->plan(c_.t, base, goal);
     if (nav->lineClear(base, goal - to * (standoff / to.norm()))) return done();
     if (status != navigation::PlanStatus::Found) {
-      return fail("Approach: no path to the object (%s)", navigation::toString(status));
+      return fail("no_path", "Approach: no path to the object (%s)", navigation::toString(status));
     }
     const Eigen::Vector3d o = c_.objectHf();
     wristTowards(approachWristTarget(c_.p.search, o, c_.side).pos_hf, step, c_.p.wrist_speed_mps);
@@ -127,9 +129,9 @@ class FollowPath : public ServoedWalk {
     return Status::Success;
   }
   template <class... A>
-  Status fail(const char* format, A... a) {
+  Status fail(const char* event, const char* format, A... a) {
     std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), format, a...);
-    c_.events->push(c_.t, "no_path", c_.stats.failure);
+    c_.events->push(c_.t, event, c_.stats.failure);
     still();
     return Status::Failure;
   }
