@@ -83,12 +83,14 @@
        with the line to the object, then the base turning to face it), then walk to stop_depth_m. Beyond the paper
        (issue 27): when the way is blocked, FollowPath first walks the robot's own path round what stands in it
        (the object may be hidden behind it meanwhile), then the walk goes on straight, as the paper's; on an open
-       floor FollowPath ends at once. An object the map says is behind an obstacle is waited for, occluded_s. -->
+       floor FollowPath ends at once. An object the map says is behind an obstacle is waited for, occluded_s: longer
+       while aligning (the arm's move to the crossing, 10 s and more, runs on the last sighting, and the base turning
+       in place does not get round what hides the object). -->
   <BehaviorTree ID="Approach">
     <Sequence name="ApproachSeen">
       <WaitForObject timeout_s="3"/>
       <ReactiveSequence name="AlignWhileInSight">
-        <ObjectInSight lost_after_s="{lost_after_s}" occluded_s="6"/>
+        <ObjectInSight lost_after_s="{lost_after_s}" occluded_s="20"/>
         <Sequence name="Align">
           <WristToCrossing timeout_s="60"/>
           <TurnToObject crossing="{crossing}" timeout_s="60"/>
