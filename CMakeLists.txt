@@ -42,6 +42,8 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# PCL (depth segmentation) through pkg-config: Debian's PCLConfig.cmake pulls in VTK, whose config fails without MPI.
+pkg_check_modules(PCL REQUIRED IMPORTED_TARGET pcl_common pcl_sample_consensus pcl_segmentation)
 # The interactive viewer (`sag view`) needs GLFW (Debian: libglfw3-dev); without it sag is built without the viewer.
 find_package(glfw3 QUIET)
 if(NOT glfw3_FOUND)
@@ -58,7 +60,7 @@ add_library(sag_robot STATIC ${SAG_ROBOT_SOURCES})
 target_include_directories(sag_robot PUBLIC src)
 target_compile_definitions(sag_robot PUBLIC SAG_SOURCE_DIR="${SAG_SOURCE_DIR}")
 target_link_libraries(sag_robot PUBLIC mujoco::mujoco Eigen3::Eigen yaml-cpp
-  nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${OpenCV_LIBS})
+  nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${OpenCV_LIBS} PkgConfig::PCL)
 
 # Simulation: the MuJoCo world, sensors, renderer, scripted actors.
 file(GLOB_RECURSE SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)

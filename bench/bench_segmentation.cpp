@@ -1,5 +1,6 @@
 // Cost of the colour segmentation of one rendered eye-in-hand RGB-D frame: the whole per-frame path of the robot
-// (vision::Perception::onFrame: detectAll, the target selection, the object's 3-D position; BM_Perception_*) and
+// (vision::Perception::onFrame: detectAll, the target selection, the object's 3-D position; BM_Perception_*; with
+// the depth segmentation, BM_PerceptionDepth_*) and
 // the single-blob ColorSegmenter::detect it is built on (BM_Detect_*).
 // The frame is rendered once (robot in its home pose in the arena, the blue bottle 2 m ahead on the optical
 // axis) outside the timed loop; only detect() is timed. Target: <= 2 ms at 640x480 (the camera runs at
@@ -116,9 +117,11 @@ void BM_Detect_320x240_Bottle2m(benchmark::State& state) {
 }
 
 // The robot's whole per-frame path, as a run configures it (the bottle's radius and height for the selection).
-void perceptionLoop(benchmark::State& state, const sag::sim::RgbdFrame& f, const sag::vision::CameraIntrinsics& K) {
+void perceptionLoop(benchmark::State& state, const sag::sim::RgbdFrame& f, const sag::vision::CameraIntrinsics& K,
+                    sag::vision::PerceptionParams::Detector detector = sag::vision::PerceptionParams::Detector::Color) {
   const Frames& fr = frames();
   sag::vision::PerceptionParams p;
+  p.detector = detector;
   p.K = K;
   p.width = f.width;
   p.height = f.height;
@@ -148,6 +151,18 @@ void BM_Perception_640x480_NoBottle(benchmark::State& state) { perceptionLoop(st
 void BM_Perception_640x480_WorstCaseAllBlue(benchmark::State& state) {
   perceptionLoop(state, frames().worst_640, frames().K640);
 }
+// vision.detector=depth (depth_segmentation.h: median filter, RANSAC support planes, PCL's connected clusters, the
+// colour vote and the shape): the same frames. Bound: one camera period, 33 ms (it runs once a frame, at 30 Hz).
+constexpr auto kDepth = sag::vision::PerceptionParams::Detector::Depth;
+void BM_PerceptionDepth_640x480_Bottle2m(benchmark::State& state) {
+  perceptionLoop(state, frames().bottle_640, frames().K640, kDepth);
+}
+void BM_PerceptionDepth_640x480_NoBottle(benchmark::State& state) {
+  perceptionLoop(state, frames().empty_640, frames().K640, kDepth);
+}
+void BM_PerceptionDepth_320x240_Bottle2m(benchmark::State& state) {
+  perceptionLoop(state, frames().bottle_320, frames().K320, kDepth);
+}
 
 // The OpenCV stages of detect() alone, same frame.
 void BM_OpenCV_RgbToHsv_640x480(benchmark::State& state) {
@@ -175,6 +190,9 @@ void BM_OpenCV_ConnectedComponents_640x480(benchmark::State& state) {
 BENCHMARK(BM_Perception_640x480_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Perception_640x480_NoBottle)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Perception_640x480_WorstCaseAllBlue)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
+BENCHMARK(BM_PerceptionDepth_640x480_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
+BENCHMARK(BM_PerceptionDepth_640x480_NoBottle)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
+BENCHMARK(BM_PerceptionDepth_320x240_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_Bottle2m)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_NoBottle)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);
 BENCHMARK(BM_Detect_640x480_WorstCaseAllBlue)->Unit(benchmark::kMicrosecond)->UseRealTime()->Repetitions(5);

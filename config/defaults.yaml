@@ -320,6 +320,18 @@ vision:                           # colour segmentation + IBVS on the wrist (pap
   occluder_margin_m: 0.2          # a blob whose outline borders a surface this much nearer than it on one side
                                   #   (the robot's own trunk in front) is cut, as at the image border: at first
                                   #   sight not taken for the target; 0: not checked [m], [0, 10]
+  detector: color                 # color: the paper's colour segmentation (the HSV box above); depth: the objects
+                                  #   segmented from depth (support planes by RANSAC, connected clusters, PCL), each
+                                  #   scored by the colour and by its shape from any side (docs/rooms.md)
+  depth:                          # vision.detector=depth
+    max_range_m: 4.0              # points farther are not segmented [m], (0, 20]
+    plane_stride: 4               # RANSAC on every n-th pixel both ways [px], 1..64
+    plane_threshold_m: 0.015      # a support plane's inlier distance [m], (0, 1]
+    min_plane_extent_m: 0.15      # a support's inliers spread this far both ways (a bottle's top does not) [m], [0, 10]
+    cluster_tolerance_m: 0.02     # neighbouring points nearer than this + 3 sqrt(2) x the depth noise are one
+                                  #   object [m], (0, 1]
+    min_colour_fraction: 0.5      # of an object's pixels in the colour box (value from 10: dim light), [0, 1]
+    shape_tol: 0.3                # the silhouette's extents within (1 + this) x the target's, [0, 10]
   metrics_start_s: 0.5            # feature error statistics from here [s], [0, 86400]
   object_radius_m: 0.033          # the target's radius (an upright cylinder: the bottle), for its 3-D position;
                                   #   0: the visible surface's centre is the position [m], [0, 1]

@@ -9,6 +9,7 @@ PKGS=(
   libmujoco-dev libqhull-dev         # physics + rigid-body dynamics (2.2.2); its CMake config needs qhull headers
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev
   libopencv-dev                      # colour segmentation, image I/O
+  libpcl-dev                         # depth segmentation: RANSAC support planes, connected clusters (issue 27)
   libegl-dev libegl-mesa0 libgl-dev libosmesa6-dev libgl1-mesa-dri  # headless rendering
   libglfw3-dev                       # the interactive viewer, sag view
   xvfb xdotool x11-apps imagemagick  # the viewer's test on a virtual X server (tests/viewer_xvfb.sh)

@@ -226,7 +226,22 @@ const ConfigTable<vision::PerceptionParams>& perceptionTable() {
       .number("vision.target_meas_noise_m", [](PP& p) -> auto& { return p.estimator.meas_noise_m; }, "m",
               Range::leftOpen(0, 10))
       .number("vision.occluder_margin_m", [](PP& p) -> auto& { return p.segmentation.occluder_margin_m; }, "m",
-              Range::closed(0, 10));
+              Range::closed(0, 10))
+      .choice("vision.detector", &PP::detector,
+              std::vector<std::pair<std::string, PP::Detector>>{{"color", PP::Detector::Color},
+                                                                {"depth", PP::Detector::Depth}})
+      .number("vision.depth.max_range_m", [](PP& p) -> auto& { return p.depth.max_range_m; }, "m",
+              Range::leftOpen(0, 20))
+      .integer("vision.depth.plane_stride", [](PP& p) -> auto& { return p.depth.plane_stride; }, "px", 1, 64)
+      .number("vision.depth.plane_threshold_m", [](PP& p) -> auto& { return p.depth.plane_threshold_m; }, "m",
+              Range::leftOpen(0, 1))
+      .number("vision.depth.min_plane_extent_m", [](PP& p) -> auto& { return p.depth.min_plane_extent_m; }, "m",
+              Range::closed(0, 10))
+      .number("vision.depth.cluster_tolerance_m", [](PP& p) -> auto& { return p.depth.cluster_tolerance_m; }, "m",
+              Range::leftOpen(0, 1))
+      .number("vision.depth.min_colour_fraction", [](PP& p) -> auto& { return p.depth.min_colour_fraction; }, "1",
+              Range::closed(0, 1))
+      .number("vision.depth.shape_tol", [](PP& p) -> auto& { return p.depth.shape_tol; }, "1", Range::closed(0, 10));
   return t;
 }
 

@@ -484,6 +484,35 @@ void Renderer::renderCamera(CameraScene& scene, int width, int height, RgbdFrame
   readBack(width, height, out.rgb.data(), out.depth_m.data());
 }
 
+void Renderer::renderSegmentation(const mjData* d, int cam_id, int width, int height, std::vector<int>& geom_id) {
+  checkSize(width, height, "renderSegmentation");
+  if (cam_id < 0 || cam_id >= m_->ncam)
+    throw std::out_of_range("Renderer::renderSegmentation: camera id " + std::to_string(cam_id) + " not in model");
+  if (!cam_scene_) cam_scene_ = std::make_unique<CameraScene>(m_);
+  cam_scene_->update(d, cam_id);
+  mjvScene& scn = cam_scene_->scn_;
+  gl_->makeCurrent();
+  last_culled_ = culling_ ? cullOutsideFrustum(m_, scn, static_cast<double>(width) / height) : 0;
+  // The scene id of each geom left after culling (culling compacts the array, each keeps its segid).
+  std::vector<int> geom_of_segid(scn.maxgeom + 1, -1);
+  for (int i = 0; i < scn.ngeom; ++i) {
+    const mjvGeom& g = scn.geoms[i];
+    if (g.segid >= 0 && g.segid < scn.maxgeom && g.objtype == mjOBJ_GEOM) geom_of_segid[g.segid] = g.objid;
+  }
+  scn.flags[mjRND_SEGMENT] = 1;
+  scn.flags[mjRND_IDCOLOR] = 1;
+  mjr_render(mjrRect{0, 0, width, height}, &scn, &con_);
+  scn.flags[mjRND_SEGMENT] = 0;
+  scn.flags[mjRND_IDCOLOR] = 0;
+  std::vector<uint8_t> rgb(3 * static_cast<size_t>(width) * height);
+  readBack(width, height, rgb.data(), nullptr);
+  geom_id.assign(static_cast<size_t>(width) * height, -1);
+  for (size_t k = 0; k < geom_id.size(); ++k) {
+    const int id = rgb[3 * k] + (rgb[3 * k + 1] << 8) + (rgb[3 * k + 2] << 16) - 1;  // segid + 1, 0: background
+    if (id >= 0 && id < scn.maxgeom) geom_id[k] = geom_of_segid[id];
+  }
+}
+
 void Renderer::renderView(const mjData* d, const FreeView& v, int width, int height,
                           std::vector<uint8_t>& rgb_top_down) {
   renderViewImpl(d, v, width, height, rgb_top_down, nullptr);

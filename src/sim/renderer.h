@@ -181,6 +181,11 @@ class Renderer {
   // The scene is changed: the geoms wholly outside the camera's view are dropped first (frustum culling: their
   // vertices cost llvmpipe as much as the rest, and they add no pixel), and mjr_render sorts the rest.
   void renderCamera(CameraScene& scene, int width, int height, RgbdFrame& out);
+  // The ground truth of what each pixel of model camera cam_id shows (MuJoCo's segmentation rendering,
+  // mjRND_SEGMENT with mjRND_IDCOLOR: each geom drawn unlit in the colour of its scene id + 1): geom_id[v * width +
+  // u] = the model geom there, -1 for the background or a decoration. For the simulator's tests and metrics only
+  // (the robot sees rgb and depth). Use a single-sampled renderer (multisamples 0): MSAA blends ids at edges.
+  void renderSegmentation(const mjData* d, int cam_id, int width, int height, std::vector<int>& geom_id);
   // Frustum culling in renderCamera and renderView (default on). Off only to show that it changes no pixel
   // (tests).
   void setFrustumCulling(bool on) { culling_ = on; }

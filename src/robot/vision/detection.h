@@ -30,6 +30,16 @@ struct Detection {
   // The spread of the blob's 3-D points along the world's up, 10th to 90th percentile (segmentation.h) [m]: an
   // upright bottle seen whole 0.8 of its height, one lying down at most 0.8 of its diameter; NaN: not computed.
   double vertical_extent_m = std::numeric_limits<double>::quiet_NaN();
+  // Depth segmentation (vision/depth_segmentation.h; NaN / false from the colour segmenter): the fraction of the
+  // object's pixels of the target's colour; its silhouette's principal extents at its depth, larger and smaller
+  // [m]; whether they fit the target's (shape_checked: judged by the segmenter, not by vision/perception.h's
+  // upright-cylinder test); the principal axis of its 3-D points, optical frame (unit; sign arbitrary).
+  double colour_fraction = std::numeric_limits<double>::quiet_NaN();
+  double extent_major_m = std::numeric_limits<double>::quiet_NaN();
+  double extent_minor_m = std::numeric_limits<double>::quiet_NaN();
+  bool shape_checked = false;
+  bool shape_ok = false;
+  Eigen::Vector3d axis_optical = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool hasDepth() const { return depth_samples > 0 && std::isfinite(depth_m); }
 };
 

@@ -1,6 +1,7 @@
 #include "robot/vision/perception.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "common/math.h"
 
@@ -25,6 +26,15 @@ Perception::Perception(const PerceptionParams& p)
       timing_(p.timing),
       estimator_(p.estimator) {
   segmenter_->setSelfMask(p.self_mask);
+  if (p.detector == PerceptionParams::Detector::Depth) {
+    if (!(p.object_radius_m > 0) || !(p.object_height_m >= 2 * p.object_radius_m)) {
+      throw std::invalid_argument("vision.detector=depth needs the target's size: vision.object_radius_m > 0 and "
+                                  "vision.object_height_m >= its diameter");
+    }
+    depth_segmenter_ = std::make_unique<DepthSegmenter>(p.depth, p.segmentation, p.object_height_m,
+                                                        2 * p.object_radius_m, p.width, p.height);
+    depth_segmenter_->setSelfMask(p.self_mask);
+  }
   std::vector<uint8_t>().swap(p_.self_mask);  // the segmenter holds it: free this copy
 }
 
@@ -100,7 +110,11 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   const double t_delivery = std::isfinite(now_s_) ? now_s_ : f.stamp_s;
   timing_.onFrame(t_delivery);
   updateTiming(t_delivery);
-  segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, cand_, f.cam_rot.transpose() * Eigen::Vector3d::UnitZ());
+  if (depth_segmenter_) {
+    depth_segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, f.cam_rot, cand_);
+  } else {
+    segmenter_->detectAll(f.rgb, f.depth_m, p_.K, f.stamp_s, cand_, f.cam_rot.transpose() * Eigen::Vector3d::UnitZ());
+  }
   selectTarget(f);
   o.new_frame = true;
   ++o.frames;
@@ -151,10 +165,17 @@ bool Perception::sizeMatches(Detection& d, const Eigen::Vector3d& pos, const Cam
                              bool& partial) const {
   const TargetSelectParams& sp = p_.select;
   if (p_.object_radius_m <= 0) return true;
+  const bool cut = d.at_border || d.occluded;  // only part of the object in view: only not larger
+  if (d.shape_checked) {  // the depth segmenter's verdict, from any side (a lying target too)
+    if (cut && !expected && !(uncutExtentMatches(d, pos, f) && d.shape_ok)) {
+      partial = true;
+      return false;
+    }
+    return d.shape_ok;
+  }
   const double z_axis = d.depth_m + 0.5 * std::sqrt(3.0) * p_.object_radius_m;
   const double w_px = 2.0 * p_.object_radius_m * p_.K.fx / z_axis;
   d.size_ratio = std::min(d.bbox_w, d.bbox_h) / w_px;
-  const bool cut = d.at_border || d.occluded;  // only part of the object in view: only not larger
   bool size_ok = d.size_ratio <= sp.size_ratio_max && (cut || d.size_ratio * sp.size_ratio_max >= 1.0);
   if (p_.object_height_m > 0) {
     const Eigen::Vector2d ext = silhouette(pos, f);  // NaN (behind the camera): no bound from it

@@ -48,6 +48,7 @@
 #include <Eigen/Geometry>
 
 #include "robot/vision/camera_model.h"
+#include "robot/vision/depth_segmentation.h"
 #include "robot/vision/detection.h"
 #include "robot/vision/frame_timing.h"
 #include "robot/vision/segmentation.h"
@@ -86,6 +87,11 @@ inline bool rejected(TargetSelection s) {
 }
 
 struct PerceptionParams {
+  // The object detector: the paper's colour segmentation (segmentation.h), or the objects segmented from depth and
+  // scored by colour and shape (depth_segmentation.h; needs object_radius_m and object_height_m). With depth, a
+  // candidate's size is the segmenter's orientation-free shape verdict, not the upright-cylinder checks below.
+  enum class Detector { Color, Depth } detector = Detector::Color;
+  DepthSegmentationParams depth;
   SegmentationParams segmentation;
   CameraIntrinsics K;
   int width = 640, height = 480;  // [px]
@@ -199,6 +205,7 @@ class Perception {
 
   PerceptionParams p_;
   std::unique_ptr<ColorSegmenter> segmenter_;
+  std::unique_ptr<DepthSegmenter> depth_segmenter_;  // vision.detector=depth
   Candidates cand_;
   FrameTiming timing_;
   double now_s_ = std::numeric_limits<double>::quiet_NaN();  // of the last beginTick()

@@ -29,8 +29,8 @@ void fillLut(uint8_t* lut, int lo, int hi, bool wrap) {
   }
 }
 
-// The bit table of the RGB colours whose HSV (OpenCV's 8-bit conversion) lies in p's box, one per box for the
-// process: made once, while a segmenter with that box exists.
+}  // namespace
+
 std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const SegmentationParams& p) {
   static std::mutex mu;
   static std::map<std::array<int, 6>, std::weak_ptr<const std::vector<uint64_t>>> made;
@@ -61,6 +61,8 @@ std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const SegmentationParams& 
   made[box] = t;
   return t;
 }
+
+namespace {
 
 // Binary morphology with a k x k square of ones, anchored like OpenCV's default (offsets -k/2 .. k-1-k/2 in
 // each direction), outside the image the neutral value (erosion: 255, dilation: 0; OpenCV's default border
@@ -211,6 +213,13 @@ int ColorSegmenter::segment(const uint8_t* rgb) {
   // 3. Blobs: OpenCV labels them (its only allocations in detect(): see the header); area and box of
   // each label in one pass. Coordinates below are the image's (ROI offset added).
   const int n = cv::connectedComponents(mask_roi, labels_roi, 8, CV_32S);
+  labelStats(n);
+  return n;
+}
+
+void ColorSegmenter::labelStats(int n) {
+  const int rx = roi_.x, ry = roi_.y;
+  const cv::Mat labels_roi = labels_(roi_);
   for (int l = 1; l < n; ++l) {
     area_[l] = 0;
     x0_[l] = w_, x1_[l] = -1, y0_[l] = h_, y1_[l] = -1;
@@ -232,7 +241,6 @@ int ColorSegmenter::segment(const uint8_t* rgb) {
       y1_[l] = ry + v;  // rows are visited in order
     }
   }
-  return n;
 }
 
 void ColorSegmenter::describe(int best, const float* depth_m, const CameraIntrinsics& K, Detection& out) {
@@ -375,17 +383,38 @@ bool ColorSegmenter::detect(const uint8_t* rgb, const float* depth_m, const Came
   return true;
 }
 
-int ColorSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
-                              Candidates& out, const Eigen::Vector3d& up_optical) {
-  up_optical_ = up_optical;
+void ColorSegmenter::reset(Candidates& out, double stamp_s) {
   out.count = 0;
   out.overflow = 0;
   for (Detection& d : out.det) {
     d = Detection{};
     d.stamp_s = stamp_s;
   }
+}
+
+int ColorSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                              Candidates& out, const Eigen::Vector3d& up_optical) {
+  up_optical_ = up_optical;
+  reset(out, stamp_s);
   if (!rgb) return 0;
-  const int n = segment(rgb);
+  return keepLargest(segment(rgb), depth_m, K, out);
+}
+
+int ColorSegmenter::describeLabels(const cv::Mat& labels, int n_labels, const float* depth_m, const CameraIntrinsics& K,
+                                   double stamp_s, Candidates& out, const Eigen::Vector3d& up_optical) {
+  if (labels.type() != CV_32SC1 || labels.cols != w_ || labels.rows != h_ ||
+      n_labels > static_cast<int>(area_.size())) {
+    throw std::invalid_argument("ColorSegmenter::describeLabels: expected CV_32SC1 labels of the image's size");
+  }
+  up_optical_ = up_optical;
+  reset(out, stamp_s);
+  labels.copyTo(labels_);  // same size and type: no allocation
+  roi_ = cv::Rect(0, 0, w_, h_);
+  labelStats(n_labels);
+  return keepLargest(n_labels, depth_m, K, out);
+}
+
+int ColorSegmenter::keepLargest(int n, const float* depth_m, const CameraIntrinsics& K, Candidates& out) {
   // The kCapacity largest labels, largest first; an insertion keeps equal areas in label (raster) order.
   std::array<int, Candidates::kCapacity> keep{};
   int kept = 0;
@@ -403,6 +432,7 @@ int ColorSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
     keep[i] = l;
   }
   for (int i = 0; i < kept; ++i) describe(keep[i], depth_m, K, out.det[i]);
+  kept_ = keep;
   out.count = kept;
   return kept;
 }

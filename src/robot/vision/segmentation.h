@@ -100,6 +100,14 @@ struct Candidates {
   int overflow = 0;
 };
 
+// The bit table of the RGB colours whose HSV (OpenCV's 8-bit conversion) lies in p's box (r << 16 | g << 8 | b),
+// made once per box for the process (~50 ms) and shared while in use.
+std::shared_ptr<const std::vector<uint64_t>> rgbInBox(const SegmentationParams& p);
+inline bool inBox(const uint64_t* table, const uint8_t* rgb) {
+  const uint32_t i = static_cast<uint32_t>(rgb[0]) << 16 | static_cast<uint32_t>(rgb[1]) << 8 | rgb[2];
+  return (table[i >> 6] >> (i & 63)) & 1;
+}
+
 class ColorSegmenter {
  public:
   // Images passed to detect() must be width x height. Allocates every buffer detect() uses. Throws
@@ -120,6 +128,12 @@ class ColorSegmenter {
   // computed.
   int detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
                 Candidates& out, const Eigen::Vector3d& up_optical = Eigen::Vector3d::Constant(NAN));
+
+  // The same description of blobs labelled elsewhere (vision/depth_segmentation.h): labels CV_32SC1 width x height,
+  // 1 .. n_labels - 1 the blobs, 0 none. Returns out.count; keptLabel(i) is out.det[i]'s label.
+  int describeLabels(const cv::Mat& labels, int n_labels, const float* depth_m, const CameraIntrinsics& K,
+                     double stamp_s, Candidates& out, const Eigen::Vector3d& up_optical);
+  int keptLabel(int i) const { return kept_[static_cast<size_t>(i)]; }
 
   // Pixels where the robot sees its own body too near for a depth (vision/self_mask.h): width x height bytes,
   // non-zero there. A probe of the occlusion check on such a pixel is a nearer surface. Empty: none. Set-up
@@ -149,6 +163,13 @@ class ColorSegmenter {
   std::vector<int> hist_;         // depth histogram for the median
   std::vector<uint8_t> self_;     // w*h, the robot's own body too near for a depth; empty: none
 
+  std::array<int, Candidates::kCapacity> kept_{};  // the labels of the last detectAll's candidates
+  // Clears out for a frame of stamp_s.
+  static void reset(Candidates& out, double stamp_s);
+  // Area and box of each label of labels_ within roi_ (labels 1 .. n - 1).
+  void labelStats(int n);
+  // The kCapacity largest of labels 1 .. n - 1 of at least min_area_px, described into out, largest first.
+  int keepLargest(int n, const float* depth_m, const CameraIntrinsics& K, Candidates& out);
   // Steps 1-3 (colour, clean-up, blobs) into mask_/labels_ and the per-label statistics; the number of labels
   // (background included), 0 without a pixel of the colour. roi_ is the labelled region.
   int segment(const uint8_t* rgb);
