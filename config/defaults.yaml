@@ -207,6 +207,10 @@ sag:                              # the SAG nodes' tuning (paper, Sec. III); the
     width_tol_m: 0.015            #   object_width_m +- width_tol_m [m], each (0, 0.085] (the 66 mm bottle reads
                                   #   57 mm: the pads press into the soft contact); a generated room sets the width
                                   #   from objects.target_size_m
+    lying: true                   # a target seen lying on its side, its axis known (vision.detector=depth), is
+                                  #   grasped from above across its axis; false (or the colour detector): it ends
+                                  #   the run (ObjectUpright)
+    lying_grasp_height_m: 0.005   # the TCP above a lying target's centre [m], [-1, 1]
 
 command:                          # base commands, horizontal frame, rate-limited
   start_s: 1.5                    # velocity commands apply from here [s]

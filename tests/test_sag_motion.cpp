@@ -6,6 +6,7 @@
 #include "robot/behavior/sag_motion.h"
 
 using namespace sag::behavior;
+using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 namespace {
@@ -279,4 +280,26 @@ TEST(GraspMotion, FromTheSideTheToolIsHorizontalAlongTheShoulderToObjectLine) {
   // The pre-grasp backs off horizontally toward the robot.
   const ArmPose pre = preGraspPose(p, g);
   EXPECT_LT((pre.ee_hf - (obj - 0.10 * d)).norm(), 1e-12);
+}
+
+// A lying object: the fingers close across its axis whatever the axis' direction, the tool turned the lesser way
+// from the approach's yaw (of the axis' two directions, the one within 90 deg of it), the TCP at lying height.
+TEST(GraspMotion, ALyingObjectIsGraspedAcrossItsAxis) {
+  const GraspParams p;
+  const Vector3d obj(0.9, 0.1, 0.1);
+  const Vector2d approach = (obj - p.shoulder_hf).head<2>().normalized();
+  for (double deg = -180; deg < 180; deg += 15) {
+    const Vector3d axis(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180), 0);
+    const ArmPose g = graspPose(p, obj, axis);
+    const Vector3d fingers = g.ee_rot_hf.col(0);
+    EXPECT_NEAR(fingers.dot(axis), 0.0, 1e-12) << deg;  // they close across the axis
+    EXPECT_NEAR(fingers.z(), 0.0, 1e-12) << deg;
+    EXPECT_LT((g.ee_rot_hf.col(2) - Vector3d(0, 0, -1)).norm(), 1e-12) << deg;
+    // The tool's yaw (its y axis in the plane, along the object) within 90 deg of the approach's.
+    const Vector2d along(fingers.y(), -fingers.x());
+    EXPECT_GE(along.dot(approach), -1e-12) << deg;
+    EXPECT_LT((g.ee_hf - (obj + Vector3d(0, 0, p.lying_grasp_height_m))).norm(), kTol) << deg;
+  }
+  // An upright object (no axis) keeps the upright grasp.
+  EXPECT_LT((graspPose(p, obj, Vector3d::Constant(NAN)).ee_hf - graspPose(p, obj).ee_hf).norm(), 1e-15);
 }

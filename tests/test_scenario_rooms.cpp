@@ -66,3 +66,13 @@ TEST(Rooms, OnAnOpenFloorTheWalkIsThePapers) {
   EXPECT_EQ(j["metrics"]["navigation"]["path_walks"], 0) << j["metrics"]["navigation"].dump();
   EXPECT_GE(j["metrics"]["navigation"]["plans"].get<int>(), 1);
 }
+
+// lying-4000: the bottle lies on its side on a stool. The depth detector takes it for the target from its shape
+// (the paper's colour detector, whose size check is an upright cylinder's, does not), and the grasp closes across
+// its axis from above; the gripper's status says gripped, the simulator's pads hold it lifted.
+TEST(Rooms, ALyingBottleIsGraspedAcrossItsAxis) {
+  const nlohmann::json j = room("lying", 4000);  // sag-room's detector: depth
+  expectGraspedWithoutCollision(j);
+  EXPECT_GE(j["metrics"]["lying_grasps"].get<int>(), 1) << j["metrics"].dump();
+  EXPECT_EQ(j["metrics"]["grasp_attempts"], j["metrics"]["lying_grasps"]);
+}

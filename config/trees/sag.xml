@@ -6,7 +6,8 @@
 <root BTCPP_format="4" main_tree_to_execute="SAG">
 
   <BehaviorTree ID="SAG">
-    <!-- An object knocked over (seen lying on its side) ends the run: this grasp takes only upright ones. -->
+    <!-- An object knocked over (seen lying on its side) ends the run, unless the grasp can take it lying: across
+         its axis, which the depth detector gives (sag.grasp.lying, vision.detector=depth). -->
     <ReactiveSequence name="SAG">
       <ObjectUpright name="NotKnockedOver" frames="10"/>
       <!-- A lost object, a grasp that closes on nothing or a grip lost while lifting or holding sends the tree
@@ -118,13 +119,13 @@
         <WalkIntoReach timeout_s="40"/>
       </ReactiveSequence>
       <Sequence name="GraspObject">
-        <EstimateObject object="{object}"/>
+        <EstimateObject object="{object}" axis="{axis}"/>
         <PlaceBase object="{object}"/>
         <StopTrot/>
         <Settle/>
-        <LeanTrunk object="{object}" object_hf="{object_hf}"/>
-        <ReachPreGrasp object_hf="{object_hf}"/>
-        <DescendToGrasp object_hf="{object_hf}"/>
+        <LeanTrunk object="{object}" axis="{axis}" object_hf="{object_hf}"/>
+        <ReachPreGrasp object_hf="{object_hf}" axis="{axis}"/>
+        <DescendToGrasp object_hf="{object_hf}" axis="{axis}"/>
         <CloseGripper/>
       </Sequence>
       <Fallback name="CheckGrasp">

@@ -367,6 +367,7 @@ RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const s
     j.metrics["time_to_grasp_s"] = num(st.time_to_grasp_s);
     j.metrics["object_losses"] = st.object_losses;
     j.metrics["grasp_attempts"] = st.grasp_attempts;
+    j.metrics["lying_grasps"] = st.lying_grasps;
     j.metrics["search_turns"] = st.search_turns;
     if (s.robot.navigation.enabled) {
       j.metrics["navigation"] = {{"path_walks", st.path_walks},

@@ -336,7 +336,9 @@ const ConfigTable<behavior::GraspParams>& graspTable() {
       .number("sag.grasp.pregrasp_back_m", &GP::pregrasp_back_m, "m", Range::closed(0, 1))
       .number("sag.grasp.lift_m", &GP::lift_m, "m", Range::leftOpen(0, 2))
       .number("sag.grasp.object_width_m", &GP::object_width_m, "m", Range::leftOpen(0, 0.085))
-      .number("sag.grasp.width_tol_m", &GP::width_tol_m, "m", Range::leftOpen(0, 0.085));
+      .number("sag.grasp.width_tol_m", &GP::width_tol_m, "m", Range::leftOpen(0, 0.085))
+      .flag("sag.grasp.lying", &GP::lying)
+      .number("sag.grasp.lying_grasp_height_m", &GP::lying_grasp_height_m, "m", Range::closed(-1, 1));
   return t;
 }
 

@@ -81,7 +81,8 @@ class ObjectInSight : public ConditionNode {
 };
 
 // Fails, for good, once the object has been seen lying on its side (knocked over: perception's lying_streak)
-// for `frames` whole views in a row at one place; the run then ends with where it lies. Not while it is held.
+// for `frames` whole views in a row at one place; the run then ends with where it lies. Not while it is held, nor
+// when the grasp can take it lying (sag.grasp.lying, and a detector that gives its axis: vision.detector=depth).
 class ObjectUpright : public ConditionNode {
  public:
   ObjectUpright(const std::string& name, const NodeConfig& config, SagContext* ctx)
@@ -97,6 +98,7 @@ class ObjectUpright : public ConditionNode {
     getInput("frames", frames);
     const vision::PerceptionOut& p = *c_.perception;
     if (p.lying_streak < frames || c_.objectGripped()) return Status::Success;
+    if (c_.p.grasp.lying && p.object_axis_world.allFinite()) return Status::Success;
     down_ = true;
     const Eigen::Vector3d& at = p.lying_at;
     std::snprintf(c_.stats.failure, sizeof(c_.stats.failure), "the object lies on its side at (%.2f, %.2f, %.2f) m",

@@ -60,6 +60,7 @@ struct SagStats {
   double grasp_opening_m = kNone;   // the gripper's opening then [m]
   int object_losses = 0;
   int grasp_attempts = 0;
+  int lying_grasps = 0;  // of them, of an object lying on its side, across its axis (sag.grasp.lying)
   int search_turns = 0;
   // Beyond the paper (issue 27): walks round obstacles (FollowPath) and their planned length, walks to a vantage
   // (WalkToVantage), waits for an object behind an obstacle (ObjectInSight's occluded_s).

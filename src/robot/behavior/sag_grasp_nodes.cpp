@@ -15,13 +15,21 @@ bool objectInput(TreeNode& n, SagContext& c, const char* port, Eigen::Vector3d& 
   return false;
 }
 
+// A lying object's axis (world) in the horizontal frame of now; NaN (upright) when the port is unset or NaN.
+Eigen::Vector3d axisInput(TreeNode& n, SagContext& c, const char* port) {
+  Eigen::Vector3d a = Eigen::Vector3d::Constant(NAN);
+  if (!n.getInput(port, a) || !a.allFinite()) return Eigen::Vector3d::Constant(NAN);
+  return c.model->horizontalRotation().transpose() * a;
+}
+
 // Grasp, step 1: trotting in place, still servoing, the object's 3-D position averaged over estimate_s.
 class EstimateObject : public SagAction {
  public:
   EstimateObject(const std::string& name, const NodeConfig& config, SagContext* ctx)
       : SagAction(name, config, ctx, kGrasp) {}
   static PortsList providedPorts() {
-    return {OutputPort<Eigen::Vector3d>("object", "the object's position averaged over whole views, world [m]")};
+    return {OutputPort<Eigen::Vector3d>("object", "the object's position averaged over whole views, world [m]"),
+            OutputPort<Eigen::Vector3d>("axis", "a lying object's axis averaged over them, world (NaN: upright)")};
   }
 
  protected:
@@ -31,6 +39,7 @@ class EstimateObject : public SagAction {
     c_.refs.trot = true;
     c_.refs.arm.gripper = arm::GripperCommand::Open;
     sum_.setZero();
+    axis2_.setZero();
     n_ = 0;
     last_stamp_ = c_.perception->stamp_s;
     return run();
@@ -43,15 +52,28 @@ class EstimateObject : public SagAction {
     if (po.stamp_s > last_stamp_ && po.seen && !po.det.at_border && !po.det.occluded) {
       sum_ += po.object_world;
       ++n_;
+      const double a = std::atan2(po.object_axis_world.y(), po.object_axis_world.x());
+      if (po.object_axis_world.allFinite()) axis2_ += Eigen::Vector2d(std::cos(2 * a), std::sin(2 * a));  // +-axis
     }
     last_stamp_ = po.stamp_s;
     if (elapsed() < c_.p.estimate_s) return Status::Running;
     setOutput("object", n_ > 0 ? Eigen::Vector3d(sum_ / n_) : po.object_world);
+    // Lying: seen so (perception's lying streak) by a detector that knows the axis, and grasped so (sag.grasp.lying).
+    const bool lying = c_.p.grasp.lying && po.lying_streak > 0 && axis2_.norm() > 0;
+    const double a = 0.5 * std::atan2(axis2_.y(), axis2_.x());
+    if (lying) {
+      ++c_.stats.lying_grasps;
+      char text[Event::kTextSize];
+      std::snprintf(text, sizeof(text), "lying, its axis at %.0f deg (world): grasped across it", a * 180 / M_PI);
+      c_.events->push(c_.t, "grasp_lying", text);
+    }
+    setOutput("axis", lying ? Eigen::Vector3d(std::cos(a), std::sin(a), 0) : Eigen::Vector3d::Constant(NAN));
     return Status::Success;
   }
 
  private:
   Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d axis2_ = Eigen::Vector2d::Zero();  // the axis' doubled angle summed: a and -a are one axis
   int n_ = 0;
   double last_stamp_ = 0;
 };
@@ -112,6 +134,7 @@ class LeanTrunk : public SagAction {
   LeanTrunk(const std::string& name, const NodeConfig& config, SagContext* ctx) : SagAction(name, config, ctx, kGrasp) {}
   static PortsList providedPorts() {
     return {InputPort<Eigen::Vector3d>("object", "world [m]"),
+            InputPort<Eigen::Vector3d>("axis", "a lying object's axis, world (NaN or unset: upright)"),
             OutputPort<Eigen::Vector3d>("object_hf", "the object after the lean, horizontal frame [m]")};
   }
 
@@ -119,7 +142,7 @@ class LeanTrunk : public SagAction {
   Status start() override {
     if (!objectInput(*this, c_, "object", object_)) return Status::Failure;
     const GraspParams& g = c_.p.grasp;
-    const ArmPose grasp = graspPose(g, c_.model->toHorizontal(object_));
+    const ArmPose grasp = graspPose(g, c_.model->toHorizontal(object_), axisInput(*this, c_, "axis"));
     const Eigen::Vector3d g_base = c_.model->baseRotation().transpose() * (c_.model->horizontalRotation() * grasp.ee_hf);
     c_.refs.base.pitch = basePitchCommand(graspBasePitch(g_base, g.shoulder_hf));  // eq. 11
     return run();
@@ -140,13 +163,16 @@ class ArmToGraspPose : public SagAction {
  public:
   ArmToGraspPose(const std::string& name, const NodeConfig& config, SagContext* ctx, bool descend)
       : SagAction(name, config, ctx, kGrasp), descend_(descend) {}
-  static PortsList providedPorts() { return {InputPort<Eigen::Vector3d>("object_hf", "horizontal frame [m]")}; }
+  static PortsList providedPorts() {
+    return {InputPort<Eigen::Vector3d>("object_hf", "horizontal frame [m]"),
+            InputPort<Eigen::Vector3d>("axis", "a lying object's axis, world (NaN or unset: upright)")};
+  }
 
  protected:
   Status start() override {
     Eigen::Vector3d o_hf;
     if (!objectInput(*this, c_, "object_hf", o_hf)) return Status::Failure;
-    to_ = graspPose(c_.p.grasp, o_hf);
+    to_ = graspPose(c_.p.grasp, o_hf, axisInput(*this, c_, "axis"));
     from_ = preGraspPose(c_.p.grasp, to_);
     if (!descend_) {
       to_ = from_;

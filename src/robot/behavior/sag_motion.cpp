@@ -204,12 +204,17 @@ double basePitchCommand(double theta_b, double max_pitch_rad) {
   return std::clamp(-theta_b, -max_pitch_rad, max_pitch_rad);
 }
 
-ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf) {
+ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf, const Eigen::Vector3d& axis_hf) {
   ArmPose g;
   const Eigen::Vector2d d = object_hf.head<2>() - p.shoulder_hf.head<2>();
-  const double yaw = std::atan2(d.y(), d.x());
+  double yaw = std::atan2(d.y(), d.x());
+  const bool lying = axis_hf.head<2>().allFinite() && axis_hf.head<2>().norm() > 1e-6;
+  if (lying) {  // the finger axis (toolRotation's x) across the object's axis: the yaw along it
+    const double along = std::atan2(axis_hf.y(), axis_hf.x());
+    yaw = along + M_PI * std::round((yaw - along) / M_PI);  // of along and along + pi, the nearer
+  }
   g.ee_rot_hf = toolRotation(yaw, p.approach_pitch_rad);
-  g.ee_hf = object_hf + Eigen::Vector3d(0, 0, p.grasp_height_m);
+  g.ee_hf = object_hf + Eigen::Vector3d(0, 0, lying ? p.lying_grasp_height_m : p.grasp_height_m);
   g.wrist_hf = g.ee_hf - p.tcp_length_m * g.ee_rot_hf.col(2);
   return g;
 }

@@ -169,12 +169,20 @@ struct GraspParams {
   // (the 66 mm bottle reads 57 mm: the pads press into MuJoCo's soft contact).
   double object_width_m = 0.066;    // [m]
   double width_tol_m = 0.015;       // [m]
+  // A target lying on its side (its axis known: vision.detector=depth) is grasped from above across its axis, the
+  // TCP this far above its centre [m]; lying = false: such a target ends the run (ObjectUpright), as before.
+  bool lying = true;
+  double lying_grasp_height_m = 0.005;
 };
 
 // The grasp pose from the object centre (HF): the TCP at the object (grasp_height above its centre), the tool
 // axis along the approach (yaw from the shoulder to the object, pitched down by approach_pitch), the fingers
 // horizontal across it, and the wrist point tcp_length behind the TCP on the tool axis.
-ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf);
+// axis_hf: a lying object's axis (HF, horizontal; NaN: upright): the fingers then close across it (the tool's
+// yaw along the axis, of its two directions the nearer the approach's), the TCP lying_grasp_height_m above its
+// centre.
+ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf,
+                  const Eigen::Vector3d& axis_hf = Eigen::Vector3d::Constant(NAN));
 ArmPose preGraspPose(const GraspParams& p, const ArmPose& grasp);  // pregrasp_back_m back along the tool axis
 ArmPose liftPose(const GraspParams& p, const ArmPose& grasp);      // lift_m straight up
 // After the lift (Sec. III-C, "the arm is repositioned to a default posture"): the wrist on the centre line at

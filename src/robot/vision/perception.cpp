@@ -56,6 +56,11 @@ void Perception::beginTick(double t) {
 Eigen::Vector3d Perception::objectWorld(const Detection& d, const CameraImage& f) const {
   const Eigen::Vector3d ray = f.cam_rot * d.p_optical;  // camera to the visible surface, world
   Eigen::Vector3d p = f.cam_pos + ray;
+  const Eigen::Vector3d& a = out_.object_axis_world;
+  if (a.allFinite() && d.vertical_extent_m < 0.5 * p_.object_height_m && p_.object_radius_m > 0) {
+    const Eigen::Vector3d across = ray - ray.dot(a) * a;  // a lying cylinder: its visible side faces the view
+    if (across.norm() > 1e-6) return p + 0.5 * std::sqrt(3.0) * p_.object_radius_m * across.normalized();
+  }
   const Eigen::Vector3d h(ray.x(), ray.y(), 0.0);
   if (p_.object_radius_m > 0 && h.norm() > 1e-6) p += 0.5 * std::sqrt(3.0) * p_.object_radius_m * h.normalized();
   return p;
@@ -123,6 +128,7 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   o.seen_streak = o.seen ? o.seen_streak + 1 : 0;
   if (o.seen) {
     o.last_seen_s = f.stamp_s;
+    updateAxis(f);
     o.object_world = objectWorld(o.det, f);
     const Eigen::Vector3d d = o.object_world - f.base_pos;
     o.object_base = f.base_rot.transpose() * d;
@@ -134,6 +140,15 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
   o.bridged = false;
   if (p_.target_feedforward) feedForward(f);
   return o;
+}
+
+void Perception::updateAxis(const CameraImage& f) {
+  const Detection& d = out_.det;
+  if (!d.shape_checked || d.at_border || d.occluded || !d.axis_optical.allFinite()) return;
+  const Eigen::Vector3d a = f.cam_rot * d.axis_optical;
+  const double horizontal = a.head<2>().norm();
+  out_.object_axis_world = horizontal >= std::sqrt(0.5) ? Eigen::Vector3d(a.x() / horizontal, a.y() / horizontal, 0)
+                                                        : Eigen::Vector3d::Constant(NAN);
 }
 
 void Perception::updateLying(const CameraImage& f) {

@@ -152,6 +152,9 @@ struct PerceptionOut {
   // standing reset it; cut views, views from closer than 0.5 m or from steeper than 60 deg above leave it as it is.
   bool lying = false;
   int lying_streak = 0;
+  // A lying target's axis, world (unit, horizontal), from the depth segmenter's principal axis of the last whole
+  // view whose axis lies within 45 deg of the horizontal; NaN: none (the colour detector, or upright).
+  Eigen::Vector3d object_axis_world = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d lying_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // world [m]
   // Target selection of the last frame:
   TargetSelection selection = TargetSelection::None;
@@ -182,7 +185,8 @@ class Perception {
   // (the frame's candidates) => out_.det, out_.selection
   void selectTarget(const CameraImage& f);
   // The object's position (world) from a detection with depth: the visible surface's centre moved back by
-  // sqrt(3)/2 r along the horizontal view (see object_radius_m).
+  // sqrt(3)/2 r along the horizontal view (see object_radius_m); for a lying view (its points spread less than half
+  // the target's height) along the view across its axis, when the axis is known.
   Eigen::Vector3d objectWorld(const Detection& d, const CameraImage& f) const;
   // The image box (width, height) [px] of the upright target cylinder with its axis centred at p_world, seen
   // from the frame's camera; NaN when a rim point is not in front of the camera.
@@ -199,6 +203,7 @@ class Perception {
   bool sizeMatches(Detection& d, const Eigen::Vector3d& pos, const CameraImage& f, bool expected, bool& partial) const;
   void updateTiming(double t);
   void updateLying(const CameraImage& f);  // (out_.det, object_world) => (lying, lying_streak, lying_at)
+  void updateAxis(const CameraImage& f);   // (out_.det) => object_axis_world
   static constexpr double kLyingStillM = 0.15;           // [m]
   static constexpr double kLyingMinDepthM = 0.5;         // [m]
   static constexpr double kLyingMaxElevationDeg = 60.0;  // the view below the horizontal [deg]
