@@ -21,11 +21,13 @@ namespace {
 struct Frame {
   sim::CameraFrame frame;
   std::vector<uint8_t> truth;  // 1: the target
+  std::vector<int> geom;       // each pixel's model geom (-1: none)
   int truth_px = 0;
   bool truth_cut = false;     // the target touches the image border
   bool truth_hidden = false;  // a nearer surface hides part of it (the gripper, an obstacle)
   vision::CameraIntrinsics K;
   Eigen::Matrix3d cam_rot;
+  Eigen::Vector3d cam_pos;
 };
 
 // The room of (category, seed) seen from `back_m` before the target, facing it.
@@ -54,7 +56,7 @@ Frame view(const app::Scenario& s, sim::World& world, double back_m) {
   sim::CameraSensor sensor(cp);
   EXPECT_TRUE(sensor.capture(rendered, 0.0));
   f.frame = *sensor.deliver(1.0);
-  std::vector<int> geom;
+  std::vector<int>& geom = f.geom;
   renderer->renderSegmentation(world.data(), cam, w, h, geom);
   const int bottle = mj_name2id(world.model(), mjOBJ_BODY, "bottle");
   f.truth.assign(geom.size(), 0);
@@ -87,6 +89,8 @@ Frame view(const app::Scenario& s, sim::World& world, double back_m) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) Rc(i, j) = R[3 * i + j];
   f.cam_rot = Rc * Eigen::Vector3d(1, -1, -1).asDiagonal();
+  f.cam_pos = Eigen::Vector3d(world.data()->cam_xpos[3 * cam], world.data()->cam_xpos[3 * cam + 1],
+                              world.data()->cam_xpos[3 * cam + 2]);
   return f;
 }
 
@@ -106,7 +110,7 @@ double iou(const std::vector<uint8_t>& a, const cv::Mat& labels, int label) {
 TEST(DepthSegmentation, TheTargetsSegmentMatchesTheRenderedMaskInTheBenchmarksRooms) {
   const std::pair<const char*, int> categories[] = {{"open", 1000},  {"obstacle", 2000},   {"clutter", 3000},
                                                     {"lying", 4000}, {"distractor", 5000}, {"light", 6000}};
-  int evaluated = 0, below = 0, distractor_taken = 0;
+  int evaluated = 0, below = 0, distractor_taken = 0, neighbours = 0, matched = 0;
   double sum = 0, worst = 1, sum_colour = 0;
   for (const auto& [category, first] : categories) {
     for (int seed = first; seed < first + 5; ++seed) {
@@ -146,6 +150,29 @@ TEST(DepthSegmentation, TheTargetsSegmentMatchesTheRenderedMaskInTheBenchmarksRo
               d.area_px, d.extent_major_m, d.extent_minor_m, d.depth_m, d.colour_fraction, d.shape_ok, d.at_border,
               d.occluded, iou(f.truth, seg.labels(), seg.labelOf(i)));
         }
+        // The objects beside the target (the grasp's clearance): each clutter body within 0.25 m of it and in view
+        // matched by one the segmenter sees within its footprint (the visible side's centre lies nearer the camera).
+        if (chosen >= 0 && back > 1.5) {
+          const vision::Detection& d = c.det[chosen];
+          vision::NearbyObjects near;
+          seg.nearby(s.sim.bottle_position - f.cam_pos, 0.3, static_cast<int>(d.center_px.x()),
+                     static_cast<int>(d.center_px.y()), near);
+          for (const sim::RoomBody& b : s.sim.room_scene.bodies) {
+            if ((b.pos - s.sim.bottle_position).head<2>().norm() > 0.25 || !b.free) continue;
+            const int body = mj_name2id(sim.world().model(), mjOBJ_BODY, b.name.c_str());
+            long visible = 0;
+            for (int g : f.geom) visible += g >= 0 && sim.world().model()->geom_bodyid[g] == body;
+            if (visible < 100) continue;  // hidden behind the target or out of view
+            ++neighbours;
+            bool found = false;
+            for (int i = 0; i < near.count; ++i) {
+              found = found || (near.obj[i].centre + f.cam_pos - b.pos).head<2>().norm() < b.footprint_m;
+            }
+            matched += found;
+            if (!found)
+              std::printf("    %s (%ld px in view) not among the %d nearby\n", b.name.c_str(), visible, near.count);
+          }
+        }
         if (f.truth_cut || f.truth_hidden || f.truth_px < 200) continue;
         ++evaluated;
         sum += q;
@@ -157,7 +184,10 @@ TEST(DepthSegmentation, TheTargetsSegmentMatchesTheRenderedMaskInTheBenchmarksRo
   }
   std::printf("%d frames: mean IoU %.3f, worst %.3f, %d below 0.8 (the colour segmenter's mean %.3f)\n", evaluated,
               sum / std::max(1, evaluated), worst, below, sum_colour / std::max(1, evaluated));
+  std::printf("objects beside the target in view: %d of %d seen\n", matched, neighbours);
   EXPECT_GE(evaluated, 40);
+  EXPECT_GE(neighbours, 2);
+  EXPECT_EQ(matched, neighbours);
   EXPECT_EQ(below, 0);
   EXPECT_EQ(distractor_taken, 0);
 }

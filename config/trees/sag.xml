@@ -124,8 +124,8 @@
         <StopTrot/>
         <Settle/>
         <LeanTrunk object="{object}" axis="{axis}" object_hf="{object_hf}"/>
-        <ReachPreGrasp object_hf="{object_hf}" axis="{axis}"/>
-        <DescendToGrasp object_hf="{object_hf}" axis="{axis}"/>
+        <ReachPreGrasp object_hf="{object_hf}" axis="{axis}" yaw="{grasp_yaw}"/>
+        <DescendToGrasp object_hf="{object_hf}" axis="{axis}" yaw="{grasp_yaw}"/>
         <CloseGripper/>
       </Sequence>
       <Fallback name="CheckGrasp">

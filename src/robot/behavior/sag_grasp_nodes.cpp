@@ -1,4 +1,5 @@
 // The Grasp phase's steps after the servoed walk (paper, Sec. III-C), the lift, the release and the hold.
+#include "robot/behavior/grasp_clearance.h"
 #include "robot/behavior/sag_action.h"
 
 namespace sag::behavior {
@@ -165,14 +166,21 @@ class ArmToGraspPose : public SagAction {
       : SagAction(name, config, ctx, kGrasp), descend_(descend) {}
   static PortsList providedPorts() {
     return {InputPort<Eigen::Vector3d>("object_hf", "horizontal frame [m]"),
-            InputPort<Eigen::Vector3d>("axis", "a lying object's axis, world (NaN or unset: upright)")};
+            InputPort<Eigen::Vector3d>("axis", "a lying object's axis, world (NaN or unset: upright)"),
+            BidirectionalPort<double>("yaw", "the grasp's yaw, HF: the reach chooses it clear of the objects beside "
+                                             "the target, the descent keeps it [rad]")};
   }
 
  protected:
   Status start() override {
     Eigen::Vector3d o_hf;
     if (!objectInput(*this, c_, "object_hf", o_hf)) return Status::Failure;
-    to_ = graspPose(c_.p.grasp, o_hf, axisInput(*this, c_, "axis"));
+    const Eigen::Vector3d axis = axisInput(*this, c_, "axis");
+    double yaw = NAN;
+    if (!descend_ || !getInput("yaw", yaw) || !std::isfinite(yaw)) yaw = chooseYaw(o_hf, axis);
+    to_ = graspPose(c_.p.grasp, o_hf, axis, yaw);
+    if (descend_ && !wayDownClear(to_)) return Status::Failure;
+    if (!descend_) setOutput("yaw", yaw);
     from_ = preGraspPose(c_.p.grasp, to_);
     if (!descend_) {
       to_ = from_;
@@ -187,6 +195,40 @@ class ArmToGraspPose : public SagAction {
   }
 
  private:
+  // The objects seen beside the target, HF of now.
+  int nearbyHf(std::array<vision::NearbyObject, vision::NearbyObjects::kCapacity>& out) const {
+    const vision::NearbyObjects& n = c_.perception->nearby;
+    for (int i = 0; i < n.count; ++i) {
+      const vision::NearbyObject& o = n.obj[static_cast<size_t>(i)];
+      vision::NearbyObject& h = out[static_cast<size_t>(i)];
+      h = o;
+      h.centre = c_.model->toHorizontal(o.centre);
+      h.top_m = o.top_m - o.centre.z() + h.centre.z();
+    }
+    return n.count;
+  }
+  double chooseYaw(const Eigen::Vector3d& o_hf, const Eigen::Vector3d& axis_hf) const {
+    if (axis_hf.allFinite()) return NAN;  // lying: graspPose takes the axis' yaw
+    std::array<vision::NearbyObject, vision::NearbyObjects::kCapacity> objects;
+    const int n = nearbyHf(objects);
+    const ArmPose g = graspPose(c_.p.grasp, o_hf);
+    double clearance = 0;
+    return clearGraspYaw(c_.p.grasp.fingers, g.ee_hf, approachYaw(c_.p.grasp, o_hf), objects.data(), n, clearance);
+  }
+  // Before the descent: the fingers' way down clear of the objects beside the target (their latest sighting).
+  bool wayDownClear(const ArmPose& g) {
+    std::array<vision::NearbyObject, vision::NearbyObjects::kCapacity> objects;
+    const int n = nearbyHf(objects);
+    const Eigen::Vector3d x = g.ee_rot_hf.col(0);
+    const double clearance =
+        fingerClearance(c_.p.grasp.fingers, g.ee_hf, std::atan2(-x.x(), x.y()), objects.data(), n);
+    if (clearance >= 0) return true;
+    std::snprintf(c_.stats.failure, sizeof(c_.stats.failure),
+                  "the fingers' way down is blocked: an object %.0f mm into their path", -1000 * clearance);
+    c_.events->push(c_.t, "grasp_blocked", c_.stats.failure);
+    return false;
+  }
+
   bool descend_;
   ArmPose from_, to_;
 };

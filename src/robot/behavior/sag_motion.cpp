@@ -204,10 +204,15 @@ double basePitchCommand(double theta_b, double max_pitch_rad) {
   return std::clamp(-theta_b, -max_pitch_rad, max_pitch_rad);
 }
 
-ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf, const Eigen::Vector3d& axis_hf) {
-  ArmPose g;
+double approachYaw(const GraspParams& p, const Eigen::Vector3d& object_hf) {
   const Eigen::Vector2d d = object_hf.head<2>() - p.shoulder_hf.head<2>();
-  double yaw = std::atan2(d.y(), d.x());
+  return std::atan2(d.y(), d.x());
+}
+
+ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf, const Eigen::Vector3d& axis_hf,
+                  double yaw_hf) {
+  ArmPose g;
+  double yaw = std::isfinite(yaw_hf) ? yaw_hf : approachYaw(p, object_hf);
   const bool lying = axis_hf.head<2>().allFinite() && axis_hf.head<2>().norm() > 1e-6;
   if (lying) {  // the finger axis (toolRotation's x) across the object's axis: the yaw along it
     const double along = std::atan2(axis_hf.y(), axis_hf.x());

@@ -154,6 +154,15 @@ double graspBasePitch(const Eigen::Vector3d& object_base, const Eigen::Vector3d&
 // The same as a locomotion::BaseCommand::pitch (positive nose down, a rotation about +y): -theta, clamped.
 double basePitchCommand(double theta_b, double max_pitch_rad = 0.35);
 
+// The open 2F-85's fingers as they sweep down to the grasp (behavior/grasp_clearance.h).
+struct FingerVolume {
+  double finger_inner_m = 0.0425;      // the open pads' faces from the TCP [m]
+  double finger_outer_m = 0.0625;      // the fingers' outer faces [m]
+  double finger_half_width_m = 0.011;  // across the finger axis [m]
+  double finger_below_tcp_m = 0.019;   // the pads' tips under the TCP along the tool axis [m]
+  double margin_m = 0.01;              // wanted between the fingers and another object [m]
+};
+
 // From above (the default) the grasp works with the object 0.80-1.00 m ahead of the trunk origin and +-0.10 m
 // to the side; from the side (approach_pitch 0, grasp_height 0.03) 1.10-1.20 m ahead (tests/test_scenario_grasp).
 struct GraspParams {
@@ -173,6 +182,7 @@ struct GraspParams {
   // TCP this far above its centre [m]; lying = false: such a target ends the run (ObjectUpright), as before.
   bool lying = true;
   double lying_grasp_height_m = 0.005;
+  FingerVolume fingers;  // the open fingers' swept volume, for the way down among other objects
 };
 
 // The grasp pose from the object centre (HF): the TCP at the object (grasp_height above its centre), the tool
@@ -181,8 +191,11 @@ struct GraspParams {
 // axis_hf: a lying object's axis (HF, horizontal; NaN: upright): the fingers then close across it (the tool's
 // yaw along the axis, of its two directions the nearer the approach's), the TCP lying_grasp_height_m above its
 // centre.
+// yaw_hf: an upright object's grasp yaw chosen elsewhere (grasp_clearance.h; NaN: the approach's, from the
+// shoulder to the object).
 ArmPose graspPose(const GraspParams& p, const Eigen::Vector3d& object_hf,
-                  const Eigen::Vector3d& axis_hf = Eigen::Vector3d::Constant(NAN));
+                  const Eigen::Vector3d& axis_hf = Eigen::Vector3d::Constant(NAN), double yaw_hf = NAN);
+double approachYaw(const GraspParams& p, const Eigen::Vector3d& object_hf);  // from the shoulder, HF [rad]
 ArmPose preGraspPose(const GraspParams& p, const ArmPose& grasp);  // pregrasp_back_m back along the tool axis
 ArmPose liftPose(const GraspParams& p, const ArmPose& grasp);      // lift_m straight up
 // After the lift (Sec. III-C, "the arm is repositioned to a default posture"): the wrist on the centre line at

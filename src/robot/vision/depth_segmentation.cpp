@@ -170,7 +170,7 @@ int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
     for (int u = 0; u < w_; ++u) {
       pcl::PointXYZ& q = (*m.cloud)[static_cast<size_t>(v * w_ + u)];
       const float Z = z[u];
-      if (!(Z > 0.05f && Z <= far)) {
+      if (!(Z > 0.05f && Z <= far) || (!self_.empty() && self_[static_cast<size_t>(v * w_ + u)])) {
         q.x = q.y = q.z = nan;
         continue;
       }
@@ -259,6 +259,43 @@ int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
     d.axis_optical = cam_rot.transpose() * d.axis_optical;
   }
   return n;
+}
+
+int DepthSegmenter::nearby(const Eigen::Vector3d& point, double within_m, int u, int v, NearbyObjects& out,
+                           double max_radius_m) const {
+  const Impl& m = *impl_;
+  out.count = 0;
+  const bool in_image = u >= 0 && v >= 0 && u < w_ && v < h_;
+  const uint32_t own = in_image ? m.occ_labels[static_cast<size_t>(v * w_ + u)].label : ~0u;
+  std::array<double, NearbyObjects::kCapacity> dist{};
+  for (size_t c = 0; c < m.clusters.size(); ++c) {
+    const auto& idx = m.clusters[c].indices;
+    if (static_cast<int>(idx.size()) < p_.min_cluster_px || c == own) continue;
+    Eigen::Vector3d mu = Eigen::Vector3d::Zero();
+    for (int i : idx) mu += (*m.cloud)[static_cast<size_t>(i)].getVector3fMap().cast<double>();
+    mu /= static_cast<double>(idx.size());
+    const double d = (mu - point).head<2>().norm();
+    if (d > within_m) continue;
+    NearbyObject o;
+    o.centre = mu;
+    o.top_m = -std::numeric_limits<double>::infinity();
+    for (int i : idx) {
+      const Eigen::Vector3d q = (*m.cloud)[static_cast<size_t>(i)].getVector3fMap().cast<double>();
+      o.radius_m = std::max(o.radius_m, (q - mu).head<2>().norm());
+      o.top_m = std::max(o.top_m, q.z());
+    }
+    if (o.radius_m > max_radius_m) continue;  // a wall, the floor's far end: not an object beside the target
+    int k = std::min(out.count, NearbyObjects::kCapacity - 1);  // insertion by distance, the farthest falls off
+    if (out.count == NearbyObjects::kCapacity && d >= dist[static_cast<size_t>(k)]) continue;
+    for (; k > 0 && dist[static_cast<size_t>(k - 1)] > d; --k) {
+      out.obj[static_cast<size_t>(k)] = out.obj[static_cast<size_t>(k - 1)];
+      dist[static_cast<size_t>(k)] = dist[static_cast<size_t>(k - 1)];
+    }
+    out.obj[static_cast<size_t>(k)] = o;
+    dist[static_cast<size_t>(k)] = d;
+    out.count = std::min(out.count + 1, NearbyObjects::kCapacity);
+  }
+  return out.count;
 }
 
 void DepthSegmenter::shapeOf(int label, const CameraIntrinsics& K, Detection& d) const {

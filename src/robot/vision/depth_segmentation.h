@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -55,6 +56,18 @@ struct DepthSegmentationParams {
   double shape_tol = 0.3;  // fraction of the target's extents
 };
 
+// An object seen near the target (grasp_clearance.h): a vertical cylinder round its points. Fixed capacity.
+struct NearbyObject {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // of its points [m]
+  double radius_m = 0;                               // its farthest point from the centre, horizontally [m]
+  double top_m = 0;                                  // its highest point's height [m]
+};
+struct NearbyObjects {
+  static constexpr int kCapacity = 8;
+  std::array<NearbyObject, kCapacity> obj{};
+  int count = 0;
+};
+
 class DepthSegmenter {
  public:
   // seg: the colour box (hue, saturation) and the blob description's parameters (depth range, occluder margin).
@@ -69,7 +82,17 @@ class DepthSegmenter {
   // out.count.
   int detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
                 const Eigen::Matrix3d& cam_rot, Candidates& out);
-  void setSelfMask(const std::vector<uint8_t>& mask) { describer_.setSelfMask(mask); }
+  // The robot's own gripper in view (vision/self_mask.h): its pixels are no object.
+  void setSelfMask(const std::vector<uint8_t>& mask) {
+    describer_.setSelfMask(mask);
+    self_ = mask;
+  }
+  // Of the last detectAll()'s objects (any colour, at least min_cluster_px, at most max_radius_m across), those whose
+  // centre lies within within_m of `point` horizontally, but not the one at pixel (u, v) (the target's own), in the
+  // camera's gravity frame (z up, origin at the camera; add the camera's position for the world). Returns
+  // out.count (the nearest kCapacity).
+  int nearby(const Eigen::Vector3d& point, double within_m, int u, int v, NearbyObjects& out,
+             double max_radius_m = 0.3) const;
 
   // Of the last detectAll(): each pixel's object label (0: none), CV_32SC1; out.det[i]'s is labelOf(i).
   const cv::Mat& labels() const { return labels_; }
@@ -85,6 +108,7 @@ class DepthSegmenter {
   ColorSegmenter describer_;  // describes each candidate's pixels as a blob
   std::shared_ptr<const std::vector<uint64_t>> colour_;
   cv::Mat labels_;
+  std::vector<uint8_t> self_;  // w x h, the robot's own gripper; empty: none
   int planes_ = 0;
 
   void findPlanes();

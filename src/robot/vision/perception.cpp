@@ -130,6 +130,16 @@ const PerceptionOut& Perception::onFrame(const CameraImage& f) {
     o.last_seen_s = f.stamp_s;
     updateAxis(f);
     o.object_world = objectWorld(o.det, f);
+    if (depth_segmenter_) {
+      const int u = static_cast<int>(std::lround(o.det.center_px.x()));
+      const int v = static_cast<int>(std::lround(o.det.center_px.y()));
+      depth_segmenter_->nearby(o.object_world - f.cam_pos, kNearbyM, u, v, o.nearby);
+      for (int i = 0; i < o.nearby.count; ++i) {
+        NearbyObject& n = o.nearby.obj[static_cast<size_t>(i)];
+        n.centre += f.cam_pos;
+        n.top_m += f.cam_pos.z();
+      }
+    }
     const Eigen::Vector3d d = o.object_world - f.base_pos;
     o.object_base = f.base_rot.transpose() * d;
     // Horizontal frame of the capture time: the trunk's heading, z up.

@@ -156,6 +156,9 @@ struct PerceptionOut {
   // view whose axis lies within 45 deg of the horizontal; NaN: none (the colour detector, or upright).
   Eigen::Vector3d object_axis_world = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector3d lying_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // world [m]
+  // The objects seen within nearby_m of the target (the depth detector; world), from its last sighting: what the
+  // grasp's fingers must clear (behavior/grasp_clearance.h). Empty with the colour detector.
+  NearbyObjects nearby;
   // Target selection of the last frame:
   TargetSelection selection = TargetSelection::None;
   int candidates = 0;             // blobs of the target colour (>= min_area_px, at most Candidates::kCapacity)
@@ -204,6 +207,7 @@ class Perception {
   void updateTiming(double t);
   void updateLying(const CameraImage& f);  // (out_.det, object_world) => (lying, lying_streak, lying_at)
   void updateAxis(const CameraImage& f);   // (out_.det) => object_axis_world
+  static constexpr double kNearbyM = 0.3;                // [m]
   static constexpr double kLyingStillM = 0.15;           // [m]
   static constexpr double kLyingMinDepthM = 0.5;         // [m]
   static constexpr double kLyingMaxElevationDeg = 60.0;  // the view below the horizontal [deg]
