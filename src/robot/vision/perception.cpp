@@ -173,7 +173,9 @@ void Perception::updateLying(const CameraImage& f) {
   if (d.depth_m < kLyingMinDepthM || -ray.z() > std::tan(kLyingMaxElevationDeg * M_PI / 180.0) * ray.head<2>().norm()) {
     return;
   }
-  o.lying = d.vertical_extent_m < 0.5 * p_.object_height_m;
+  // With the depth detector the view's principal axis must lie level too: the top of an upright bottle seen over
+  // an obstacle spreads as little as a lying one, but along the vertical.
+  o.lying = d.vertical_extent_m < 0.5 * p_.object_height_m && (!d.shape_checked || o.object_axis_world.allFinite());
   if (!o.lying) {
     o.lying_streak = 0;
   } else if (o.lying_streak > 0 && (o.object_world - o.lying_at).norm() <= kLyingStillM) {

@@ -147,7 +147,7 @@ struct PerceptionOut {
   Detection servo_det;            // what the visual servo uses: det, or the prediction when bridged
   bool bridged = false;           // servo_det is a prediction (the object was not in this frame)
   // Standing or lying (with object_height_m): a whole view of the target (not cut, with depth) whose points spread
-  // vertically less than half its height lies on its side (a bottle knocked over); lying_streak counts such views
+  // vertically less than half its height (with the depth detector: along a level principal axis) lies on its side (a bottle knocked over); lying_streak counts such views
   // in a row at one place (within kLyingStillM of the first: a tumbling bottle in flight is not lying), views
   // standing reset it; cut views, views from closer than 0.5 m or from steeper than 60 deg above leave it as it is.
   bool lying = false;
