@@ -154,12 +154,8 @@ double DepthSegmenter::horizontalSpread(const std::vector<int>& idx) const {
   return std::sqrt(12.0 * std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues()(0)));
 }
 
-int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
-                              const Eigen::Matrix3d& cam_rot, Candidates& out) {
+void DepthSegmenter::buildCloud(const float* depth_m, const CameraIntrinsics& K, const Eigen::Matrix3d& cam_rot) {
   Impl& m = *impl_;
-  const Eigen::Vector3d up_optical = cam_rot.transpose() * Eigen::Vector3d::UnitZ();
-  labels_.setTo(0);
-  if (!rgb || !depth_m) return describer_.describeLabels(labels_, 1, depth_m, K, stamp_s, out, up_optical);
   // 1. The filtered depth, deprojected into the camera's gravity frame (z up).
   cv::medianBlur(cv::Mat(h_, w_, CV_32FC1, const_cast<float*>(depth_m)), m.depth_f, 5);
   const Eigen::Matrix3f R = cam_rot.cast<float>();
@@ -179,10 +175,14 @@ int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
       q.getVector3fMap() = R * pc;
     }
   }
-  // 2. The support planes; their pixels leave the cloud.
-  findPlanes();
-  const int s = p_.plane_stride, gw = (w_ + s - 1) / s, gh = (h_ + s - 1) / s;
+}
+
+void DepthSegmenter::dropPlanePixels() {
+  Impl& m = *impl_;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   const float noise = static_cast<float>(kMedianNoise * p_.depth_rms_per_m2);
+  // The support planes' pixels leave the cloud.
+  const int s = p_.plane_stride, gw = (w_ + s - 1) / s, gh = (h_ + s - 1) / s;
   for (int v = 0; v < h_ && planes_ > 0; ++v) {
     for (int u = 0; u < w_; ++u) {
       pcl::PointXYZ& q = (*m.cloud)[static_cast<size_t>(v * w_ + u)];
@@ -207,15 +207,24 @@ int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
       }
     }
   }
+}
+
+void DepthSegmenter::cluster() {
+  Impl& m = *impl_;
   // 3. The objects: connected components of the rest.
-  auto cmp = std::make_shared<NoiseAwareComparator>(static_cast<float>(p_.cluster_tolerance_m),
-                                                    3.0f * std::sqrt(2.0f) * noise);
+  auto cmp = std::make_shared<NoiseAwareComparator>(
+      static_cast<float>(p_.cluster_tolerance_m),
+      3.0f * std::sqrt(2.0f) * static_cast<float>(kMedianNoise * p_.depth_rms_per_m2));
   cmp->setInputCloud(m.cloud);
   pcl::OrganizedConnectedComponentSegmentation<pcl::PointXYZ, pcl::Label> occ(cmp);
   occ.setInputCloud(m.cloud);
   m.clusters.clear();
   m.occ_labels.clear();  // segment() resizes the labels, keeping a previous frame's: they must go first
   occ.segment(m.occ_labels, m.clusters);
+}
+
+void DepthSegmenter::voteByColour(const uint8_t* rgb) {
+  Impl& m = *impl_;
   // 4. The colour vote of each cluster large enough; the candidates labelled 1 .. n. A cluster that loses the vote
   // but holds min_cluster_px pixels of the colour is split by it: the target merged with its support (a seat too
   // small in view to be found as a plane) or with a hand that holds it.
@@ -249,6 +258,19 @@ int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const Ca
       if (part[i]) lab[i] = first + part[i];
     }
   }
+}
+
+int DepthSegmenter::detectAll(const uint8_t* rgb, const float* depth_m, const CameraIntrinsics& K, double stamp_s,
+                              const Eigen::Matrix3d& cam_rot, Candidates& out) {
+  Impl& m = *impl_;
+  const Eigen::Vector3d up_optical = cam_rot.transpose() * Eigen::Vector3d::UnitZ();
+  labels_.setTo(0);
+  if (!rgb || !depth_m) return describer_.describeLabels(labels_, 1, depth_m, K, stamp_s, out, up_optical);
+  buildCloud(depth_m, K, cam_rot);
+  findPlanes();
+  dropPlanePixels();
+  cluster();
+  voteByColour(rgb);
   const int n =
       describer_.describeLabels(labels_, static_cast<int>(m.fraction.size()) + 1, depth_m, K, stamp_s, out, up_optical);
   for (int i = 0; i < n; ++i) {

@@ -111,7 +111,13 @@ class DepthSegmenter {
   std::vector<uint8_t> self_;  // w x h, the robot's own gripper; empty: none
   int planes_ = 0;
 
+  // The steps of detectAll(): the filtered depth into the cloud (camera's gravity frame); the support planes; their
+  // pixels out of the cloud; the connected clusters of the rest; the colour vote into labels_ and the fractions.
+  void buildCloud(const float* depth_m, const CameraIntrinsics& K, const Eigen::Matrix3d& cam_rot);
   void findPlanes();
+  void dropPlanePixels();
+  void cluster();
+  void voteByColour(const uint8_t* rgb);
   double horizontalSpread(
       const std::vector<int>& idx) const;  // of these points: sqrt(12) x the smaller sigma [m]  // from the cloud: the
                                            // planes and the strided pixels' plane ids
