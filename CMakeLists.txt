@@ -67,13 +67,26 @@ file(GLOB_RECURSE SAG_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
 add_library(sag_sim STATIC ${SAG_SIM_SOURCES})
 # EGL and OSMesa are dlopen()ed by the renderer (see renderer.cpp: MuJoCo binds GL functions once per
 # process); these targets bring their headers, and --as-needed drops the unused link entries.
-target_link_libraries(sag_sim PUBLIC sag_robot OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA Threads::Threads)
+# libpng: run.mcap's depth PNGs (sim/image_files.cpp).
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+target_link_libraries(sag_sim PUBLIC sag_robot OpenGL::EGL OpenGL::OpenGL PkgConfig::OSMESA PkgConfig::PNG
+                      Threads::Threads)
+
+# MCAP logs (src/mcap/): chunks compressed with zstd or LZ4 frames, CRC-32 from zlib. ZLIB_PC, not ZLIB: FindZLIB's
+# variables are left to whoever calls find_package(ZLIB).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZLIB_PC REQUIRED IMPORTED_TARGET zlib)
+file(GLOB SAG_MCAP_SOURCES CONFIGURE_DEPENDS src/mcap/*.cpp)
+add_library(sag_mcap STATIC ${SAG_MCAP_SOURCES})
+target_include_directories(sag_mcap PUBLIC src)
+target_link_libraries(sag_mcap PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::ZLIB_PC)
 
 # The application layer (everything of the CLI but main) and the CLI itself.
 file(GLOB SAG_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 list(FILTER SAG_APP_SOURCES EXCLUDE REGEX ".*/(main|viewer|viewer_draw|viewer_none)\\.cpp$")
 add_library(sag_app STATIC ${SAG_APP_SOURCES})
-target_link_libraries(sag_app PUBLIC sag_sim CLI11::CLI11)
+target_link_libraries(sag_app PUBLIC sag_sim sag_mcap CLI11::CLI11)
 # The viewer: its GLFW window (libGL through GLX) is opened only by `sag view`; MuJoCo binds GL to it there.
 if(TARGET glfw)
   target_sources(sag_app PRIVATE src/app/viewer.cpp src/app/viewer_draw.cpp)

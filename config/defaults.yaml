@@ -387,6 +387,22 @@ video:                            # scene view with the camera inset (needs ffmp
 log:
   rate_hz: 100.0                  # rows of log.csv per simulated second, (0, 1000]
 
+record:
+  mcap:                           # run.mcap, for Foxglove (docs/foxglove.md); written on a thread of its own
+    enabled: true                 # false, or --no-mcap: no run.mcap
+    state_rate_hz: 100.0          # /joint_states, /grf, /features, /base_command, /phase, /supervisor [Hz], (0, 1000]
+    tf_rate_hz: 50.0              # /tf: every link, the camera, the estimate, the horizontal frame [Hz], (0, 1000]
+    scene_rate_hz: 10.0           # /scene: what moves, and the detected object [Hz], (0, 1000]
+    camera_every: 1               # every n-th frame the robot received goes to /camera/* (0: no images), 0..1000
+    depth: true                   # /camera/depth: 16-bit PNG in mm
+    depth_every: 6                #   with every n-th of those frames (5 Hz: a noisy depth PNG is 10x a JPEG's size and
+                                  #   3x its time), 1..1000
+    color_format: jpeg            # /camera/color: jpeg or png (png: the frame, pixel for pixel)
+    jpeg_quality: 90              # 1..100
+    png_level: 1                  # the PNGs' zlib level, 0..9 (0: stored, the chunk's compression does the rest)
+    compression: zstd             # the chunks': zstd, lz4 or none
+    chunk_kb: 1024                # uncompressed size of a chunk [KiB], 1..65536
+
 success:                          # criteria checked at the end of the run
   checks: [height, tilt]          # any of: height, tilt, drift, speed, heading, recovered, stiffness, wrist,
                                   #         centred, in_view, grasped, behaviour, no_collision (the trunk, legs

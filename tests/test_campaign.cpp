@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -435,6 +436,36 @@ TEST(CampaignCli, CrashingAndFailingTrialsAreRecorded) {
   std::ifstream md(out / "campaign.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("| no summary.json (exit 3) | 1 |"), std::string::npos) << text;
+}
+
+// --keep-mcap: failed (the default) removes the successes' run.mcap, all keeps every one, none records none.
+TEST(CampaignCli, KeepMcapKeepsTheFailuresFilesOnly) {
+  const fs::path dir = tempDir("keep-mcap");
+  // Seed 7's draws: trial 0's fall height 0.39 m (it stands at 0.49 m: a success), trial 1's 0.53 m (a fall).
+  const std::string trials = " campaign stand --duration 0.3 --set camera.enabled=false --trials 2 --jobs 2 "
+                             "--randomize fall.min_base_height_m=0.3:0.7 --seed 7";
+  std::map<std::string, std::array<bool, 2>> kept;
+  for (const std::string keep : {"failed", "all", "none"}) {
+    const fs::path out = dir / keep;
+    const Result r = sagCli(trials + " --keep-mcap " + keep + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto c = readJson(out / "campaign.json");
+    ASSERT_EQ(c["trials"].size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const auto& t = c["trials"][i];
+      kept[keep][i] = fs::exists(out / t["dir"].get<std::string>() / "run.mcap");
+      EXPECT_EQ(t["mcap"], kept[keep][i] ? "run.mcap" : keep == "failed" ? "removed" : "none") << t.dump();
+    }
+    const bool s0 = c["trials"][0]["success"].get<bool>(), s1 = c["trials"][1]["success"].get<bool>();
+    ASSERT_NE(s0, s1) << "the draws should give one success and one failure: " << c["trials"].dump();
+    if (keep == "failed") {
+      EXPECT_EQ(kept[keep][0], !s0);
+      EXPECT_EQ(kept[keep][1], !s1);
+    }
+  }
+  EXPECT_TRUE(kept["all"][0] && kept["all"][1]);
+  EXPECT_FALSE(kept["none"][0] || kept["none"][1]);
+  EXPECT_NE(sagCli(trials + " --keep-mcap some --out " + (dir / "bad").string()).code, 0);
 }
 
 // docs/campaigns.md's GNU parallel form, run for real where GNU parallel is installed.

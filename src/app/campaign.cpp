@@ -110,12 +110,14 @@ ojson keptRecord(const CampaignPlan& plan, const TrialPlan& t, const fs::path& o
 
 // Starts `sag run` of one trial into its folder (stdout and stderr to run.log). Returns posix_spawn's error code
 // (0: started, *pid set).
-int spawnTrial(const std::string& exe, const CampaignPlan& plan, const TrialPlan& t, const fs::path& dir, pid_t* pid) {
+int spawnTrial(const std::string& exe, const CampaignPlan& plan, const TrialPlan& t, const fs::path& dir, bool mcap,
+               pid_t* pid) {
   std::error_code ec;
   fs::remove_all(dir, ec);  // a trial folder of an earlier campaign in the same place
   fs::create_directories(dir, ec);
   std::vector<std::string> args{exe, "run", plan.scenario, "--out", dir.string(),
                                 "--seed", std::to_string(t.seed), "--no-video", "--no-plots"};
+  if (!mcap) args.push_back("--no-mcap");
   for (const auto& s : t.sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -160,6 +162,7 @@ struct TrialRun {
   std::string sag, exe, exe_id;  // the campaign's executable; the trials' (SAG_CAMPAIGN_EXE) and its fingerprint
   std::vector<ojson> records;
   double resumed_wall = 0;
+  std::string keep_mcap;  // CampaignOptions::keep_mcap
 
   // A trial's record; one that ran gets trial.json, which --resume reads.
   void finish(size_t slot, int status, bool spawned, const std::string& err, double wall, CampaignProgress& progress) {
@@ -167,6 +170,11 @@ struct TrialRun {
     records[slot] = trialRecord(t, plan.randomize, t.config >= 0 ? plan.configs[t.config].set : std::string(),
                                 rerunCommand(sag, plan.scenario, t), out / t.dir, status, spawned, err, wall);
     if (spawned) {
+      // run.mcap: for the trials someone will look into (--keep-mcap failed: the failures).
+      std::error_code rm_ec;
+      const bool drop = keep_mcap == "failed" && records[slot]["success"].get<bool>();
+      if (drop) fs::remove(out / t.dir / "run.mcap", rm_ec);
+      records[slot]["mcap"] = fs::exists(out / t.dir / "run.mcap", rm_ec) ? "run.mcap" : drop ? "removed" : "none";
       const ojson keep = {{"campaign_id", plan.id}, {"executable", exe}, {"executable_fnv1a", exe_id},
                           {"record", records[slot]}};
       // Written aside and renamed: a campaign killed meanwhile leaves no torn record.
@@ -190,7 +198,7 @@ struct TrialRun {
       }
     }
     pid_t pid = 0;
-    const int rc = spawnTrial(exe, plan, t, out / t.dir, &pid);
+    const int rc = spawnTrial(exe, plan, t, out / t.dir, keep_mcap != "none", &pid);
     if (rc != 0) finish(slot, 0, false, exe + ": " + std::strerror(rc), 0.0, progress);
     else pool.add(pid, slot);
   }
@@ -232,7 +240,7 @@ ojson runCampaign(const CampaignOptions& o) {
   const char* env_exe = std::getenv("SAG_CAMPAIGN_EXE");
   const std::string exe = env_exe && *env_exe ? env_exe : sag;
   // trial.json: a trial kept by --resume ran this executable
-  TrialRun run{plan, mine, out, sag, exe, fileFingerprint(exe), std::vector<ojson>(mine.size())};
+  TrialRun run{plan, mine, out, sag, exe, fileFingerprint(exe), std::vector<ojson>(mine.size()), 0.0, o.keep_mcap};
   ProcessPool pool;
   size_t next = 0;
   CampaignProgress progress(plan, mine.size(), o);

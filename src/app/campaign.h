@@ -88,6 +88,7 @@ struct CampaignOptions {
   bool progress = true;      // progress on stderr: a line redrawn on a terminal, else one per log_every_s
   double log_every_s = 60;   // the progress lines' interval when stderr is not a terminal (a log file) [s]
   bool resume = false;       // keep the matching finished trials already in out_dir (trial.json)
+  std::string keep_mcap = "failed";  // the trials' run.mcap: all, failed (removed from the successes) or none
 };
 
 // One trial as planned: its seed, its draws and the exact `sag run` arguments (without --out).

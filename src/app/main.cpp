@@ -1,6 +1,6 @@
 // sag: Search, Approach and Grasp on a simulated torque-controlled quadruped manipulator.
 //   sag info [--json]
-//   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video] [--no-plots]
+//   sag run [SCENARIO] [--out DIR] [--duration S] [--seed N] [--set key=value ...] [--no-video] [--no-plots] [--no-mcap]
 //   sag render SCENARIO --out DIR [--seed N] [--set key=value ...]
 //   sag view [SCENARIO] [--seed N] [--set key=value ...] [--state-file PATH] [--fps HZ] [--speed F]
 //   sag tree FILE | sag tree --nodes
@@ -155,7 +155,7 @@ struct RunCommand {
   long long seed = 0;
   std::vector<std::string> sets;
   std::string robot;
-  bool no_video = false, no_plots = false;
+  bool no_video = false, no_plots = false, no_mcap = false;
   void add(CLI::App& root) {
     app = root.add_subcommand("run", "Run a scenario and write its run folder");
     addRobotOption(app, robot);
@@ -166,6 +166,7 @@ struct RunCommand {
     app->add_option("--set", sets, "Override a key: --set key=value (repeatable)");
     app->add_flag("--no-video", no_video, "Do not write video.mp4");
     app->add_flag("--no-plots", no_plots, "Do not draw the PNG plots (log.csv holds their data)");
+    app->add_flag("--no-mcap", no_mcap, "Do not write run.mcap (docs/foxglove.md)");
   }
   int exec() {
     // The flags' values are checked here, so that the message names the flag (not the --set it becomes).
@@ -177,6 +178,7 @@ struct RunCommand {
     opts.out_dir = out;
     opts.video = !no_video;
     opts.plots = !no_plots;
+    opts.mcap = !no_mcap;
     const sag::app::StopSignals stop;  // SIGINT/SIGTERM: the run ends at the end of the tick, the folder written
     const auto r = sag::app::runScenario(s, opts);
     const auto& j = r.summary;
@@ -295,6 +297,8 @@ struct CampaignCommand {
     app->add_flag("--resume", co.resume,
                   "Keep the finished trials of an earlier run of this campaign in --out (their trial.json: same "
                   "campaign, trial and executable) and run only the others");
+    app->add_option("--keep-mcap", co.keep_mcap, "The trials' run.mcap: all, failed (the default) or none")
+        ->check(CLI::IsMember({"all", "failed", "none"}));
     app->add_option("--out", co.out_dir, "Campaign folder (trial-XXXX/ or KEY=V/trial-XXXX/, campaign.json, campaign.md)")
         ->required();
   }

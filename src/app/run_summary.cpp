@@ -147,6 +147,8 @@ void to_json(json& j, const RunSummary& s) {
   if (s.render_bound_efficiency) j["render_bound_efficiency"] = *s.render_bound_efficiency;
   j["video"] = s.video;
   if (s.contact_sheet) j["contact_sheet"] = *s.contact_sheet;
+  j["mcap"] = {{"file", s.mcap.file}, {"messages", s.mcap.messages}, {"size_mb", s.mcap.size_mb},
+               {"wait_s", s.mcap.wait_s}, {"write_s", s.mcap.write_s}};
   if (s.failure_frame) j["failure_frame"] = *s.failure_frame;
   j["plots"] = s.plots;
   j["camera_frames"] = framesJson(s.camera_frames);
@@ -198,6 +200,14 @@ void from_json(const json& j, RunSummary& s) {
   get(j, "render_bound_efficiency", s.render_bound_efficiency);
   get(j, "video", s.video);
   get(j, "contact_sheet", s.contact_sheet);
+  if (j.contains("mcap")) {
+    const json& m = j["mcap"];
+    get(m, "file", s.mcap.file);
+    get(m, "messages", s.mcap.messages);
+    get(m, "size_mb", s.mcap.size_mb);
+    get(m, "wait_s", s.mcap.wait_s);
+    get(m, "write_s", s.mcap.write_s);
+  }
   get(j, "failure_frame", s.failure_frame);
   get(j, "plots", s.plots);
   if (j.contains("camera_frames")) framesFrom(j["camera_frames"], s.camera_frames);

@@ -73,6 +73,14 @@ struct RunSummary {
   std::optional<double> render_bound_efficiency;
   std::string video = "disabled";
   std::optional<std::string> contact_sheet;
+  // run.mcap (app/run_mcap.h): "run.mcap", "disabled", "removed" (a campaign keeps only some) or "failed: why".
+  struct Mcap {
+    std::string file = "disabled";
+    std::map<std::string, long> messages;  // per topic
+    double size_mb = 0;
+    double wait_s = 0;    // the physics thread waited for the recording thread [s]
+    double write_s = 0;   // the recording thread's busy time [s]
+  } mcap;
   std::optional<std::string> failure_frame;  // failure_frame.png: a failed run's last moment (app/failure_frame.h)
   std::vector<std::string> plots;
   struct CameraFrames {

@@ -22,6 +22,7 @@
 #include "app/navigation_map.h"
 #include "app/plots.h"
 #include "app/run_log.h"
+#include "app/run_mcap.h"
 #include "app/run_summary.h"
 #include "app/run_video.h"
 #include "app/simulation.h"
@@ -80,15 +81,18 @@ class Progress {
   Clock::time_point start_, last_{};
 };
 
-// events.jsonl: one JSON object per line.
+// events.jsonl: one JSON object per line (and each one to run.mcap's /events).
 class EventsFile {
  public:
   explicit EventsFile(const fs::path& path) : f_(path) {}
   void write(double t, const std::string& what, const nlohmann::json& extra = {}) {
     nlohmann::json e = {{"t_s", t}, {"event", what}};
     if (!extra.is_null()) e.update(extra);
-    f_ << e.dump() << "\n";
+    const std::string line = e.dump();
+    f_ << line << "\n";
+    if (mcap) mcap->event(t, line);
   }
+  RunMcap* mcap = nullptr;
   // The robot's events of the tick, then what the people did during the step (also marked for the contact sheet).
   void drain(EventQueue& q, sim::People* people, RunVideo* video) {
     for (int i = 0; i < q.size(); ++i) {
@@ -125,6 +129,15 @@ struct Observers {
         contacts(m),
         progress(s.name, s.sim.duration_s, o.progress) {
     if (o.video && s.outputs.video_enabled) video = std::make_unique<RunVideo>(s, m, (out / "video.mp4").string());
+    if (o.mcap && s.outputs.mcap_enabled) {
+      try {  // a recording that cannot start (an unwritable folder) leaves the run to go on without it
+        mcap = std::make_unique<RunMcap>(s, m, (out / "run.mcap").string());
+        events.mcap = mcap.get();
+      } catch (const std::runtime_error& e) {
+        mcap_error = e.what();
+        std::fprintf(stderr, "warning: no run.mcap: %s\n", e.what());
+      }
+    }
     const size_t n_ticks = static_cast<size_t>(std::lround(s.sim.duration_s * 1000)) + 2;
     t_control.reserve(n_ticks);
     t_physics.reserve(n_ticks);
@@ -150,6 +163,8 @@ struct Observers {
   ContactMetrics contacts;
   NavigationTrace nav_trace;
   std::unique_ptr<RunVideo> video;
+  std::unique_ptr<RunMcap> mcap;
+  std::string mcap_error;
   Progress progress;
   std::vector<double> t_control, t_physics, t_detect;
 };
@@ -181,6 +196,7 @@ void runLoop(Simulation& sim, Observers& obs, RunEnd& end) {
     }
     if (tick % log_every == 0) obs.log.row(rec);
     if (obs.video) obs.video->onTick(rec, sim.world().data(), &sim.lastFrame());
+    if (obs.mcap) obs.mcap->onTick(sim);
     obs.t_physics.push_back(sim.physicsUs());
     if (status == StepStatus::MujocoReset) {  // the run is void
       end.mujoco_reset = true;
@@ -308,6 +324,25 @@ void summarizeTiming(const Observers& obs, const sim::RenderedCamera* camera, co
                      perc.late_gaps, rep.wbc.servo_decays, perc.max_gap_s};
 }
 
+// Ends run.mcap (its thread writes what is queued, then the summary section).
+RunSummary::Mcap closeMcap(Observers& obs, const RunOptions& o, const Scenario& s, const fs::path& out) {
+  RunSummary::Mcap m;
+  if (!obs.mcap) {
+    m.file = o.mcap && s.outputs.mcap_enabled ? "failed: " + obs.mcap_error : "disabled";
+    return m;
+  }
+  obs.events.mcap = nullptr;
+  const bool ok = obs.mcap->close();
+  m.messages = obs.mcap->counts();
+  m.wait_s = obs.mcap->waitedS();
+  m.write_s = obs.mcap->writeMs() * 1e-3;
+  std::error_code ec;
+  m.size_mb = static_cast<double>(fs::file_size(out / "run.mcap", ec)) / 1e6;
+  m.file = ok ? "run.mcap" : "failed: " + obs.mcap->error();
+  if (!ok) std::fprintf(stderr, "warning: run.mcap: %s\n", obs.mcap->error().c_str());
+  return m;
+}
+
 // The summary of a run that reached its end (a fall, a reset, a signal or the last tick).
 RunSummary summarize(Simulation& sim, Observers& obs, const RunEnd& end, const sim::RenderedCamera* camera,
                      double wall) {
@@ -425,7 +460,7 @@ RunResult runIn(Simulation& sim, const RunOptions& o, RunResult result, RunEnd& 
   }
   sim.setFrameSource(camera.get());
   Observers obs(s, o, out, sim.world().model());
-  sim.keepFrames(obs.video && obs.video->open());
+  sim.keepFrames((obs.video && obs.video->open()) || obs.mcap, obs.mcap != nullptr);
   obs.events.write(0.0, "start", {{"scenario", s.name}});
 
   const auto wall_start = Clock::now();
@@ -442,6 +477,7 @@ RunResult runIn(Simulation& sim, const RunOptions& o, RunResult result, RunEnd& 
   const bool video_ok = obs.video && obs.video->close((out / "contact_sheet.png").string(), &sheet);
   RunSummary j = summarize(sim, obs, end, camera.get(), wall);
   obs.events.write(end.t_end, "end", {{"success", j.success}});
+  j.mcap = closeMcap(obs, o, s, out);
   j.video = video_ok ? "video.mp4" : (want_video ? "failed: " + obs.video->error() : "disabled");
   if (sheet) j.contact_sheet = "contact_sheet.png";
   obs.log.close();

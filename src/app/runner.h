@@ -1,5 +1,5 @@
 // Runs a scenario end to end and writes its run folder:
-// summary.json, log.csv, events.jsonl, config.yaml (the exact configuration used) and video.mp4.
+// summary.json, log.csv, events.jsonl, config.yaml (the exact configuration used), video.mp4 and run.mcap.
 #pragma once
 
 #include <string>
@@ -14,6 +14,7 @@ struct RunOptions {
   std::string out_dir;  // empty: runs/<scenario>-<timestamp>
   bool video = true;    // --no-video turns it off
   bool plots = true;    // --no-plots turns the PNG plots off (log.csv keeps what they show)
+  bool mcap = true;     // --no-mcap: no run.mcap (record.mcap.enabled: false does the same)
   bool progress = true; // on a terminal only
 };
 

@@ -13,6 +13,7 @@
 #include "common/config.h"
 #include "common/config_table.h"
 #include "robot/robot_params.h"
+#include "mcap/mcap_writer.h"
 #include "sim/camera_sensor.h"
 #include "sim/faults.h"
 #include "sim/sensor_faults.h"
@@ -97,6 +98,16 @@ struct OutputSetup {
   std::string video_preset = sim::VideoWriter::kDefaultPreset;  // video.preset: x264's
   double view_distance_m = 3.2, view_azimuth_deg = 135, view_elevation_deg = -20;
   double log_rate_hz = 100;
+  // run.mcap (record.mcap.*, app/run_mcap.h): on by default, sampled from the 1 kHz ticks at these rates.
+  bool mcap_enabled = true;
+  double mcap_state_rate_hz = 100, mcap_tf_rate_hz = 50, mcap_scene_rate_hz = 10;
+  int mcap_camera_every = 1;  // every n-th frame the robot received (0: no images)
+  bool mcap_depth = true;
+  int mcap_depth_every = 6;   // of those, every n-th with its depth
+  std::string mcap_color_format = "jpeg";
+  int mcap_jpeg_quality = 90, mcap_png_level = 1;
+  mcap::Compression mcap_compression = mcap::Compression::Zstd;
+  int mcap_chunk_kb = 1024;
 };
 
 // The success checks a scenario may ask for (success.checks), parsed once.

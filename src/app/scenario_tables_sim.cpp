@@ -263,7 +263,8 @@ const ConfigTable<KeyStaging>& peopleTable() {
 
 const ConfigTable<OutputSetup>& outputTable() {
   using O = OutputSetup;
-  std::vector<std::pair<std::string, std::string>> presets;
+  using Words = std::vector<std::pair<std::string, std::string>>;
+  Words presets;
   for (const char* p : sim::VideoWriter::kPresets) presets.emplace_back(p, p);
   static const auto t = ConfigTable<O>()
       .flag("video.enabled", &O::video_enabled)
@@ -275,7 +276,22 @@ const ConfigTable<OutputSetup>& outputTable() {
       .number("video.distance_m", &O::view_distance_m, "m", Range::leftOpen(0, kFar))
       .number("video.azimuth_deg", &O::view_azimuth_deg, "deg", kAngleDeg)
       .number("video.elevation_deg", &O::view_elevation_deg, "deg", Range::closed(-90, 90))
-      .number("log.rate_hz", &O::log_rate_hz, "Hz", Range::leftOpen(0, 1000));
+      .number("log.rate_hz", &O::log_rate_hz, "Hz", Range::leftOpen(0, 1000))
+      .flag("record.mcap.enabled", &O::mcap_enabled)
+      .number("record.mcap.state_rate_hz", &O::mcap_state_rate_hz, "Hz", Range::leftOpen(0, 1000))
+      .number("record.mcap.tf_rate_hz", &O::mcap_tf_rate_hz, "Hz", Range::leftOpen(0, 1000))
+      .number("record.mcap.scene_rate_hz", &O::mcap_scene_rate_hz, "Hz", Range::leftOpen(0, 1000))
+      .integer("record.mcap.camera_every", &O::mcap_camera_every, "1", 0, 1000)
+      .flag("record.mcap.depth", &O::mcap_depth)
+      .integer("record.mcap.depth_every", &O::mcap_depth_every, "1", 1, 1000)
+      .choice("record.mcap.color_format", &O::mcap_color_format, Words{{"jpeg", "jpeg"}, {"png", "png"}})
+      .integer("record.mcap.jpeg_quality", &O::mcap_jpeg_quality, "1", 1, 100)
+      .integer("record.mcap.png_level", &O::mcap_png_level, "1", 0, 9)
+      .choice("record.mcap.compression", &O::mcap_compression,
+              std::vector<std::pair<std::string, mcap::Compression>>{{"zstd", mcap::Compression::Zstd},
+                                                                     {"lz4", mcap::Compression::Lz4},
+                                                                     {"none", mcap::Compression::None}})
+      .integer("record.mcap.chunk_kb", &O::mcap_chunk_kb, "KiB", 1, 65536);
   return t;
 }
 

@@ -142,6 +142,8 @@ StepStatus Simulation::step() {
     last_frame_.width = f->image.width;
     last_frame_.height = f->image.height;
     last_frame_.rgb.assign(f->image.rgb.begin(), f->image.rgb.end());
+    if (keep_depth_) last_frame_.depth_m.assign(f->image.depth_m.begin(), f->image.depth_m.end());
+    last_stamp_s_ = f->stamp_s;
   }
   sense(meas_, f);
   const auto c0 = Clock::now();

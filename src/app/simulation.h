@@ -35,9 +35,11 @@ class Simulation {
   explicit Simulation(const Scenario& s);
   // The camera's frames (nullptr: none; the default). f must outlive its use.
   void setFrameSource(sim::FrameSource* f) { frames_ = f; }
-  // Keep a copy of the colour image of each delivered frame (the video's inset): lastFrame().
-  void keepFrames(bool on) { keep_frames_ = on; }
+  // Keep a copy of the colour image (and with depth, of the depth) of each delivered frame (the video's inset,
+  // run.mcap): lastFrame(), captured at lastFrameStamp().
+  void keepFrames(bool on, bool depth = false) { keep_frames_ = on, keep_depth_ = on && depth; }
   const sim::RgbdFrame& lastFrame() const { return last_frame_; }
+  double lastFrameStamp() const { return last_stamp_s_; }
 
   // One tick. Fell: the record shows the fall (fallReason()), the world was not stepped. MujocoReset: MuJoCo
   // found NaN/Inf/huge values and reset the state during the step. BehaviourDone: a behaviour tree ended.
@@ -73,8 +75,9 @@ class Simulation {
   sim::GripperDriver gripper_;  // the 2F-85's own controller: the request into the motor's force
   ActuatorVector command_ = ActuatorVector::Zero();
   sim::FrameSource* frames_ = nullptr;
-  bool keep_frames_ = false;
+  bool keep_frames_ = false, keep_depth_ = false;
   sim::RgbdFrame last_frame_;
+  double last_stamp_s_ = 0;
   int bottle_ = -1;
   sim::Measurements meas_;
   RobotSensors sensors_;

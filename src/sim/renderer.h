@@ -256,4 +256,11 @@ void writePng(const std::string& path, const std::vector<uint8_t>& rgb, int w, i
 void writeDepthPng16(const std::string& path, const std::vector<float>& depth_m, int w, int h,
                      double far_m = std::numeric_limits<double>::infinity());
 
+// The same images encoded in memory (run.mcap): colour as "jpeg" (quality 1..100) or "png"; depth as the 16-bit
+// millimetre PNG above (every depth that fits); PNG at zlib level 0..9. out is reused. Throws std::runtime_error
+// if OpenCV cannot encode.
+void encodeRgb(const uint8_t* rgb, int w, int h, const char* format, int jpeg_quality, int png_level,
+               std::vector<uint8_t>& out);
+void encodeDepthPng16(const float* depth_m, int w, int h, int level, std::vector<uint8_t>& out);
+
 }  // namespace sag::sim

@@ -54,7 +54,7 @@ struct Pipeline {
   }
 };
 
-// Runs a scenario through the runner (no video, no progress) into a temporary folder; returns summary.json.
+// Runs a scenario through the runner (no video, no run.mcap, no progress) into a temporary folder; returns summary.json.
 inline nlohmann::json runSummary(const std::string& scenario, const std::vector<std::string>& sets = {},
                                  bool* success = nullptr) {
   const auto s = app::loadScenario(scenario, sets);
@@ -64,6 +64,7 @@ inline nlohmann::json runSummary(const std::string& scenario, const std::vector<
   const std::string tag = info ? std::string(info->test_suite_name()) + "." + info->name() : scenario;
   o.out_dir = (std::filesystem::temp_directory_path() / ("sag_test_" + tag)).string();
   o.video = false;
+  o.mcap = false;  // run.mcap has its own tests (test_scenario_mcap, test_mcap_writer)
   o.progress = false;
   const auto r = app::runScenario(s, o);
   if (success) *success = r.success;
