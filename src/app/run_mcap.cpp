@@ -5,13 +5,15 @@
 #include <cmath>
 
 #include <pthread.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace sag::app {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-// Ring sizes: 0.25 s of samples at 1 kHz, a quarter of a second of frames at 30 Hz, and events.
-constexpr std::size_t kTicks = 256, kFrames = 8, kEvents = 1024;
+// Ring sizes: 0.5 s of samples at 1 kHz, half a second of frames at 30 Hz (34 MB), and events.
+constexpr std::size_t kTicks = 512, kFrames = 16, kEvents = 1024;
 
 long everyTicks(double rate_hz, double dt) { return std::max(1L, std::lround(1.0 / (rate_hz * dt))); }
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -108,6 +110,9 @@ void RunMcap::event(double t_s, const std::string& json_line) {
 
 // The recording thread: the queue in order, each item written outside the lock.
 void RunMcap::worker() {
+  // Below the physics, camera and video threads (nice 10, Linux's per-thread niceness): on a busy machine the
+  // recording takes what they leave, its ring absorbing the bursts, instead of slowing the run's critical path.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     work_cv_.wait(lock, [&] { return stop_ || order_used_ > 0; });
