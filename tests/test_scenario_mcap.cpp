@@ -180,5 +180,24 @@ TEST(RunMcap, TheSameRunGivesTheSameFileAndNoMcapGivesNone) {
   EXPECT_FALSE(fs::exists(scratchPath("c") + "/run.mcap"));
 }
 
+// A run.mcap that cannot be written (here a folder of that name) is a warning and a note in summary.json; the
+// run and its result are as without it.
+TEST(RunMcap, AFileThatCannotBeWrittenLeavesTheRunAsItWas) {
+  const std::string out = scratchPath("unwritable");
+  fs::remove_all(out);
+  fs::create_directories(out + "/run.mcap");
+  const auto s = app::loadScenario("stand", {"scenario.duration_s=0.3", "camera.enabled=false"});
+  app::RunOptions o;
+  o.out_dir = out;
+  o.video = false;
+  o.plots = false;
+  o.progress = false;
+  const app::RunResult r = app::runScenario(s, o);
+  const std::string file = r.summary["mcap"]["file"];
+  EXPECT_EQ(file.rfind("failed: ", 0), 0u) << file;
+  EXPECT_NE(file.find("run.mcap"), std::string::npos) << file;
+  EXPECT_TRUE(r.success) << r.summary.dump();
+}
+
 }  // namespace
 }  // namespace sag::test

@@ -111,6 +111,7 @@ nlohmann::ordered_json runBenchmark(const BenchmarkOptions& o) {
     co.shard = o.shard;
     co.resume = o.resume;
     co.progress = o.progress;
+    co.keep_mcap = o.keep_mcap;
     co.out_dir = (fs::path(o.out_dir) / c.name).string();
     co.command_line = o.command_line + "  [category " + c.name + "]";
     if (o.progress) std::fprintf(stderr, "[benchmark] %s: %d scenes from seed %ld\n", c.name.c_str(), co.trials, c.first_seed);

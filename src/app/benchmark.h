@@ -49,6 +49,7 @@ struct BenchmarkOptions {
   std::string shard;      // I/K, passed to each category's campaign
   bool resume = false;
   bool progress = true;
+  std::string keep_mcap = "failed";  // CampaignOptions::keep_mcap
   std::string out_dir;
   std::string command_line;
 };

@@ -338,6 +338,8 @@ struct BenchmarkCommand {
     app->add_option("--set", bo.sets, "Override a key in every scene: --set key=value (repeatable)");
     app->add_option("--shard", bo.shard, "I/K: run only the scenes with index % K == I of each category");
     app->add_flag("--resume", bo.resume, "Keep the finished scenes of an earlier run in --out, run the others");
+    app->add_option("--keep-mcap", bo.keep_mcap, "The scenes' run.mcap: all, failed (the default) or none")
+        ->check(CLI::IsMember({"all", "failed", "none"}));
     app->add_option("--out", bo.out_dir, "Benchmark folder (<category>/, benchmark.json, benchmark.md, failures.png)")
         ->required();
   }
