@@ -269,6 +269,47 @@ void Writer::addMetadata(const std::string& name, const std::map<std::string, st
   putRecord(kMetadata, scratch_);
 }
 
+void Writer::putStatistics() {
+  scratch_.clear();
+  le<std::uint64_t>(scratch_, message_count_);
+  le<std::uint16_t>(scratch_, static_cast<std::uint16_t>(schemas_.size()));
+  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(channels_.size()));
+  le<std::uint32_t>(scratch_, 0);  // attachments
+  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(metadata_.size()));
+  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(chunks_.size()));
+  le<std::uint64_t>(scratch_, start_time_);
+  le<std::uint64_t>(scratch_, end_time_);
+  const std::size_t counts_at = scratch_.size();
+  le<std::uint32_t>(scratch_, 0);
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if (channels_[i].count == 0) continue;
+    le<std::uint16_t>(scratch_, static_cast<std::uint16_t>(i + 1));
+    le<std::uint64_t>(scratch_, channels_[i].count);
+  }
+  patch32(scratch_, counts_at, static_cast<std::uint32_t>(scratch_.size() - counts_at - 4));
+  putRecord(kStatistics, scratch_);
+}
+
+void Writer::putChunkIndexes() {
+  for (const ChunkIndex& c : chunks_) {
+    scratch_.clear();
+    le<std::uint64_t>(scratch_, c.start_time);
+    le<std::uint64_t>(scratch_, c.end_time);
+    le<std::uint64_t>(scratch_, c.offset);
+    le<std::uint64_t>(scratch_, c.length);
+    le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(c.index_offsets.size() * (2 + 8)));
+    for (const auto& [channel, offset] : c.index_offsets) {
+      le<std::uint16_t>(scratch_, channel);
+      le<std::uint64_t>(scratch_, offset);
+    }
+    le<std::uint64_t>(scratch_, c.index_length);
+    str(scratch_, compressionName(opt_.compression));
+    le<std::uint64_t>(scratch_, c.compressed_size);
+    le<std::uint64_t>(scratch_, c.uncompressed_size);
+    putRecord(kChunkIndex, scratch_);
+  }
+}
+
 void Writer::close() {
   if (!file_) return;
   flushChunk();
@@ -294,24 +335,7 @@ void Writer::close() {
   group(kChannel, start);
 
   start = pos_;
-  scratch_.clear();
-  le<std::uint64_t>(scratch_, message_count_);
-  le<std::uint16_t>(scratch_, static_cast<std::uint16_t>(schemas_.size()));
-  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(channels_.size()));
-  le<std::uint32_t>(scratch_, 0);  // attachments
-  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(metadata_.size()));
-  le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(chunks_.size()));
-  le<std::uint64_t>(scratch_, start_time_);
-  le<std::uint64_t>(scratch_, end_time_);
-  const std::size_t counts_at = scratch_.size();
-  le<std::uint32_t>(scratch_, 0);
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
-    if (channels_[i].count == 0) continue;
-    le<std::uint16_t>(scratch_, static_cast<std::uint16_t>(i + 1));
-    le<std::uint64_t>(scratch_, channels_[i].count);
-  }
-  patch32(scratch_, counts_at, static_cast<std::uint32_t>(scratch_.size() - counts_at - 4));
-  putRecord(kStatistics, scratch_);
+  putStatistics();
   group(kStatistics, start);
 
   start = pos_;
@@ -325,23 +349,7 @@ void Writer::close() {
   group(kMetadataIndex, start);
 
   start = pos_;
-  for (const ChunkIndex& c : chunks_) {
-    scratch_.clear();
-    le<std::uint64_t>(scratch_, c.start_time);
-    le<std::uint64_t>(scratch_, c.end_time);
-    le<std::uint64_t>(scratch_, c.offset);
-    le<std::uint64_t>(scratch_, c.length);
-    le<std::uint32_t>(scratch_, static_cast<std::uint32_t>(c.index_offsets.size() * (2 + 8)));
-    for (const auto& [channel, offset] : c.index_offsets) {
-      le<std::uint16_t>(scratch_, channel);
-      le<std::uint64_t>(scratch_, offset);
-    }
-    le<std::uint64_t>(scratch_, c.index_length);
-    str(scratch_, compressionName(opt_.compression));
-    le<std::uint64_t>(scratch_, c.compressed_size);
-    le<std::uint64_t>(scratch_, c.uncompressed_size);
-    putRecord(kChunkIndex, scratch_);
-  }
+  putChunkIndexes();
   group(kChunkIndex, start);
 
   const std::uint64_t summary_offset_start = pos_;

@@ -60,6 +60,8 @@ class Writer {
   void putHead(std::uint8_t opcode, std::uint64_t length);
   void putRecord(std::uint8_t opcode, const std::string& body);
   void flushChunk();
+  void putStatistics();    // the summary's Statistics record
+  void putChunkIndexes();  // the summary's ChunkIndex records
   void release() noexcept;
   [[noreturn]] void fail(const std::string& what, int err);
 
