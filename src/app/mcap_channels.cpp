@@ -151,9 +151,9 @@ McapChannels::McapChannels(const Scenario& s, const mjModel* m, const std::strin
     else if (moves(m, b) && m->body_geomnum[b] > 0) moving_.push_back(b);
   }
   base_frame_ = bodyName(m, base);
-  const int cam = mj_name2id(m, mjOBJ_CAMERA, r.camera.c_str());
+  cam_ = mj_name2id(m, mjOBJ_CAMERA, r.camera.c_str());
   optical_frame_ = r.camera + "_optical";
-  K_ = vision::cameraIntrinsics(m, cam, s.sim.camera_width, s.sim.camera_height);
+  K_ = vision::cameraIntrinsics(m, cam_, s.sim.camera_width, s.sim.camera_height);
   tf_ = add("/tf", "foxglove.FrameTransforms");
   if (s.sim.camera_enabled && s.outputs.mcap_camera_every > 0) {
     color_ = add("/camera/color", "foxglove.CompressedImage");
@@ -213,7 +213,7 @@ void McapChannels::tf(const McapTick& k) {
     const Pose x = parent == 0 ? bodyPose(k, b) : bodyPose(k, parent).inverse() * bodyPose(k, b);
     tfs.push_back(transform(t, parent == 0 ? "world" : bodyName(m_, parent), bodyName(m_, b), x));
   }
-  const int cam = mj_name2id(m_, mjOBJ_CAMERA, s_.robot.robot.camera.c_str());
+  const int cam = cam_;
   // MuJoCo's camera looks along its -z with y up; the optical frame (REP-103) looks along z with y down.
   const Pose optical = mjPose(m_->cam_pos + 3 * cam, m_->cam_quat + 4 * cam) *
                        Pose{Eigen::Vector3d::Zero(), Eigen::Quaterniond(0, 1, 0, 0)};

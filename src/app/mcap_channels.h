@@ -73,6 +73,7 @@ class McapChannels {
   vision::CameraIntrinsics K_;
   std::vector<int> robot_bodies_;  // bodies of the robot's tree (the trunk first)
   std::vector<int> moving_;        // bodies outside the robot that move (free joints, mocap), with geoms
+  int cam_ = -1;                   // the robot's camera in the model
   std::string base_frame_, optical_frame_;
   bool static_sent_ = false;
   std::vector<std::uint8_t> png_;  // encoded image buffers, reused
