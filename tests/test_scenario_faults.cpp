@@ -89,7 +89,9 @@ TEST(ScenarioFaults, ANaNEncoderDampsWithinOneTickALostImuOrTorqueReadingIsRidde
       p.world.step();
     }
     EXPECT_EQ(checked, trips) << channel;
-    if (!trips) EXPECT_GT(p.world.measure().state.base_pos.z(), 0.45) << channel;  // still standing
+    if (!trips) {
+      EXPECT_GT(p.world.measure().state.base_pos.z(), 0.45) << channel;  // still standing
+    }
   }
 }
 

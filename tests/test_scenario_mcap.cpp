@@ -57,9 +57,19 @@ TEST(RunMcap, ARunsFileReadsBackWithTheReferenceReaderAndCountsTheRun) {
   const std::string out = scratchPath("visual-servo");
   const json j = runWithMcap("visual-servo", {"scenario.duration_s=1.5"}, out);
   ASSERT_EQ(j["mcap"]["file"], "run.mcap") << j["mcap"].dump();
-  const json r = checkMcap(out + "/run.mcap");
+  const std::string grf = scratchPath("grf-last.json");
+  const json r = checkMcap(out + "/run.mcap", {"/grf:149:" + grf});
   ASSERT_TRUE(r["ok"].get<bool>()) << r.dump(2);
   EXPECT_TRUE(r["statistics_match"].get<bool>());
+  // Standing (visual-servo trots not), the trunk controller's desired base force carries the robot's weight, and the
+  // QP's forces sum to the wrench's force part (A's top rows are identities, eq. 3).
+  const json g = json::parse(std::ifstream(grf));
+  const app::Simulation sim(app::loadScenario("visual-servo", {}));
+  const double mass = sim.world().model()->body_subtreemass[sim.world().robotIds().base_body];
+  EXPECT_NEAR(g["trunk_wrench"]["desired"]["force"]["z"].get<double>(), mass * 9.81, 0.05 * mass * 9.81) << g.dump();
+  double fz = 0;
+  for (const json& leg : g["legs"]) fz += leg["qp"]["z"].get<double>();
+  EXPECT_NEAR(g["trunk_wrench"]["qp"]["force"]["z"].get<double>(), fz, 1e-6 * mass * 9.81) << g.dump();
   EXPECT_GE(r["chunks"].get<int>(), 2);  // 1 MiB chunks: a second and a half of frames fills several
   for (const json& c : r["channels"]) {
     EXPECT_GT(c["schema"].get<std::string>().size(), 0u) << c["topic"];

@@ -286,7 +286,11 @@ void McapChannels::state(const McapTick& k) {
                     {"estimate", vec(rep.foot_force_est[l])}, {"stance", rep.wbc.stance[l]},
                     {"contact_estimate", rep.foot_contact[l]}, {"contact_truth", r.state.foot_contact[l]}});
   }
-  put(grf_, t, json{{"timestamp", stamp(t)}, {"legs", legs}}.dump());
+  auto wrench = [](const Eigen::Matrix<double, 6, 1>& w) {
+    return json{{"force", vec(w.data())}, {"torque", vec(w.data() + 3)}};
+  };
+  const json trunk{{"desired", wrench(rep.wrench_des)}, {"qp", wrench(rep.wrench_qp)}};
+  put(grf_, t, json{{"timestamp", stamp(t)}, {"legs", legs}, {"trunk_wrench", trunk}}.dump());
   const vision::Detection& d = rep.perception.det;
   static const char* kIbvs[] = {"idle", "tracking", "no_target", "too_close"};
   put(features_, t,

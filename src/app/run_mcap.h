@@ -47,8 +47,9 @@ class RunMcap {
 
   std::unique_ptr<McapChannels> channels_;
   long every_state_, every_tf_, every_scene_;
-  int camera_every_, depth_every_;
+  int camera_every_;
   bool depth_;
+  int depth_every_;
   long tick_ = 0, frames_seen_ = 0;
   std::vector<McapTick> ticks_;    // ring
   std::vector<McapFrame> frames_;  // ring

@@ -193,7 +193,12 @@ void Robot::report(RobotReport& r) const {
   if (refs_) r.references = *refs_;
   r.phase = teleopActive() ? "teleop" : behaviour_->phase();
   r.wbc = wbc_->output();
-  if (const locomotion::LocomotionController* loco = wbc_->locomotion()) r.grf = loco->telemetry().forces.F;
+  if (const locomotion::LocomotionController* loco = wbc_->locomotion()) {
+    const locomotion::GroundForces& f = loco->telemetry().forces;
+    r.grf = f.F;
+    r.wrench_des = f.wrench_des;
+    r.wrench_qp = f.wrench_out;
+  }
   for (int l = 0; l < kNumLegs; ++l) {
     r.foot_contact[l] = estimator_.contacts().contact(l);
     r.foot_force_est[l] = estimator_.contacts().force(l);

@@ -29,6 +29,10 @@ struct RobotReport {
   control::WholeBodyOutput wbc;
   // The trunk QP's ground-reaction forces ON the robot, world [N] (zero without the QP).
   std::array<Eigen::Vector3d, kNumLegs> grf{};
+  // The trunk controller's base wrench (force, torque), world [N, N m]: the desired W_d (eq. 2) and the one the QP's
+  // forces give, A F (eq. 3); they part where the friction cones or the force bounds bind.
+  Eigen::Matrix<double, 6, 1> wrench_des = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> wrench_qp = Eigen::Matrix<double, 6, 1>::Zero();
   // The feet as the robot's computer sees them (estimation/contact_estimator.h): contact, and the ground-reaction
   // force estimated from the joint torques, ON the foot, world [N].
   std::array<bool, kNumLegs> foot_contact{};
