@@ -146,6 +146,8 @@ arm:                              # the arm controller (paper, Sec. II-D), horiz
   wrist_k_roll: 5.0               # camera roll about the tool axis [N m/rad]
   wrist_d_roll: 0.3               # [N m s/rad]
   velocity_task_gain: 5.0         # baseline: task-space gain [1/s], (0, 100]
+  velocity_kpj: [2000.0, 2000.0, 2000.0, 2000.0, 500.0, 500.0, 500.0]  # baseline: its stiff joint loops [N m/rad]
+  velocity_kdj: [60.0, 60.0, 60.0, 60.0, 15.0, 15.0, 15.0]             #   [N m s/rad]
   gripper: open                   # open | close
   grip_force_n: 100.0             # closing force [N] (2F-85: 20-235 N), (0, 235]
   task: hold                      # hold: home wrist/end-effector; circle: the end-effector circles the wrist

@@ -34,6 +34,23 @@ foreach(src ${SAG_TEST_SOURCES})
   endif()
 endforeach()
 
+# The paper robot's scenario tests once more on every other robot under robots/ (issue 28): the same tests with
+# SAG_TEST_ROBOT set (support/test_robot.h), named <robot>.<test>. test_scenario_sag's runs on the Z1 are
+# scripts/robot-tests.sh's until they pass (docs/robots.md).
+set(SAG_EVERY_ROBOT_TESTS test_scenario_stand test_scenario_locomotion test_scenario_vision test_scenario_grasp
+    test_scenario_experiments)
+file(GLOB SAG_ROBOTS RELATIVE ${PROJECT_SOURCE_DIR}/robots CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/robots/*/robot.yaml)
+foreach(robot_yaml ${SAG_ROBOTS})
+  get_filename_component(robot ${robot_yaml} DIRECTORY)
+  if(robot STREQUAL "hyqreal_gen3")  # the default robot: the tests above
+    continue()
+  endif()
+  foreach(name ${SAG_EVERY_ROBOT_TESTS})
+    gtest_discover_tests(${name} TEST_PREFIX "${robot}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS scenario_robot ENVIRONMENT "SAG_TEST_ROBOT=${robot}")
+  endforeach()
+endforeach()
+
 if(TARGET test_qp)
   target_include_directories(test_qp PRIVATE ${ALGLIB_INCLUDE_DIR})
   target_link_libraries(test_qp PRIVATE ${ALGLIB_LIBRARY} PkgConfig::IPOPT)

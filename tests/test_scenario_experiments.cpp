@@ -66,6 +66,9 @@ TEST(Disturbance, AFifteenCentimetrePushIsFollowedAtTheWristsSpeed) {
   EXPECT_TRUE(ok) << j["checks"].dump();
   EXPECT_DOUBLE_EQ(j["metrics"]["in_view_fraction"].get<double>(), 1.0);
 
+  // The Gen3's J6 near its singularity needs the wrist's speed; the Z1 (no such posture under this push) keeps
+  // the bottle in view at 2 rad/s too (measured: 100%).
+  if (!test::testRobot().empty()) return;
   j = test::runSummary("disturbance", {"person_push.distance_m=0.15", "vision.max_qd=2.0"});
   m = j["metrics"];
   EXPECT_LT(m["in_view_fraction"].get<double>(), 0.8);  // the former bound: the +z push loses it
@@ -75,6 +78,9 @@ TEST(Disturbance, AFifteenCentimetrePushIsFollowedAtTheWristsSpeed) {
 // push moves the wrist point) takes the bottle out of the image for a part of the frames; the compensation
 // is what keeps it in (docs/results.md).
 TEST(Disturbance, PaperLawAloneLosesFramesTheCompensationKeeps) {
+  if (!test::testRobot().empty()) {
+    GTEST_SKIP() << "the Gen3's finding: on the Z1 the paper's law alone keeps the bottle in every frame (measured)";
+  }
   const auto j = test::runSummary("disturbance", {"vision.compensate_ego_motion=false"});
   const auto& m = j["metrics"];
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);

@@ -9,14 +9,15 @@
 #include "app/run_summary.h"
 #include "app/runner.h"
 #include "app/scenario.h"
+#include "support/pipeline.h"
 
 using namespace sag;
 
 TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
-  const auto s = app::loadScenario("stand", {});
+  const auto s = test::loadTestScenario("stand", {});
   ASSERT_DOUBLE_EQ(s.sim.duration_s, 5.0);
   app::RunOptions o;
-  o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand").string();
+  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_scenario_stand" + test::testRobot())).string();
   o.video = false;
   o.progress = false;
   const auto r = app::runScenario(s, o);
@@ -25,8 +26,9 @@ TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   EXPECT_FALSE(r.summary["fell"].get<bool>());
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
   EXPECT_LT(m["base_height_max_error_m"].get<double>(), 0.02);
-  // Nominal stance height of the home posture: 0.460 m (HFE over the foot) + 0.032 m foot radius.
-  EXPECT_NEAR(m["final_base_height_m"].get<double>(), 0.492, 0.02);
+  // The nominal stance height, command.height_m (the paper's robot: 0.460 m of HFE over the foot + 0.032 m of foot
+  // radius = 0.492 m; `sag info` checks that the home posture's soles reach the floor there within 1 cm).
+  EXPECT_NEAR(m["final_base_height_m"].get<double>(), s.robot.behaviour.script.command.height, 0.02);
   EXPECT_LT(m["max_tilt_deg"].get<double>(), 1.0);
   EXPECT_TRUE(r.success);
   // The camera rendered at 30 Hz for 5 s.
@@ -43,18 +45,19 @@ TEST(ScenarioStand, TrunkControllerHoldsTheBaseWithin2cmFor5sWithoutWarnings) {
   std::string line;
   ASSERT_TRUE(std::getline(log, line));
   std::string header;
-  for (const auto& c : app::logColumns(defaultRobot())) header += (header.empty() ? "" : ",") + c.header;
+  for (const auto& c : app::logColumns(s.robot.robot)) header += (header.empty() ? "" : ",") + c.header;
   EXPECT_EQ(line, header);
   int rows = 0;
   while (std::getline(log, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), static_cast<long>(app::logColumns(defaultRobot()).size()) - 1) << rows;
+    const long columns = static_cast<long>(app::logColumns(s.robot.robot).size());
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns - 1) << rows;
   }
   EXPECT_NEAR(rows, 500, 2);  // 5 s at log.rate_hz 100
 }
 
 TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {
-  auto s = app::loadScenario("stand-push", {});
+  auto s = test::loadTestScenario("stand-push", {});
   app::RunOptions o;
   o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand_push").string();
   o.video = false;
@@ -67,7 +70,7 @@ TEST(ScenarioStand, SidePushOf100NIsAbsorbed) {
 }
 
 TEST(ScenarioStand, FoundationPostureControllerHoldsTheBaseWithin2cm) {
-  auto s = app::loadScenario("stand-posture", {"camera.enabled=false"});
+  auto s = test::loadTestScenario("stand-posture", {"camera.enabled=false"});
   app::RunOptions o;
   o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_stand_posture").string();
   o.video = false;
@@ -80,7 +83,7 @@ TEST(ScenarioStand, FoundationPostureControllerHoldsTheBaseWithin2cm) {
 
 TEST(ScenarioStand, ARunWhereMuJoCoResetTheStateIsAFailedRun) {
   // 1e12 N on the bottle for 10 ms: NaN/huge accelerations, MuJoCo resets the state and warns.
-  auto s = app::loadScenario("stand", {"camera.enabled=false", "scenario.duration_s=2",
+  auto s = test::loadTestScenario("stand", {"camera.enabled=false", "scenario.duration_s=2",
                                        "pushes=[{body: bottle, force: [1e12, 0, 0], start_s: 0.5, duration_s: 0.01}]"});
   app::RunOptions o;
   o.out_dir = (std::filesystem::temp_directory_path() / "sag_scenario_mujoco_reset").string();

@@ -137,6 +137,13 @@ config:
     # 75 as posture.arm_kp; the wrist as wrist_kpj).
     full_arm_kpj: [75.0, 90.0, 60.0, 47.0, 38.0, 23.0]   # [N m/rad]
     full_arm_kdj: [19.0, 18.0, 12.0, 2.35, 1.9, 1.15]    # [N m s/rad]
+    # The ablation's stiff velocity-controlled arm (arm.mode velocity): the Gen3's 2000 / 60 (J1, J2, J4) and
+    # 500 / 15 (J5-J7) loops scaled by the joint inertias at home (ratios 1.242 0.907 0.599 | 0.469 0.388 0.226,
+    # zeta kept), then omega halved (kp / 4, kd / 2, zeta still kept): at the inertia ratio alone joint 1's 2484
+    # N m/rad saturates its 30 N m at 0.012 rad and winds up (12667 saturated ticks in 4 s of visual-servo, the
+    # bottle out of view); at 621 it saturates at 0.048 rad, as the Gen3's J1 does (105 N m / 2000 = 0.053 rad).
+    velocity_kpj: [621.0, 454.0, 300.0, 58.5, 48.5, 28.3]  # [N m/rad]
+    velocity_kdj: [37.3, 27.2, 18.0, 3.5, 2.9, 1.7]        # [N m s/rad]
     # End-effector impedance (eq. 7) through the wrist: keep omega and zeta with the Cartesian inertia at the TCP
     # across the tool axis, 0.83 / 0.85 kg vs the Gen3's 1.74 / 1.41 kg: ratio 0.54.
     wrist_kpc: [160.0, 160.0, 160.0]   # [N/m]
@@ -218,3 +225,20 @@ scenarios:
     pushes: [{body: base, force: [0.0, 79.0, 0.0], start_s: 4.0, duration_s: 0.2}]
   stand-push:
     pushes: [{body: base, force: [0.0, 40.0, 0.0], start_s: 2.0, duration_s: 0.2}]  # 100 N x 0.396
+  throw:
+    # person2 holds the caught bottle out at 0.63 m (hand 0.60 m), not at 0.83 m (hand 0.80 m) as for the Gen3: a
+    # grasp from above (sag.grasp.approach_pitch_deg 90) puts the wrist point 0.336 m over the TCP, so at 0.83 m the
+    # pre-grasp wrist is 0.63 m above and 0.45 m ahead of the Z1's shoulder (0.73 m high), beyond its 0.644 m
+    # reach; eq. 11 then leans the trunk back to its 20 deg bound, and with the tool pointing down joint 4 needs
+    # about 1.9 rad of its +-1.518: it stops at the limit, the TCP 5 cm beyond the bottle, the pads close on its
+    # edge and it slips out (measured, docs/robots.md). 0.63 m is about sag-bottle's stool height (0.60 m), where
+    # the Z1 grasps 50 of 50. The catch and the throw are the scenario's.
+    people:
+      - name: person1
+        body: [{t_s: 0.0, x: 3.0, y: 1.70, yaw_deg: -90.0}]
+        hand: [{t_s: 0.0, pos: [0.45, -0.20, 1.05]}]
+        holds_object: true
+      - name: person2
+        body: [{t_s: 0.0, x: 3.0, y: -1.70, yaw_deg: 90.0}]
+        hand: [{t_s: 0.0, pos: [0.45, -0.20, 1.05]}, {t_s: 6.0, pos: [0.45, -0.20, 1.05]},
+               {t_s: 7.5, pos: [0.45, -0.20, 0.60]}]

@@ -416,7 +416,11 @@ const ConfigTable<Scenario>& armJointTable() {
       .custom(armKeyInfo("arm.full_arm_kpj", "N m/rad", kGain),
               armKey("arm.full_arm_kpj", kGain, [](Scenario& s, int j) -> double& { return s.robot.wbc.arm.full_arm.kp[j]; }))
       .custom(armKeyInfo("arm.full_arm_kdj", "N m s/rad", kGain),
-              armKey("arm.full_arm_kdj", kGain, [](Scenario& s, int j) -> double& { return s.robot.wbc.arm.full_arm.kd[j]; }));
+              armKey("arm.full_arm_kdj", kGain, [](Scenario& s, int j) -> double& { return s.robot.wbc.arm.full_arm.kd[j]; }))
+      .custom(armKeyInfo("arm.velocity_kpj", "N m/rad", kGain),
+              armKey("arm.velocity_kpj", kGain, [](Scenario& s, int j) -> double& { return s.robot.wbc.arm.velocity.kp[j]; }))
+      .custom(armKeyInfo("arm.velocity_kdj", "N m s/rad", kGain),
+              armKey("arm.velocity_kdj", kGain, [](Scenario& s, int j) -> double& { return s.robot.wbc.arm.velocity.kd[j]; }));
   return t;
 }
 

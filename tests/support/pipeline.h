@@ -16,8 +16,17 @@
 #include "app/simulation.h"
 #include "robot/robot.h"
 #include "sim/world.h"
+#include "test_robot.h"
 
 namespace sag::test {
+
+// The scenario on the test's robot: robot.name set first, so the test's own keys still override.
+inline app::Scenario loadTestScenario(const std::string& scenario, const std::vector<std::string>& sets) {
+  std::vector<std::string> all;
+  if (!testRobot().empty()) all.push_back("robot.name=" + testRobot());
+  all.insert(all.end(), sets.begin(), sets.end());
+  return app::loadScenario(scenario, all);
+}
 
 struct Pipeline {
   app::Scenario s;
@@ -27,7 +36,7 @@ struct Pipeline {
   const RobotModel& model;  // the robot's own (updated with the state it was given at its last tick)
 
   explicit Pipeline(const std::string& scenario, const std::vector<std::string>& sets = {})
-      : s(app::loadScenario(scenario, sets)), sim(s), world(sim.world()), robot(sim.robot()), model(robot.model()) {}
+      : s(loadTestScenario(scenario, sets)), sim(s), world(sim.world()), robot(sim.robot()), model(robot.model()) {}
   // What ideal sensors read of the world now: the truth's joints, the IMU, the torques the world applied at its
   // last step, and the base's reference (the robot reads it only with estimation.source=truth). Tests change these
   // readings, not the world.
@@ -54,15 +63,30 @@ struct Pipeline {
   }
 };
 
+// The test robot's mass over the paper robot's (each MuJoCo's subtree mass of its base body): the paper's tests
+// size pushes for 140 kg; on another robot they are scaled by this, as its robot.yaml scales the scenarios' pushes.
+inline double massRatio() {
+  static const double ratio = [] {
+    auto mass = [](const app::Scenario& s) {
+      const app::Simulation sim(s);
+      return sim.world().model()->body_subtreemass[sim.world().robotIds().base_body];
+    };
+    return mass(loadTestScenario("stand", {"camera.enabled=false"})) /
+           mass(app::loadScenario("stand", {"camera.enabled=false", "robot.name=hyqreal_gen3"}));
+  }();
+  return ratio;
+}
+
+// The test robot's floating base body (the paper's robot: trunk), for keys that name it (pushes).
+inline std::string baseBody() { return loadTestScenario("stand", {"camera.enabled=false"}).robot.robot.base_body; }
+
 // Runs a scenario through the runner (no video, no run.mcap, no progress) into a temporary folder; returns summary.json.
 inline nlohmann::json runSummary(const std::string& scenario, const std::vector<std::string>& sets = {},
                                  bool* success = nullptr) {
-  const auto s = app::loadScenario(scenario, sets);
+  const auto s = loadTestScenario(scenario, sets);
   app::RunOptions o;
-  // One folder per test (ctest runs tests in parallel).
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string tag = info ? std::string(info->test_suite_name()) + "." + info->name() : scenario;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_test_" + tag)).string();
+  // One folder per test and robot (ctest runs tests in parallel).
+  o.out_dir = (std::filesystem::temp_directory_path() / ("sag_test_" + testTag(scenario))).string();
   o.video = false;
   o.mcap = false;  // run.mcap has its own tests (test_scenario_mcap, test_mcap_writer)
   o.progress = false;

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <string>
 
+#include "test_robot.h"
+
 namespace sag::test {
 
 inline std::filesystem::path scratchDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string tag = info ? std::string(info->test_suite_name()) + "." + info->name() : "no_test";
-  const auto dir = std::filesystem::temp_directory_path() / ("sag_scratch_" + tag);
+  const auto dir = std::filesystem::temp_directory_path() / ("sag_scratch_" + testTag("no_test"));
   std::filesystem::create_directories(dir);
   return dir;
 }
