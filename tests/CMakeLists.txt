@@ -35,10 +35,10 @@ foreach(src ${SAG_TEST_SOURCES})
 endforeach()
 
 # The paper robot's scenario tests once more on every other robot under robots/ (issue 28): the same tests with
-# SAG_TEST_ROBOT set (support/test_robot.h), named <robot>.<test>. test_scenario_sag's runs on the Z1 are
-# scripts/robot-tests.sh's until they pass (docs/robots.md).
-set(SAG_EVERY_ROBOT_TESTS test_scenario_stand test_scenario_locomotion test_scenario_vision test_scenario_grasp
-    test_scenario_experiments)
+# SAG_TEST_ROBOT set (support/test_robot.h), named <robot>.<test>. test_scenario_rooms (4-5 minutes more) is
+# scripts/robot-tests.sh's, for CI's time; test_scenario_grasp and _mcap build the paper's robot themselves.
+set(SAG_EVERY_ROBOT_TESTS test_scenario_stand test_scenario_locomotion test_scenario_vision
+    test_scenario_experiments test_scenario_sag test_scenario_faults)
 file(GLOB SAG_ROBOTS RELATIVE ${PROJECT_SOURCE_DIR}/robots CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/robots/*/robot.yaml)
 foreach(robot_yaml ${SAG_ROBOTS})
   get_filename_component(robot ${robot_yaml} DIRECTORY)

@@ -21,13 +21,27 @@ namespace fs = std::filesystem;
 
 namespace {
 app::RunResult runInto(const std::string& scenario, const std::vector<std::string>& sets, const std::string& tag) {
-  const auto s = app::loadScenario(scenario, sets);
+  const auto s = test::loadTestScenario(scenario, sets);
   app::RunOptions o;
-  o.out_dir = (fs::temp_directory_path() / ("sag_scenario_faults_" + tag)).string();
+  o.out_dir = (fs::temp_directory_path() / ("sag_scenario_faults_" + test::testRobot() + tag)).string();
   o.video = false;
   o.progress = false;
   return app::runScenario(s, o);
 }
+
+// The test robot's joints the faults name: leg 0's knee (the paper's robot: LF_KFE), the arm's first joint from slot
+// 4 on (J4; the Z1's joint 3) and its last (J7).
+const RobotDescription& testRobot() {
+  static const RobotDescription robot = test::loadTestScenario("stand", {"camera.enabled=false"}).robot.robot;
+  return robot;
+}
+std::string knee() { return testRobot().jointName(2); }
+std::string arm4() {
+  int j = kArmJoint + 3;
+  while (!testRobot().hasJoint(j)) ++j;
+  return testRobot().jointName(j);
+}
+std::string armLast() { return testRobot().jointName(kArmJoint + 6); }
 
 std::string fileText(const std::string& path) {
   std::ifstream in(path);
@@ -42,14 +56,14 @@ TEST(ScenarioFaults, TheFaultPathWithNothingToInjectIsTheNominalRunBitForBit) {
   // actuator stage all run, and change nothing.
   const std::vector<std::string> base = {"camera.enabled=false", "scenario.duration_s=1.5"};
   std::vector<std::string> idle = base;
-  idle.insert(idle.end(), {"faults.state.stuck_channel=LF_KFE", "faults.state.stuck_start_s=10",
-                           "faults.state.stuck_ticks=5", "faults.actuator.limp_joint=J7",
+  idle.insert(idle.end(), {"faults.state.stuck_channel=" + knee(), "faults.state.stuck_start_s=10",
+                           "faults.state.stuck_ticks=5", "faults.actuator.limp_joint=" + armLast(),
                            "faults.actuator.limp_start_s=10", "faults.actuator.delay_ticks=0"});
   const auto a = runInto("trot-in-place", base, "nominal");
   const auto b = runInto("trot-in-place", idle, "idle");
   EXPECT_TRUE(a.summary["faults"].empty());
-  EXPECT_EQ(b.summary["faults"]["state"]["stuck"]["channel"], "LF_KFE");
-  EXPECT_EQ(b.summary["faults"]["actuator"]["limp_joint"], "J7");
+  EXPECT_EQ(b.summary["faults"]["state"]["stuck"]["channel"], knee());
+  EXPECT_EQ(b.summary["faults"]["actuator"]["limp_joint"], armLast());
   const std::string la = fileText(a.out_dir + "/log.csv"), lb = fileText(b.out_dir + "/log.csv");
   ASSERT_GT(la.size(), 1000u);
   EXPECT_TRUE(la == lb) << "the logs differ";
@@ -59,9 +73,9 @@ TEST(ScenarioFaults, TheFaultPathWithNothingToInjectIsTheNominalRunBitForBit) {
 // An encoder's NaN (a leg joint, an arm joint, every sensor) reaches the state: the Supervisor damps within the
 // tick. A lost IMU or torque reading does not: the EKF coasts and the contacts hold, the robot keeps standing.
 TEST(ScenarioFaults, ANaNEncoderDampsWithinOneTickALostImuOrTorqueReadingIsRiddenThrough) {
-  for (const char* channel : {"LF_KFE", "J4", "all", "imu", "torques"}) {
-    const bool trips = std::string(channel) != "imu" && std::string(channel) != "torques";
-    test::Pipeline p("stand", {"camera.enabled=false", std::string("faults.state.dropout_channel=") + channel,
+  for (const std::string& channel : {knee(), arm4(), std::string("all"), std::string("imu"), std::string("torques")}) {
+    const bool trips = channel != "imu" && channel != "torques";
+    test::Pipeline p("stand", {"camera.enabled=false", "faults.state.dropout_channel=" + channel,
                                "faults.state.dropout_start_s=0.5", "faults.state.dropout_ticks=3"});
     sim::SensorFaults faults(p.s.sim.faults.state);
     const control::SupervisorParams& sp = p.s.robot.wbc.supervisor;
@@ -127,17 +141,17 @@ TEST(ScenarioFaults, AKickOfDvChangesTheStandingTrunksVelocityByAboutDv) {
 }
 
 TEST(ScenarioFaults, ALimpKneeAppliesNoTorqueFromItsStartAndTheLogSaysSo) {
-  const auto r = runInto("stand", {"camera.enabled=false", "scenario.duration_s=1.0", "faults.actuator.limp_joint=LF_KFE",
+  const auto r = runInto("stand", {"camera.enabled=false", "scenario.duration_s=1.0", "faults.actuator.limp_joint=" + knee(),
                                    "faults.actuator.limp_start_s=0.5"},
                          "limp");
-  EXPECT_EQ(r.summary["faults"]["actuator"]["limp_joint"], "LF_KFE");
+  EXPECT_EQ(r.summary["faults"]["actuator"]["limp_joint"], knee());
   std::ifstream log(r.out_dir + "/log.csv");
   std::string line;
   std::getline(log, line);
   int col = -1, i = 0;
   std::stringstream header(line);
   for (std::string name; std::getline(header, name, ','); ++i) {
-    if (name == "tau_LF_KFE") col = i;
+    if (name == "tau_" + knee()) col = i;
   }
   ASSERT_GE(col, 0);
   int before = 0, after = 0;
@@ -156,15 +170,37 @@ TEST(ScenarioFaults, ALimpKneeAppliesNoTorqueFromItsStartAndTheLogSaysSo) {
   EXPECT_EQ(after, 0);
 }
 
+// A lateral kick for the test robot: the paper robot's dv scaled to the same capture-point shift relative to the
+// stance's half-width (LIPM: the shift is dv / omega, omega = sqrt(g / h)): dv (w / w_paper) sqrt(h_paper / h),
+// with w the feet's mean lateral distance from the trunk at the start and h the commanded height.
+double lateralKick(double paper_dv) {
+  auto stance = [](const app::Scenario& s, double& w, double& h) {
+    const app::Simulation sim(s);
+    const mjData* d = sim.world().data();
+    const RobotIds& ids = sim.world().robotIds();
+    w = 0;
+    for (int l = 0; l < kNumLegs; ++l) w += std::fabs(d->site_xpos[3 * ids.foot_site[l] + 1] - d->xpos[3 * ids.base_body + 1]);
+    w /= kNumLegs;
+    h = s.robot.behaviour.script.command.height;
+  };
+  double w = 0, h = 0, w0 = 0, h0 = 0;
+  stance(test::loadTestScenario("trot-in-place", {"camera.enabled=false"}), w, h);
+  stance(app::loadScenario("trot-in-place", {"camera.enabled=false", "robot.name=hyqreal_gen3"}), w0, h0);
+  return paper_dv * (w / w0) * std::sqrt(h0 / h);
+}
+
 TEST(ScenarioFaults, ALateralKickOf1MpsWhileTrottingDoesNotTopple) {
-  // 140 N s at 5 s into trot-in-place (the largest level): the trot absorbs it, no fall, no damping.
+  // 1 m/s (140 N s on the paper's robot; on the B1 0.73 m/s, 1.8 deg of tilt; at 1 m/s it tilts 14.8 deg) at 5 s into
+  // trot-in-place (the largest level): the trot absorbs it, no fall, no damping.
+  const double dv = lateralKick(1.0);
   const auto r = runInto("trot-in-place", {"camera.enabled=false", "scenario.duration_s=8",
-                                           "faults.world.kicks=[{start_s: 5.0, delta_v_mps: [0, 1.0, 0]}]"},
+                                           "faults.world.kicks=[{start_s: 5.0, delta_v_mps: [0, " + std::to_string(dv) + ", 0]}]"},
                          "trot_kick");
   EXPECT_FALSE(r.summary["fell"].get<bool>());
   EXPECT_EQ(r.summary["metrics"]["supervisor"], "none");
   EXPECT_EQ(r.summary["mujoco_warnings"].get<int>(), 0);
-  EXPECT_NEAR(r.summary["faults"]["world"]["kicks"][0]["impulse_ns"].get<double>(), 140, 10);
+  const double mass = 140.0 * test::massRatio();  // the impulse is the robot's mass x dv
+  EXPECT_NEAR(r.summary["faults"]["world"]["kicks"][0]["impulse_ns"].get<double>(), mass * dv, 10 * test::massRatio());
   // A kick counts as a disturbance for `recovered`: 2 s after it the trunk is back to the commanded motion
   // (|v - v_cmd| < 0.3 m/s, tilt < 5 deg).
   ASSERT_TRUE(r.summary["metrics"].contains("recovered")) << r.summary["metrics"].dump(2);

@@ -55,6 +55,10 @@ TEST(Rooms, AWallThatHidesTheTargetSendsTheSearchBesideIt) {
 TEST(Rooms, ATargetBehindAPersonIsWaitedForNotLost) {
   const nlohmann::json j = room("obstacle", 7);
   expectGraspedWithoutCollision(j);
+  EXPECT_EQ(j["metrics"]["object_losses"].get<int>(), 0);  // behind the person it is waited for, not lost
+  // The Z1's camera, 0.2 m lower, turning at its 0.2 rad/s, keeps the target in view past the person: nothing to
+  // wait for there (measured: no occlusion wait, no loss).
+  if (!test::testRobot().empty()) return;
   EXPECT_GE(j["metrics"]["navigation"]["occlusion_waits"].get<int>(), 1) << j["metrics"]["navigation"].dump();
 }
 

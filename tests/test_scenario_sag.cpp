@@ -33,19 +33,27 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 
 using test::countEvents;
 
-// When each node of `names` first returned SUCCESS (events.jsonl's "bt" transitions; -1: never).
-std::vector<double> firstSuccess(const nlohmann::json& summary, const std::vector<std::string>& names) {
+// When each node of `names` first turned `to` (events.jsonl's "bt" transitions; -1: never). A name matches the
+// node's own name in its path ("LiftObject" in "Grasp::51/LiftObject::73", "Hold" in "Hold").
+std::vector<double> firstTransition(const nlohmann::json& summary, const std::vector<std::string>& names,
+                                    const std::string& to) {
   std::vector<double> t(names.size(), -1.0);
   std::ifstream in(summary["out_dir"].get<std::string>() + "/events.jsonl");
   for (std::string line; std::getline(in, line);) {
     const auto e = nlohmann::json::parse(line);
-    if (e["event"] != "bt" || e["to"] != "SUCCESS") continue;
-    const std::string node = e["node"];
+    if (e["event"] != "bt" || e["to"] != to) continue;
+    std::string node = e["node"];
+    node = node.substr(node.rfind('/') + 1);        // the last element of the path
+    node = node.substr(0, node.find("::"));          // without its uid
     for (size_t i = 0; i < names.size(); ++i) {
-      if (t[i] < 0 && node.find("/" + names[i] + "::") != std::string::npos) t[i] = e["t_s"];
+      if (t[i] < 0 && node == names[i]) t[i] = e["t_s"];
     }
   }
   return t;
+}
+
+std::vector<double> firstSuccess(const nlohmann::json& summary, const std::vector<std::string>& names) {
+  return firstTransition(summary, names, "SUCCESS");
 }
 
 nlohmann::json run(const std::vector<std::string>& sets, bool* ok) {
@@ -134,17 +142,25 @@ TEST(SagReactive, ABottleMovedAwayMidApproachIsSearchedForAgainAndGrasped) {
 }
 
 // Issue 24: a grip lost after the grasp is a missed grasp. A hand (the mocap carrier) takes the bottle out of the
-// gripper and puts it on a second stool: during the lift (34.7-40.2 s), the robot lets go, looks for it again,
-// finds it there and grasps it (the second of sag.attempts); during the hold (40.2-42.2 s) with one attempt, the
-// run ends in FAILURE, and the reason names the node whose failure ended it, not "every attempt used".
+// gripper and puts it on a second stool: during the lift, the robot lets go, looks for it again, finds it there and
+// grasps it (the second of sag.attempts); during the hold with one attempt, the run ends in FAILURE, and the reason
+// names the node whose failure ended it, not "every attempt used". The robot's own lift and hold come from the same
+// run without the hand (deterministic up to the take); the hand takes the bottle 40% into each (the paper's robot:
+// lift 34.7-40.2 s, taken at 36.9 s; hold 40.2-42.2 s, taken at 41.0 s).
 TEST(SagReactive, AGripLostDuringTheLiftOrTheHoldIsHandledLikeAMissedGrasp) {
-  auto takenAt = [](double t) {
-    return std::vector<std::string>{"objects.stool2_position=[1.0,1.732]", "scenario.duration_s=150",
-                                    "objects.moves=[{start_s: " + std::to_string(t) +
-                                        ", duration_s: 2.0, to: [1.0, 1.732, 0.60]}]"};
-  };
+  const std::vector<std::string> stool2 = {"objects.stool2_position=[1.0,1.732]"};
   bool ok = false;
-  auto j = run(takenAt(37.0), &ok);
+  const auto plain = run(stool2, &ok);
+  ASSERT_TRUE(ok) << plain["behaviour"].dump();
+  const std::vector<double> t = firstTransition(plain, {"LiftObject", "Hold"}, "RUNNING");
+  const double hold_end = plain["sim_time_s"].get<double>();
+  ASSERT_GT(t[0], 0);
+  ASSERT_GT(t[1], t[0]);
+  auto takenAt = [&](double at, double duration_s) {
+    return with(stool2, {"scenario.duration_s=" + std::to_string(duration_s),
+                         "objects.moves=[{start_s: " + std::to_string(at) + ", duration_s: 2.0, to: [1.0, 1.732, 0.60]}]"});
+  };
+  auto j = run(takenAt(t[0] + 0.4 * (t[1] - t[0]), 150.0), &ok);
   ASSERT_EQ(countEvents(j, "grip_lost"), 1) << "the hand no longer takes the bottle during the lift";
   const auto& m = j["metrics"];
   EXPECT_TRUE(ok) << j.dump(2);
@@ -153,7 +169,7 @@ TEST(SagReactive, AGripLostDuringTheLiftOrTheHoldIsHandledLikeAMissedGrasp) {
   EXPECT_GE(m["object_lift_m"].get<double>(), 0.10);
   EXPECT_EQ(j["mujoco_warnings"].get<int>(), 0);
 
-  j = run(with(takenAt(41.0), {"sag.attempts=1", "scenario.duration_s=60"}), &ok);
+  j = run(with(takenAt(t[1] + 0.4 * (hold_end - t[1]), hold_end + 15.0), {"sag.attempts=1"}), &ok);
   ASSERT_EQ(countEvents(j, "grip_lost"), 1) << "the hand no longer takes the bottle during the hold";
   EXPECT_FALSE(ok);
   EXPECT_EQ(j["behaviour"]["result"], "FAILURE");
@@ -194,7 +210,16 @@ TEST(SagKnockedOver, ABottleLyingOnTheFloorEndsTheRunWithTheReason) {
   EXPECT_NE(why.find("ObjectUpright failed"), std::string::npos) << why;
   EXPECT_NE(why.find("lies on its side"), std::string::npos) << why;
   EXPECT_EQ(countEvents(j, "object_knocked_over"), 1);
-  EXPECT_LT(j["sim_time_s"].get<double>(), 60.0);
+  // At once: the run ends when the lying bottle is seen, long before the scenario's time is up (the paper's robot
+  // sees it within 60 s; the Z1, its camera lower, at 79.8 s of the 120).
+  std::ifstream events(j["out_dir"].get<std::string>() + "/events.jsonl");
+  double seen_lying = -1;
+  for (std::string line; std::getline(events, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["event"] == "object_knocked_over") seen_lying = e["t_s"];
+  }
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), seen_lying, 0.01);
+  EXPECT_LT(j["sim_time_s"].get<double>(), test::testRobot().empty() ? 60.0 : 0.9 * 120.0);
 }
 
 // ---- A distractor ---------------------------------------------------------------------------------------------------

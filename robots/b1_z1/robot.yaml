@@ -159,6 +159,14 @@ config:
     # Grasp's carry motion: "over 2.5 s J7 peaked at 4.32 rad/s" on the Gen3; the Z1's wrist is limited to pi rad/s,
     # so the Gen3's 4.0-s margin (62 % of its limit) needs 2.5 x 4.32 / (0.62 pi) = 5.5 s.
     place_move_s: 5.5
+    # Turning to face an object seen far aside, the Shelbow's wrist point follows at wrist_speed_mps 0.04 m/s, 0.1
+    # rad/s on the 0.40 m search circle; the rest of the base's turn is the wrist joints' to take up. The Gen3's
+    # J5 and J7 turn without limit; the Z1's joint 4 stops at +-1.518 and joint 5 at +-1.344 rad. At 0.5 rad/s they
+    # reached their limits and the bottle left the image (SagApproach at 2.5 m, 120 deg: lost at 14.2 s, the
+    # Approach failed; the placement behind, d25_b180, not grasped in 120 s). At 0.2 rad/s every one of
+    # test_scenario_sag's runs keeps it. (A faster wrist point, 0.2 m/s, kept it too but, near the bottle after a
+    # missed grasp, swung the camera off it: SagGrasp's retry lost it.)
+    turn_rate_radps: 0.2
     search:
       # The circle about joint 1 at 0.40 m, 0.25 m high in the horizontal frame (0.0715 m above the shoulder at
       # z = 0.1785): 0.406 m from the shoulder, 63 % of the 0.644 m wrist reach (the Gen3's circle: 60 %); about the
@@ -197,6 +205,13 @@ config:
       arm_torque_offset_sigma_nm: 0.5
 
   vision:
+    select:
+      # A blob cut by the image border is taken at first sight when its uncut side is within this of the bottle's
+      # silhouette: a bottle half in view measures 0.91-1.01 of it; the blue crate cut there 1.5-1.65 from the
+      # Gen3's camera, but 1.15-1.2 from the Z1's, 0.2 m lower, which sees less of the crate's top. At the default
+      # 0.2 the crate is taken for the bottle and lost when it comes into view (SagDistractor: 2 and 4 losses);
+      # 0.1 is midway between 1.01 and 1.2 (measured: rejected at 0.1 and 0.15, taken at 0.2).
+      partial_extent_tol: 0.1
     max_qd: 2.9                      # the Z1's wrist limit pi rad/s less 8 % (the Gen3's rule: 4.363 - 8 %)
 
   fall:
