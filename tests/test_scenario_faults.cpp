@@ -31,17 +31,17 @@ app::RunResult runInto(const std::string& scenario, const std::vector<std::strin
 
 // The test robot's joints the faults name: leg 0's knee (the paper's robot: LF_KFE), the arm's first joint from slot
 // 4 on (J4; the Z1's joint 3) and its last (J7).
-const RobotDescription& testRobot() {
+const RobotDescription& robotUnderTest() {
   static const RobotDescription robot = test::loadTestScenario("stand", {"camera.enabled=false"}).robot.robot;
   return robot;
 }
-std::string knee() { return testRobot().jointName(2); }
+std::string knee() { return robotUnderTest().jointName(2); }
 std::string arm4() {
   int j = kArmJoint + 3;
-  while (!testRobot().hasJoint(j)) ++j;
-  return testRobot().jointName(j);
+  while (!robotUnderTest().hasJoint(j)) ++j;
+  return robotUnderTest().jointName(j);
 }
-std::string armLast() { return testRobot().jointName(kArmJoint + 6); }
+std::string armLast() { return robotUnderTest().jointName(kArmJoint + 6); }
 
 std::string fileText(const std::string& path) {
   std::ifstream in(path);
