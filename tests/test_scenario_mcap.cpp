@@ -27,7 +27,7 @@ namespace sag::test {
 namespace {
 
 json runWithMcap(const std::string& scenario, const std::vector<std::string>& sets, const std::string& out) {
-  const auto s = app::loadScenario(scenario, sets);
+  const auto s = test::loadTestScenario(scenario, sets);
   app::RunOptions o;
   o.out_dir = out;
   o.video = false;
@@ -64,7 +64,7 @@ TEST(RunMcap, ARunsFileReadsBackWithTheReferenceReaderAndCountsTheRun) {
   // Standing (visual-servo trots not), the trunk controller's desired base force carries the robot's weight, and the
   // QP's forces sum to the wrench's force part (A's top rows are identities, eq. 3).
   const json g = json::parse(std::ifstream(grf));
-  const app::Simulation sim(app::loadScenario("visual-servo", {}));
+  const app::Simulation sim(test::loadTestScenario("visual-servo", {}));
   const double mass = sim.world().model()->body_subtreemass[sim.world().robotIds().base_body];
   EXPECT_NEAR(g["trunk_wrench"]["desired"]["force"]["z"].get<double>(), mass * 9.81, 0.05 * mass * 9.81) << g.dump();
   double fz = 0;
@@ -105,7 +105,7 @@ struct Kept {
 };
 
 Kept recordFrames(const std::string& fmt, const std::string& path, const std::vector<long>& keep, double seconds) {
-  const auto s = app::loadScenario("visual-servo", {"record.mcap.color_format=" + fmt, "record.mcap.depth_every=1"});
+  const auto s = test::loadTestScenario("visual-servo", {"record.mcap.color_format=" + fmt, "record.mcap.depth_every=1"});
   app::Simulation sim(s);
   sim::RenderedCamera camera(sim.world().model(), sim.world().robotIds().camera, s.sim.camera_width,
                              s.sim.camera_height, 1, s.sim.camera_sensor, s.sim.camera_textures);
@@ -196,7 +196,7 @@ TEST(RunMcap, AFileThatCannotBeWrittenLeavesTheRunAsItWas) {
   const std::string out = scratchPath("unwritable");
   fs::remove_all(out);
   fs::create_directories(out + "/run.mcap");
-  const auto s = app::loadScenario("stand", {"scenario.duration_s=0.3", "camera.enabled=false"});
+  const auto s = test::loadTestScenario("stand", {"scenario.duration_s=0.3", "camera.enabled=false"});
   app::RunOptions o;
   o.out_dir = out;
   o.video = false;
