@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The paper robot's scenario tests on another robot (issue 28): every test_scenario_* executable's tests with
 # SAG_TEST_ROBOT set (tests/support/test_robot.h), two at a time; a summary of what failed at the end.
-# ctest runs the same on every robot but rooms (ctest -L robot: stand, locomotion, vision, experiments, sag,
-# faults, mcap); this adds rooms.
+# ctest runs the same on every robot but rooms (ctest -L robot: stand, locomotion, vision, grasp, experiments,
+# sag, faults, mcap); this adds rooms.
 # Usage: scripts/robot-tests.sh ROBOT [TEST_FILE ...]   e.g. scripts/robot-tests.sh b1_z1 sag
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +10,7 @@ robot=${1:?usage: scripts/robot-tests.sh ROBOT [TEST_FILE ...] (a folder of robo
 shift
 [ -f "robots/$robot/robot.yaml" ] || { echo "robot-tests: no robots/$robot/robot.yaml" >&2; exit 2; }
 files=("$@")
-[ ${#files[@]} -gt 0 ] || files=(stand locomotion vision experiments sag faults mcap rooms)
+[ ${#files[@]} -gt 0 ] || files=(stand locomotion vision grasp experiments sag faults mcap rooms)
 out=runs/robot-tests-$robot
 mkdir -p "$out"
 for f in "${files[@]}"; do

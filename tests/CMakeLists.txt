@@ -36,8 +36,8 @@ endforeach()
 
 # The paper robot's scenario tests once more on every other robot under robots/ (issue 28): the same tests with
 # SAG_TEST_ROBOT set (support/test_robot.h), named <robot>.<test>. test_scenario_rooms (4-5 minutes more) is
-# scripts/robot-tests.sh's, for CI's time; test_scenario_grasp builds the paper's robot from its components.
-set(SAG_EVERY_ROBOT_TESTS test_scenario_stand test_scenario_locomotion test_scenario_vision
+# scripts/robot-tests.sh's, for CI's time.
+set(SAG_EVERY_ROBOT_TESTS test_scenario_stand test_scenario_locomotion test_scenario_vision test_scenario_grasp
     test_scenario_experiments test_scenario_sag test_scenario_faults test_scenario_mcap)
 file(GLOB SAG_ROBOTS RELATIVE ${PROJECT_SOURCE_DIR}/robots CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/robots/*/robot.yaml)
 foreach(robot_yaml ${SAG_ROBOTS})

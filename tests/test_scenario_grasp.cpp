@@ -9,6 +9,8 @@
 #include <functional>
 
 #include "app/scenario.h"
+#include "robot/robot.h"
+#include "support/pipeline.h"
 #include "robot/arm/arm_controller.h"
 #include "robot/model/robot_description.h"
 #include "robot/behavior/sag_motion.h"
@@ -23,44 +25,53 @@ namespace bh = sag::behavior;
 
 namespace {
 
-JointVector standingJoints() {
-  JointVector q = JointVector::Zero();
-  for (int l = 0; l < kNumLegs; ++l) q.segment<3>(kLegJoint + 3 * l) = Eigen::Vector3d(0, 0.9, -1.8);
-  for (int j = 0; j < kNumArmJoints; ++j) q[kArmJoint + j] = defaultRobot().postures.at("home")[j];
-  q.segment<kNumGripperJoints>(kGripperJoint).setConstant(0.0425);  // open
+// The test robot's sag-bottle scenario (support/test_robot.h): its model, posture, gains and SAG geometry.
+const app::Scenario& scenario() {
+  static const app::Scenario s = test::loadTestScenario("sag-bottle", {"camera.enabled=false"});
+  return s;
+}
+
+// Standing: the robot's legs as it starts (robot.leg_joints), the arm at "home", the gripper open.
+JointVector homeJoints() {
+  const RobotDescription& robot = scenario().robot.robot;
+  JointVector q = scenario().sim.q_init;
+  const auto home = robot.armSlots(robot.postures.at("home"));
+  for (int j = 0; j < kNumArmJoints; ++j) q[kArmJoint + j] = home[j];
+  q.segment<kNumGripperJoints>(kGripperJoint).setConstant(0.0425);  // open (the 2F-85's stroke, both robots)
   return q;
 }
 
-// The product's own parameters: the locomotion of config/defaults.yaml, and the arm as the SAG tree's Grasp
-// drives it (impedance, the stiff Shelbow gains arm.shelbow_stiff_kp/kd: the Grasp is open loop, a stiffer
-// Shelbow than the Approach's 50 N/m holds the 3.9 N bottle within ~7 mm; the wrist (eq. 7) at its defaults).
+// The product's own parameters: the locomotion of config/defaults.yaml (with the robot's robot.yaml), and the arm
+// as the SAG tree's Grasp drives it (impedance, the stiff Shelbow gains arm.shelbow_stiff_kp/kd: the Grasp is open
+// loop, a stiffer Shelbow than the Approach's holds the 3.9 N bottle within ~7 mm; the wrist (eq. 7) at its
+// defaults).
 locomotion::LocomotionParams standingParams(RobotModel& model, const JointVector& q0) {
-  locomotion::LocomotionParams p = app::loadScenario("sag-bottle", {}).robot.wbc.locomotion;
+  locomotion::LocomotionParams p = scenario().robot.wbc.locomotion;
   p.nominal_feet_hf = locomotion::nominalFeet(model, q0);
   return p;
 }
 
 arm::ArmParams graspArmParams(const JointVector& q0) {
-  arm::ArmParams p = app::loadScenario("sag-bottle", {}).robot.wbc.arm;
+  arm::ArmParams p = scenario().robot.wbc.arm;
   p.shelbow = p.shelbow_stiff;
   p.shelbow.q_null = q0.segment<kNumShelbowJoints>(kArmJoint);
   return p;
 }
 
 struct StandingRobot {
-  sim::World world{sagRoot() + "/models/scene_arena.xml"};
-  RobotModel model{defaultRobot()};
-  JointVector q0 = standingJoints();
+  sim::World world{scenario().sim.scene_path, scenario().robot.robot};
+  RobotModel model{scenario().robot.robot};
+  JointVector q0 = homeJoints();
   std::unique_ptr<locomotion::LocomotionController> loco;
   std::unique_ptr<arm::ArmController> arm;
   sim::GripperDriver gripper;  // the 2F-85's own controller
-  locomotion::BaseCommand cmd;  // height 0.49 m, pitch 0
+  locomotion::BaseCommand cmd = scenario().robot.behaviour.script.command;  // its standing height, pitch 0
   double min_base_height = 1e9;
 
   explicit StandingRobot(const Eigen::Vector2d& stool_xy) {
     world.setStaticBodyPosition("stool", Eigen::Vector3d(stool_xy.x(), stool_xy.y(), 0.0));
     world.setFreeBodyPosition("bottle", Eigen::Vector3d(stool_xy.x(), stool_xy.y(), 0.60));
-    world.setBasePose(Eigen::Vector3d(0, 0, 0.50), 0.0);
+    world.setBasePose(scenario().sim.base_position, 0.0);
     world.setJointPositions(q0);
     world.forward();
     loco = std::make_unique<locomotion::LocomotionController>(standingParams(model, q0));
@@ -98,27 +109,29 @@ std::function<arm::ArmReference(double)> blend(const bh::ArmPose& a, const bh::A
 }  // namespace
 
 TEST(ScenarioGrasp, TakesTheBottleFromTheStoolFromAboveAndHoldsIt10cmAboveTheSeat) {
-  // The stool 0.90 m ahead of the trunk origin and 5 cm to the left (closer than ~0.78 m its seat touches the
-  // Gen3 base); the bottle's centre 0.10 m above the seat.
-  StandingRobot r(Eigen::Vector2d(0.90, 0.05));
+  // The robot's SAG geometry from its model (deriveArmGeometry: the mount, the shoulder, the wrist point to TCP).
+  behavior::SagParams sag = scenario().robot.behaviour.tree.sag;
+  deriveArmGeometry(scenario().robot, sag);
+  bh::GraspParams gp = sag.grasp;
+  // The stool sag.grasp_distance_m ahead of the trunk origin (the paper's robot: 0.90 m; closer than ~0.78 m its
+  // seat touches the Gen3 base) and 5 cm to the left; the bottle's centre 0.10 m above the seat.
+  StandingRobot r(Eigen::Vector2d(sag.grasp_distance_m, 0.05));
   const auto open = arm::GripperCommand::Open, close = arm::GripperCommand::Close;
   const arm::ArmReference home_ref = arm::homeReference(r.model, r.q0);
   const bh::ArmPose home{home_ref.wrist_pos_hf, home_ref.ee_pos_hf, home_ref.ee_rot_hf};
   r.run(1.0, blend(home, home, 1.0, open));  // the feet settle
   const double bottle_z0 = r.bottle().z();
 
-  // The robot's geometry from its model; the grasp from above, TCP 7 cm above the bottle's centre.
-  bh::GraspParams gp;
-  gp.shoulder_hf = r.model.toHorizontal(r.model.armBasePosition()) + Eigen::Vector3d(0, 0, 0.2848);  // facts 2.3
-  gp.tcp_length_m = (home.ee_hf - home.wrist_hf).norm();
-  // Eq. 11 on the grasp point, in the base frame: the trunk leans ~0.15 rad nose down.
+  // The grasp from above, TCP 7 cm above the bottle's centre; the model's wrist-to-TCP length is the home pose's.
+  EXPECT_NEAR(gp.tcp_length_m, (home.ee_hf - home.wrist_hf).norm(), 1e-3);
+  // Eq. 11 on the grasp point, in the base frame (level: the shoulder's HF place), as LeanTrunk: the paper's robot
+  // leans ~0.15 rad nose down.
   const Eigen::Vector3d grasp_point_b = r.model.baseRotation().transpose() * (r.bottle() - r.model.basePosition()) +
                                         Eigen::Vector3d(0, 0, gp.grasp_height_m);
-  const Eigen::Vector3d shoulder_b = r.model.baseRotation().transpose() *
-                                     (r.model.armBasePosition() - r.model.basePosition()) +
-                                     Eigen::Vector3d(0, 0, 0.2848);
-  r.cmd.pitch = bh::basePitchCommand(bh::graspBasePitch(grasp_point_b, shoulder_b));
-  EXPECT_GT(r.cmd.pitch, 0.1);
+  r.cmd.pitch = bh::basePitchCommand(bh::graspBasePitch(grasp_point_b, gp.shoulder_hf));
+  if (test::testRobot().empty()) {
+    EXPECT_GT(r.cmd.pitch, 0.1);
+  }
   r.run(1.0, blend(home, home, 1.0, open));
   EXPECT_NEAR(pitchOf(r.model.baseRotation()), r.cmd.pitch, 0.02);
 
@@ -151,7 +164,7 @@ TEST(ScenarioGrasp, TakesTheBottleFromTheStoolFromAboveAndHoldsIt10cmAboveTheSea
   EXPECT_GT(min_pad, 20.0);
   EXPECT_TRUE(r.arm->gripper().holding());
   // The trunk controller kept the robot standing, and MuJoCo never had to reset the state.
-  EXPECT_GT(r.min_base_height, 0.47);
+  EXPECT_GT(r.min_base_height, r.cmd.height - 0.02);
   EXPECT_LT(tiltOf(r.model.baseRotation()), 0.02);
   EXPECT_EQ(r.world.warnings().total, 0) << r.world.warnings().text;
 }
