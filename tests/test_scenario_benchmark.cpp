@@ -11,14 +11,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/test_robot.h"
+
 namespace fs = std::filesystem;
 
 TEST(BenchmarkCli, OneSceneOfEachCategory) {
-  const fs::path dir = fs::temp_directory_path() / "sag_test_benchmark_cli";
+  const fs::path dir = fs::temp_directory_path() / ("sag_test_benchmark_cli" + sag::test::testRobot());
   fs::remove_all(dir);
   // --keep-mcap none: the 6 scenes record no run.mcap (test_scenario_mcap tests it).
-  const std::string cmd = std::string(SAG_BINARY) + " benchmark sag-rooms --scenes 1 --jobs 2 --keep-mcap none --out " +
-                          dir.string() + " 2>&1";
+  const std::string robot = sag::test::testRobot().empty() ? "" : " --robot " + sag::test::testRobot();
+  const std::string cmd = std::string(SAG_BINARY) + " benchmark sag-rooms --scenes 1 --jobs 2 --keep-mcap none" +
+                          robot + " --out " + dir.string() + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
